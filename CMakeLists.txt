@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(ird VERSION 0.1.0 LANGUAGES CXX)
+
+option(IRD_BUILD_TESTS "Build the unit and CLI tests" ON)
+option(IRD_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+option(IRD_BUILD_EXAMPLES "Build the examples" ON)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+find_package(CLI11 2.1 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+# Warnings are errors in our own code, so "clean" stays true.
+add_library(ird_warnings INTERFACE)
+target_compile_options(ird_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(IRD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IRD_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(IRD_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

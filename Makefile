@@ -1,0 +1,28 @@
+# The two commands a newcomer needs: `make run` and `make test`. Both do all set-up first.
+BUILD ?= build
+JOBS  ?= $(shell nproc)
+
+.PHONY: setup build run test bench clean
+
+setup:
+	@scripts/setup.sh
+
+$(BUILD)/build.ninja: | setup
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DIRD_BUILD_TESTS=ON -DIRD_BUILD_EXAMPLES=ON
+
+build: setup $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	$(BUILD)/apps/ird demo --out-dir results
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: setup
+	cmake -S . -B $(BUILD)-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DIRD_BUILD_BENCHMARKS=ON -DIRD_BUILD_TESTS=OFF
+	cmake --build $(BUILD)-bench -j $(JOBS)
+	$(BUILD)-bench/bench/ird_bench --benchmark_min_time=0.2
+
+clean:
+	rm -rf $(BUILD) $(BUILD)-bench

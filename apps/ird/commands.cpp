@@ -1,0 +1,359 @@
+#include "commands.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "ird/evaluation.hpp"
+#include "ird/experiment.hpp"
+#include "ird/io/formats.hpp"
+#include "ird/io/world_file.hpp"
+#include "ird/plot.hpp"
+#include "ird/posterior_planning.hpp"
+#include "ird/training_set.hpp"
+
+namespace ird::cli {
+
+namespace {
+
+// Flags most commands share; each command's state lives in a shared_ptr captured by its run
+// function, since CLI11 writes flag values into it during parsing.
+struct Common {
+  std::string out;
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+void add_out(CLI::App& app, Common& c, bool required = false) {
+  auto* o = app.add_option("-o,--out", c.out, "Output JSON file (default: standard output)");
+  if (required) o->required();
+}
+void add_seed(CLI::App& app, Common& c) { app.add_option("--seed", c.seed, "Seed of every random choice")->capture_default_str(); }
+void add_threads(CLI::App& app, Common& c) {
+  app.add_option("--threads", c.threads, "Threads (0: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+}
+
+void emit(const Common& c, const json& j) {
+  if (c.out.empty() || c.out == "-") std::cout << j.dump(1) << "\n";
+  else write_json_file(c.out, j);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!(f << text)) throw InputError(path + ": cannot write file");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+Vector read_weights(const std::string& path, const Domain& d) {
+  return parse_weights(read_json_file(path), path, d.feature_names(), d.proxy_space());
+}
+
+std::vector<std::string> env_names(const World& w) {
+  std::vector<std::string> n;
+  for (const auto& e : w.environments) n.push_back(e->name());
+  return n;
+}
+
+// Loads tables from a file, or builds them when none is given.
+std::vector<ProxyTable> load_or_build_tables(const std::string& path, const World& w, int count,
+                                             std::uint64_t seed, int threads) {
+  if (!path.empty()) return parse_tables(read_json_file(path), path, *w.domain, w.environments).second;
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), count, seed);
+  return build_tables(w.environments, proxies, {threads, true});
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+Command add_generate(CLI::App& app) {
+  struct State : Common {
+    std::string spec, truth;
+    int count = 100;
+    bool training = false;
+    TrainingSetOptions t;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("--spec", s->spec, "Domain settings JSON ({\"kind\": \"grid\", ...}); default: the grid defaults");
+  app.add_option("-n,--count", s->count, "Number of environments")->check(CLI::Range(1, 1000000))->capture_default_str();
+  app.add_flag("--training", s->training, "Draw a training set by rejection (needs --truth)");
+  app.add_option("--truth", s->truth, "True weights file (for --training)");
+  app.add_option("--proxies", s->t.proxies, "Proxies for feasible-set estimates")->check(CLI::Range(1, 10000000))->capture_default_str();
+  app.add_option("--min-feasible", s->t.min_feasible, "Reject environments below this feasible fraction")->capture_default_str();
+  app.add_option("--max-feasible", s->t.max_feasible, "Reject environments above this feasible fraction")->capture_default_str();
+  app.add_option("--min-intersection", s->t.min_intersection, "Reject sets below this intersection")->capture_default_str();
+  app.add_option("--max-intersection", s->t.max_intersection, "Reject sets above this intersection")->capture_default_str();
+  app.add_option("--max-attempts", s->t.max_attempts, "Give up after this many sets")->check(CLI::Range(1, 1000000))->capture_default_str();
+  add_seed(app, *s);
+  add_threads(app, *s);
+  add_out(app, *s);
+  return [s] {
+    auto domain = s->spec.empty() ? make_domain(json{{"kind", "grid"}}, "default grid")
+                                  : make_domain(read_json_file(s->spec), s->spec);
+    EnvironmentSet envs;
+    if (s->training) {
+      if (s->truth.empty()) throw InputError("generate: --training needs --truth FILE");
+      s->t.count = s->count;
+      s->t.seed = s->seed;
+      s->t.threads = s->threads;
+      auto [set, summary] = generate_training_set(*domain, read_weights(s->truth, *domain), s->t);
+      if (!summary.success)
+        throw InputError("generate: no training set met the bounds in " + std::to_string(summary.attempts) +
+                         " attempts; widen --min/--max-feasible or --min/--max-intersection");
+      std::cerr << "training set accepted after " << summary.attempts << " attempts; intersection "
+                << summary.intersection << "\n";
+      envs = std::move(set);
+    } else {
+      Rng rng(s->seed);
+      for (int i = 0; i < s->count; ++i) envs.push_back(domain->random_environment(rng, "env-" + std::to_string(i + 1)));
+    }
+    emit(*s, world_json(*domain, envs));
+  };
+}
+
+Command add_plan(CLI::App& app) {
+  struct State : Common {
+    std::string world, weights;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("-w,--world", s->world, "Environments file")->required();
+  app.add_option("--weights", s->weights, "Weights file (ird.weights)")->required();
+  add_out(app, *s);
+  return [s] {
+    World w = read_world(s->world);
+    Vector theta = read_weights(s->weights, *w.domain);
+    json plans = json::array();
+    for (const auto& env : w.environments) {
+      Plan p = env->plan(theta);
+      plans.push_back({{"environment", env->name()},
+                       {"trajectory", p.trajectory->to_json()},
+                       {"features", named_vector(p.features, w.domain->feature_names())},
+                       {"reward", reward(theta, p.features)}});
+    }
+    emit(*s, {{"format", "ird.plans"}, {"weights", named_vector(theta, w.domain->feature_names())}, {"plans", plans}});
+  };
+}
+
+Command add_tables(CLI::App& app) {
+  struct State : Common {
+    std::string world;
+    int proxies = 10000;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("-w,--world", s->world, "Environments file")->required();
+  app.add_option("-m,--proxies", s->proxies, "Proxies M sampled from the proxy space")->check(CLI::Range(1, 10000000))->capture_default_str();
+  add_seed(app, *s);
+  add_threads(app, *s);
+  add_out(app, *s, true);
+  return [s] {
+    World w = read_world(s->world);
+    ProxySamples proxies = sample_proxies(w.domain->proxy_space(), s->proxies, s->seed);
+    auto tables = build_tables(w.environments, proxies, {s->threads, true});
+    for (const auto& t : tables)
+      std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies() << " proxies\n";
+    emit(*s, tables_json(proxies, tables));
+  };
+}
+
+Command add_design(CLI::App& app) {
+  struct State : Common {
+    std::string world, truth, mode = "independent";
+    DesignerOptions d;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("-w,--world", s->world, "Training environments file")->required();
+  app.add_option("--truth", s->truth, "True weights file")->required();
+  app.add_option("--mode", s->mode, "independent (a proxy per environment) or joint (one for all)")
+      ->check(CLI::IsMember({"independent", "joint"}))->capture_default_str();
+  app.add_option("--beta", s->d.beta, "Designer rationality")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--candidates", s->d.candidates, "Candidate proxies considered")->check(CLI::Range(1, 10000000))->capture_default_str();
+  add_seed(app, *s);
+  add_threads(app, *s);
+  add_out(app, *s);
+  return [s] {
+    World w = read_world(s->world);
+    s->d.seed = s->seed;
+    s->d.threads = s->threads;
+    ProxySet p{parse_mode(s->mode, "--mode"), {}};
+    p.proxies = simulate_designer(*w.domain, w.environments, read_weights(s->truth, *w.domain), p.mode, s->d);
+    emit(*s, proxies_json(p, env_names(w), w.domain->feature_names()));
+  };
+}
+
+Command add_infer(CLI::App& app) {
+  struct State : Common {
+    std::string world, tables, proxies, prior, plot;
+    int table_size = 10000;
+    double beta = 20.0;
+    SamplerOptions so;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("-w,--world", s->world, "Training environments file")->required();
+  app.add_option("-p,--proxies", s->proxies, "Designed proxies file (ird.proxies)")->required();
+  app.add_option("-t,--tables", s->tables, "Proxy tables file (default: build them now)");
+  app.add_option("-m,--table-size", s->table_size, "Proxies per table when building them")->check(CLI::Range(1, 10000000))->capture_default_str();
+  app.add_option("--beta", s->beta, "Observation model's rationality beta")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--prior", s->prior, "Prior file ({\"kind\": \"uniform\"} or gaussian); default uniform");
+  app.add_option("--chains", s->so.chains, "Chains")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--warmup", s->so.warmup, "Warm-up steps per chain")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--samples", s->so.samples, "Kept draws per chain")->check(CLI::Range(4, 100000000))->capture_default_str();
+  app.add_option("--thin", s->so.thin, "Keep every n-th step")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--plot", s->plot, "Also write the posterior marginals as SVG");
+  add_seed(app, *s);
+  add_threads(app, *s);
+  add_out(app, *s);
+  return [s] {
+    World w = read_world(s->world);
+    const Domain& d = *w.domain;
+    ProxySet p = parse_proxies(read_json_file(s->proxies), s->proxies, env_names(w), d.feature_names(), d.proxy_space());
+    auto tables = load_or_build_tables(s->tables, w, s->table_size, derive_seed(s->seed, 10), s->threads);
+    Prior prior = s->prior.empty() ? Prior::uniform(d.proxy_space())
+                                   : parse_prior(read_json_file(s->prior), s->prior, d.proxy_space(), d.feature_names());
+    s->so.seed = s->seed;
+    s->so.threads = s->threads;
+    SamplerResult r = infer_posterior(d, w.environments, tables, p.proxies, p.mode, s->beta, prior, s->so);
+    std::cerr << r.summary.BriefReport() << "\n";
+    if (!s->plot.empty()) {
+      Vector none = Vector::Constant(d.num_features(), NAN);
+      write_text(s->plot, posterior_svg(d.feature_names(), {{mode_name(p.mode), &r.posterior.draws}}, none,
+                                        d.proxy_space(), "posterior (" + mode_name(p.mode) + ")"));
+    }
+    emit(*s, posterior_json(r, p.mode, s->beta, d.feature_names()));
+  };
+}
+
+Command add_evaluate(CLI::App& app) {
+  struct State : Common {
+    std::string world, test, truth, plot;
+    std::vector<std::string> posteriors, weights;
+    int test_count = 100;
+    RiskAverseOptions risk;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("-w,--world", s->world, "Any environments file of the domain (its settings are used)")->required();
+  app.add_option("--truth", s->truth, "True weights file")->required();
+  app.add_option("--test", s->test, "Test environments file (default: --test-count random ones)");
+  app.add_option("-n,--test-count", s->test_count, "Random test environments")->check(CLI::Range(1, 1000000))->capture_default_str();
+  app.add_option("--posterior", s->posteriors, "Posterior file; adds its mean and risk-averse plans (repeatable)");
+  app.add_option("--weights", s->weights, "Weights file planned as is, e.g. a nominal joint proxy (repeatable)");
+  app.add_option("--risk-samples", s->risk.samples, "Posterior draws for risk-averse planning")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--risk-quantile", s->risk.quantile, "Lower quantile maximised")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--plot", s->plot, "Also write the regret comparison as SVG");
+  add_seed(app, *s);
+  add_threads(app, *s);
+  add_out(app, *s);
+  return [s] {
+    World w = read_world(s->world);
+    const Domain& d = *w.domain;
+    Vector truth = read_weights(s->truth, d);
+    EnvironmentSet tests;
+    if (!s->test.empty()) {
+      World t = read_world(s->test);
+      if (t.domain->to_json() != d.to_json()) throw InputError(s->test + ": domain: differs from " + s->world + "'s");
+      tests = std::move(t.environments);
+    } else {
+      Rng rng(s->seed);
+      for (int i = 0; i < s->test_count; ++i) tests.push_back(d.random_environment(rng, "test-" + std::to_string(i + 1)));
+    }
+    if (s->posteriors.empty() && s->weights.empty()) throw InputError("evaluate: give at least one --posterior or --weights");
+    // Policies keep what they plan with alive in shared state.
+    std::vector<Policy> policies;
+    auto risk = s->risk;
+    for (const auto& f : s->weights) {
+      auto theta = std::make_shared<Vector>(read_weights(f, d));
+      policies.push_back({std::filesystem::path(f).stem().string(), [theta](const Environment& e) { return e.plan(*theta); }});
+    }
+    for (const auto& f : s->posteriors) {
+      auto post = std::make_shared<PosteriorFile>(parse_posterior(read_json_file(f), f, d.feature_names(), d.proxy_space()));
+      auto mean = std::make_shared<Vector>(post->posterior.mean());
+      std::string label = std::filesystem::path(f).stem().string();
+      policies.push_back({label + ", mean", [mean](const Environment& e) { return plan_with_mean(e, *mean); }});
+      policies.push_back({label + ", risk-averse", [post, mean, risk](const Environment& e) {
+                            return plan_risk_averse(e, post->posterior.draws, *mean, risk);
+                          }});
+    }
+    RegretReport r = evaluate_regret(tests, truth, policies, s->threads, true);
+    std::cout << regret_table(r);
+    if (!s->plot.empty()) write_text(s->plot, regret_svg(r, "regret on " + std::to_string(tests.size()) + " test environments"));
+    json rows = json::array();
+    Vector mean = r.mean(), sd = r.sd();
+    for (std::size_t p = 0; p < r.policies.size(); ++p)
+      rows.push_back({{"policy", r.policies[p]}, {"mean", mean[static_cast<Eigen::Index>(p)]},
+                      {"sd", sd[static_cast<Eigen::Index>(p)]},
+                      {"per_environment", to_json_array(r.regret.col(static_cast<Eigen::Index>(p)))}});
+    if (!s->out.empty()) emit(*s, {{"format", "ird.regret"}, {"test_count", tests.size()}, {"regret", rows}});
+  };
+}
+
+Command add_feasible(CLI::App& app) {
+  struct State : Common {
+    std::string world, truth, tables;
+    int table_size = 10000;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("-w,--world", s->world, "Environments file")->required();
+  app.add_option("--truth", s->truth, "True weights file")->required();
+  app.add_option("-t,--tables", s->tables, "Proxy tables file (default: build them now)");
+  app.add_option("-m,--table-size", s->table_size, "Proxies per table when building them")->check(CLI::Range(1, 10000000))->capture_default_str();
+  add_seed(app, *s);
+  add_threads(app, *s);
+  add_out(app, *s);
+  return [s] {
+    World w = read_world(s->world);
+    auto tables = load_or_build_tables(s->tables, w, s->table_size, s->seed, s->threads);
+    FeasibleSets f = feasible_sets(w.environments, tables, read_weights(s->truth, *w.domain), w.domain->feasible_epsilon());
+    json per = json::object();
+    for (std::size_t e = 0; e < w.environments.size(); ++e) per[w.environments[e]->name()] = f.fraction[e];
+    emit(*s, {{"format", "ird.feasible_sets"}, {"epsilon", w.domain->feasible_epsilon()},
+              {"proxies", tables[0].num_proxies()}, {"per_environment", per}, {"intersection", f.intersection}});
+  };
+}
+
+Command add_demo(CLI::App& app) {
+  struct State {
+    std::string config = std::string(IRD_DATA_DIR) + "/examples/grid/demo.json";
+    std::string out_dir = "results";
+    std::uint64_t seed = 0;
+    bool seed_given = false;
+    int threads = 0;
+    int test_count = 0;
+  };
+  auto s = std::make_shared<State>();
+  app.add_option("--config", s->config, "Experiment file (ird.experiment)")->capture_default_str();
+  app.add_option("--out-dir", s->out_dir, "Folder for results.json, regret.svg, posterior.svg")->capture_default_str();
+  app.add_option("--seed", s->seed, "Override the experiment's seed");
+  app.add_option("-n,--test-count", s->test_count, "Override the number of test environments")->check(CLI::Range(1, 1000000));
+  app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")->check(CLI::NonNegativeNumber);
+  return [s, &app] {
+    ExperimentFile f = read_experiment(s->config);
+    ExperimentConfig& c = f.config;
+    if (app.count("--seed")) c.seed = s->seed;
+    if (s->test_count > 0) c.test_count = s->test_count;
+    c.threads = s->threads;
+    const Domain& d = *f.training.domain;
+    std::cout << "ird demo: " << f.training.environments.size() << " training environments (" << f.training_path
+              << "), " << c.proxies << " proxies, " << c.test_count << " test environments, seed " << c.seed << "\n";
+    ExperimentResult r = run_experiment(f.training, c);
+    std::cout << "independent posterior:     " << r.independent.summary.BriefReport() << "\n"
+              << "augmented joint posterior: " << r.augmented.summary.BriefReport() << "\n"
+              << "feasible-set intersection of the training set: " << r.feasible.intersection << "\n\n"
+              << regret_table(r.regret);
+    write_json_file(s->out_dir + "/results.json", experiment_result_json(r, f.training, c));
+    write_text(s->out_dir + "/regret.svg",
+               regret_svg(r.regret, "grid study: regret on " + std::to_string(c.test_count) + " test environments"));
+    write_text(s->out_dir + "/posterior.svg",
+               posterior_svg(d.feature_names(),
+                             {{"independent", &r.independent.posterior.draws},
+                              {"augmented joint", &r.augmented.posterior.draws}},
+                             c.truth, d.proxy_space(), "posterior marginals"));
+    std::cout << "\nwrote " << s->out_dir << "/results.json, regret.svg, posterior.svg (" << r.wall_seconds << " s)\n";
+  };
+}
+
+}  // namespace ird::cli

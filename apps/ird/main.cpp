@@ -1,0 +1,49 @@
+// `ird`: independent reward design from the command line. Steps compose through JSON files.
+#include <iostream>
+#include <map>
+
+#include "commands.hpp"
+#include "ird/common.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ird: independent reward design. Run `ird demo` for the paper's grid study; "
+               "`ird <command> --help` for each step."};
+  app.require_subcommand(1);
+  std::map<CLI::App*, ird::cli::Command> commands;
+  using Adder = ird::cli::Command (*)(CLI::App&);
+  const std::pair<const char*, std::pair<const char*, Adder>> table[] = {
+      {"generate", {"Draw random environments (a test set, or a training set by rejection)", ird::cli::add_generate}},
+      {"plan", {"Plan with given weights in every environment of a world", ird::cli::add_plan}},
+      {"tables", {"Build proxy feature tables (the Monte Carlo sample for Z)", ird::cli::add_tables}},
+      {"design", {"Simulated designer: pick proxies for true weights", ird::cli::add_design}},
+      {"infer", {"Sample the posterior over true weights from designed proxies", ird::cli::add_infer}},
+      {"evaluate", {"Regret of posteriors and weights on test environments", ird::cli::add_evaluate}},
+      {"feasible", {"Feasible-set sizes of the true weights in a world", ird::cli::add_feasible}},
+      {"demo", {"The paper's grid study end to end on bundled defaults", ird::cli::add_demo}},
+  };
+  for (const auto& [name, entry] : table) {
+    CLI::App* sub = app.add_subcommand(name, entry.first);
+    commands[sub] = entry.second(*sub);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // a bad flag is bad input
+  }
+  try {
+    for (auto& [sub, run] : commands)
+      if (sub->parsed()) run();
+  } catch (const ird::InputError& e) {
+    std::cerr << "ird: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ird: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,83 @@
+// The seam between domains and inference. A domain plans an optimal trajectory for weights θ
+// in one of its environments and reports the trajectory's features φ(ξ). Everything past this
+// header (proxy tables, inference, regret, feasible sets) sees only feature vectors, opaque
+// trajectories, and trajectory distances, never grid cells or joint angles.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ird/common.hpp"
+
+namespace ird {
+
+/// A planned trajectory ξ, opaque to inference.
+class Trajectory {
+ public:
+  virtual ~Trajectory() = default;
+  /// Canonical bytes identifying the trajectory: equal keys mean identical trajectories.
+  /// Proxy tables deduplicate on it.
+  virtual const std::string& key() const = 0;
+  /// Domain-specific JSON (a grid path, waypoints) for files and visualisation.
+  virtual json to_json() const = 0;
+};
+
+/// Result of one planner call: ξ*_θ and φ(ξ*_θ).
+struct Plan {
+  std::shared_ptr<const Trajectory> trajectory;
+  Vector features;  ///< size k, in the domain's feature order
+};
+
+/// One environment M of a domain. Implementations are immutable after construction, so plan()
+/// may be called from several threads at once.
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  /// Name shown in tables and files.
+  virtual const std::string& name() const = 0;
+  /// Optimal trajectory under reward θ·φ; θ has k entries inside the domain's proxy space
+  /// (throws InputError otherwise, or when the task is infeasible, e.g. an unreachable goal).
+  virtual Plan plan(const Vector& theta) const = 0;
+  /// Distance between two trajectories of this environment (0 for identical ones).
+  virtual double distance(const Trajectory& a, const Trajectory& b) const = 0;
+  /// Reads a trajectory written by Trajectory::to_json; `where` names it in errors.
+  virtual std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
+                                                             const std::string& where) const = 0;
+  /// Which features occur here (the paper varies how many are present); empty: all of them.
+  virtual std::vector<bool> features_present() const { return {}; }
+  /// The environment in the domain's JSON format (round-trips through Domain::parse_environment).
+  virtual json to_json() const = 0;
+};
+
+/// A family of environments sharing features and a proxy space.
+class Domain {
+ public:
+  virtual ~Domain() = default;
+  /// Short identifier written in files ("grid", "arm").
+  virtual std::string kind() const = 0;
+  /// Names of the k features, in order.
+  virtual const std::vector<std::string>& feature_names() const = 0;
+  int num_features() const { return static_cast<int>(feature_names().size()); }
+  /// The box of weights where planning is well-defined; proxies are drawn from it.
+  virtual const Box& proxy_space() const = 0;
+  /// ε of the feasible set: trajectories within this distance count as the same behaviour
+  /// (0 for discrete domains).
+  virtual double feasible_epsilon() const = 0;
+  /// A random environment for test sets, drawn with `rng`; `name` is its name.
+  virtual std::unique_ptr<Environment> random_environment(Rng& rng,
+                                                          const std::string& name) const = 0;
+  /// Reads one environment; `where` (file and JSON path) is named in errors.
+  virtual std::unique_ptr<Environment> parse_environment(const json& j,
+                                                         const std::string& where) const = 0;
+  /// The domain's own settings as JSON (round-trips through make_domain).
+  virtual json to_json() const = 0;
+};
+
+using EnvironmentSet = std::vector<std::unique_ptr<Environment>>;
+
+/// Reward θ·φ(ξ) of planned features.
+inline double reward(const Vector& theta, const Vector& features) { return theta.dot(features); }
+
+}  // namespace ird

@@ -1,0 +1,44 @@
+// Judging designed rewards: regret on test environments and feasible-set sizes.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ird/domain.hpp"
+#include "ird/proxy_table.hpp"
+
+namespace ird {
+
+/// A way of choosing a trajectory in a new environment (e.g. "plan with the posterior mean").
+struct Policy {
+  std::string name;
+  std::function<Plan(const Environment&)> plan;
+};
+
+struct RegretReport {
+  std::vector<std::string> policies;
+  Matrix regret;      ///< test environments × policies: R(ξ*_θ*; θ*) − R(ξ_plan; θ*)
+  Vector mean() const { return regret.colwise().mean().transpose(); }
+  Vector sd() const;  ///< sample standard deviation per policy
+};
+
+/// Regret of each policy on each test environment against the true weights (in parallel,
+/// identical for any thread count).
+RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth,
+                             const std::vector<Policy>& policies, int threads = 0,
+                             bool progress = true);
+
+struct FeasibleSets {
+  std::vector<double> fraction;  ///< per environment: share of proxies whose optimum is ξ*_θ*
+  double intersection = 0;       ///< share of proxies feasible in every environment
+  std::vector<std::vector<bool>> member;  ///< [environment][proxy]
+};
+
+/// |F_ε(M, ξ*_θ*)| as a fraction of the proxy space, estimated from the tables' proxies (the
+/// same proxies in every environment, so the intersection is exact on that sample); ε from
+/// the domain.
+FeasibleSets feasible_sets(const EnvironmentSet& envs, const std::vector<ProxyTable>& tables,
+                           const Vector& truth, double epsilon);
+
+}  // namespace ird

@@ -1,0 +1,65 @@
+// The paper's study end to end on one training set: a simulated designer picks proxies
+// (independently and jointly), inference yields the independent and augmented-joint
+// posteriors, and every method is judged by regret on random test environments.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "ird/evaluation.hpp"
+#include "ird/inference/posterior.hpp"
+#include "ird/io/world_file.hpp"
+#include "ird/posterior_planning.hpp"
+
+namespace ird {
+
+struct ExperimentConfig {
+  Vector truth;               ///< θ*, inside the proxy space
+  double beta = 20.0;         ///< the observation model's β (inference)
+  DesignerOptions designer;   ///< the simulated designer (its β, candidates)
+  int proxies = 10000;        ///< M, Monte Carlo proxies per environment for Ẑ
+  int test_count = 100;       ///< T random test environments
+  Prior prior;                ///< default: uniform on the proxy space
+  SamplerOptions sampler;
+  RiskAverseOptions risk;
+  std::uint64_t seed = 1;     ///< master seed; every stage derives its own from it
+  int threads = 0;
+  bool progress = true;
+};
+
+/// An experiment file {"format": "ird.experiment", "training": "world.json", ...}: the
+/// training world is loaded (relative to the file's folder) and the rest read against its
+/// features. Fields missing take ExperimentConfig's defaults.
+struct ExperimentFile {
+  std::string training_path;
+  World training;
+  ExperimentConfig config;
+};
+ExperimentFile read_experiment(const std::string& path);
+json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& names,
+                     const std::string& training);
+
+struct ExperimentResult {
+  std::vector<Vector> independent_proxies;  ///< one per training environment
+  Vector joint_proxy;
+  SamplerResult independent;
+  SamplerResult augmented;
+  FeasibleSets feasible;                    ///< of the training set under θ*
+  RegretReport regret;
+  double wall_seconds = 0;
+};
+
+/// Runs the study; the seed fixes every random choice; identical for any thread count.
+ExperimentResult run_experiment(const World& training, const ExperimentConfig& config);
+
+/// Results file {"format": "ird.experiment_result", ...}.
+json experiment_result_json(const ExperimentResult& r, const World& training, const ExperimentConfig& c);
+
+/// Text table of regret mean ± sd per method.
+std::string regret_table(const RegretReport& r);
+
+/// Sampler options as JSON and back (the one list of their fields, shared by CLI and files).
+json sampler_options_json(const SamplerOptions& o);
+SamplerOptions parse_sampler_options(const json& j, const std::string& where, SamplerOptions base = {});
+
+}  // namespace ird

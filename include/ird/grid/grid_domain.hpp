@@ -1,0 +1,131 @@
+// The paper's abstract domain: an 8-connected grid world whose cells carry terrains.
+//
+// Features and sign convention: φ_j(ξ) is the distance the path travels into cells of terrain
+// j (a straight step counts 1, a diagonal step √2, charged to the cell entered; the start cell
+// is not charged). Weights are rewards per unit distance and the proxy space is a box of
+// strictly negative weights, so every step costs something, no loop ever pays, and the optimum
+// is a shortest path under costs −θ_j (Dijkstra is exact).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ird/domain.hpp"
+
+namespace ird::grid {
+
+/// Letter marking an impassable cell (not a feature).
+inline constexpr char kWall = '#';
+
+struct Cell {
+  int row = 0;
+  int col = 0;
+  bool operator==(const Cell&) const = default;
+};
+
+/// Settings of the grid domain: its terrains and how random environments are drawn.
+struct GridSpec {
+  std::vector<std::string> terrains{"road", "grass", "sand", "water", "lava"};
+  std::string letters{"rgswl"};  ///< one letter per terrain, used in environment rows
+  double weight_min = -1.0;      ///< proxy space: every weight in [weight_min, weight_max]
+  double weight_max = -0.05;     ///< < 0: keeps every step strictly costly
+  // Random environments (test sets and training-set generation).
+  int rows = 12;
+  int cols = 12;
+  int min_present = 2;   ///< each random environment shows between min_present ...
+  int max_present = 5;   ///< ... and max_present of the terrains (the paper's 2/5 … 5/5)
+  int patches = 10;      ///< terrain patches (Voronoi regions) per random environment
+  double wall_fraction = 0.0;
+  double min_start_goal_distance = 0.5;  ///< as a fraction of the grid's diagonal
+
+  /// Throws InputError naming `where` and the field on an invalid spec.
+  void validate(const std::string& where) const;
+};
+
+/// A grid environment: terrain per cell (−1 for walls), start and goal.
+class GridEnvironment final : public Environment {
+ public:
+  /// Throws InputError (naming `where`) if start/goal are outside the grid or on walls.
+  GridEnvironment(std::shared_ptr<const GridSpec> spec, std::string name, int rows, int cols,
+                  std::vector<std::int8_t> terrain, Cell start, Cell goal,
+                  const std::string& where);
+
+  const std::string& name() const override { return name_; }
+  Plan plan(const Vector& theta) const override;
+  double distance(const Trajectory& a, const Trajectory& b) const override;
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
+                                                     const std::string& where) const override;
+  json to_json() const override;
+
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+  Cell start() const { return start_; }
+  Cell goal() const { return goal_; }
+  /// Terrain index of a cell, −1 for a wall.
+  int terrain(Cell c) const { return terrain_[index(c)]; }
+  /// Terrains that occur in this environment, as a mask over the spec's terrains.
+  std::vector<bool> features_present() const override;
+  int index(Cell c) const { return c.row * cols_ + c.col; }
+  bool inside(Cell c) const { return c.row >= 0 && c.row < rows_ && c.col >= 0 && c.col < cols_; }
+  /// True when a move from `a` to the neighbour `b` is allowed (no wall, no cut corner).
+  bool can_move(Cell a, Cell b) const;
+  /// Features of a path (consecutive cells must be neighbours); throws InputError otherwise.
+  Vector path_features(const std::vector<Cell>& path) const;
+  const GridSpec& spec() const { return *spec_; }
+
+ private:
+  std::shared_ptr<const GridSpec> spec_;
+  std::string name_;
+  int rows_, cols_;
+  std::vector<std::int8_t> terrain_;
+  Cell start_, goal_;
+};
+
+/// The path of a grid trajectory, start to goal.
+class GridPath final : public Trajectory {
+ public:
+  explicit GridPath(std::vector<Cell> cells);
+  const std::string& key() const override { return key_; }
+  json to_json() const override;
+  const std::vector<Cell>& cells() const { return cells_; }
+
+ private:
+  std::vector<Cell> cells_;
+  std::string key_;
+};
+
+/// Exact optimal planner: Dijkstra over the 8-connected grid with costs −θ·(step into cell).
+/// Ties between equal-cost paths are broken deterministically: cells are settled in order of
+/// (cost, cell index), neighbours scanned in the fixed order N, NE, E, SE, S, SW, W, NW, and a
+/// cell keeps the first predecessor that reached its final cost (only strict improvements
+/// replace it).
+/// Throws InputError if θ is outside the proxy space or the goal is unreachable.
+std::vector<Cell> shortest_path(const GridEnvironment& env, const Vector& theta);
+
+class GridDomain final : public Domain {
+ public:
+  /// Throws InputError naming `where` on an invalid spec.
+  explicit GridDomain(GridSpec spec = {}, const std::string& where = "grid spec");
+
+  std::string kind() const override { return "grid"; }
+  const std::vector<std::string>& feature_names() const override { return spec_->terrains; }
+  const Box& proxy_space() const override { return box_; }
+  double feasible_epsilon() const override { return 0.0; }
+  std::unique_ptr<Environment> random_environment(Rng& rng,
+                                                  const std::string& name) const override;
+  std::unique_ptr<Environment> parse_environment(const json& j,
+                                                 const std::string& where) const override;
+  json to_json() const override;
+
+  const GridSpec& spec() const { return *spec_; }
+  /// Reads a spec from {"kind": "grid", ...}; missing fields take GridSpec's defaults.
+  static GridSpec parse_spec(const json& j, const std::string& where);
+
+ private:
+  std::shared_ptr<const GridSpec> spec_;
+  Box box_;
+};
+
+}  // namespace ird::grid

@@ -1,0 +1,53 @@
+// The observation model of independent reward design (the paper's eq. "obs" and its Monte
+// Carlo normaliser):
+//   log P(θ̃ᵢ | θ, Mᵢ) = β θ·φ(ξ*_θ̃ᵢ) − log Ẑᵢ(θ),   Ẑᵢ(θ) = (1/M) Σ_m exp(β θ·φ(ξ*_θ_m)).
+// Each observation pairs the features of the proxy's optimum in its environment with that
+// environment's proxy table. Independent design has one observation per environment with its
+// own proxy; augmented joint design observes the one proxy in every environment.
+#pragma once
+
+#include <vector>
+
+#include "ird/common.hpp"
+#include "ird/proxy_table.hpp"
+
+namespace ird {
+
+/// One observed proxy: φ of its optimal trajectory in environment `table`.
+struct Observation {
+  int table = 0;            ///< index of the environment's proxy table
+  Vector proxy_features;    ///< φ(ξ*_θ̃) in that environment, size k
+};
+
+/// Sum of log-likelihoods of observations, evaluated allocation-free with a Workspace.
+class LogLikelihood {
+ public:
+  /// Scratch space for one thread; create one per chain.
+  struct Workspace {
+    Vector scores;
+  };
+
+  /// Merges rows of identical features within each table (the likelihood depends only on φ).
+  /// Throws InputError on an observation whose table index or dimension is wrong, or β ≤ 0.
+  LogLikelihood(const std::vector<ProxyTable>& tables, const std::vector<Observation>& observations,
+                double beta);
+
+  /// Σ_obs [β θ·φ_obs − log Ẑ_table(θ)], θ of size k.
+  double operator()(const Vector& theta, Workspace& ws) const;
+  Workspace workspace() const { return {Vector(atoms_.rows())}; }
+
+  int dim() const { return static_cast<int>(atoms_.cols()); }
+  double beta() const { return beta_; }
+  /// Distinct feature vectors over all tables (the cost of one evaluation).
+  int num_atoms() const { return static_cast<int>(atoms_.rows()); }
+
+ private:
+  double beta_;
+  FeatureMatrix atoms_;        ///< β·φ of each distinct feature vector, all tables stacked
+  Vector log_weights_;         ///< log(count / M) per atom
+  std::vector<int> offsets_;   ///< table t's atoms are rows [offsets_[t], offsets_[t+1])
+  std::vector<double> uses_;   ///< how many observations use table t
+  Vector linear_;              ///< β Σ_obs φ_obs
+};
+
+}  // namespace ird

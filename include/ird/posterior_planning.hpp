@@ -1,0 +1,27 @@
+// Using the posterior in a new environment: plan with its mean (maximises expected reward,
+// since reward is linear in θ), or risk-averse.
+#pragma once
+
+#include "ird/domain.hpp"
+
+namespace ird {
+
+struct RiskAverseOptions {
+  int samples = 32;       ///< posterior draws S used as candidates and as scenarios
+  double quantile = 0.1;  ///< maximise this lower quantile of reward over the S draws
+};
+
+/// Plans with the posterior mean.
+Plan plan_with_mean(const Environment& env, const Vector& posterior_mean);
+
+/// Risk-averse plan: candidates are the optimal trajectories under S draws (evenly spaced in
+/// `draws`) and under `posterior_mean`; each candidate is scored by the `quantile` of its
+/// reward θ_s·φ over the S draws; the best score wins (ties: the mean's plan, then draw order).
+/// Works for any domain: only features are compared.
+Plan plan_risk_averse(const Environment& env, const FeatureMatrix& draws,
+                      const Vector& posterior_mean, const RiskAverseOptions& options = {});
+
+/// Lower quantile (linear interpolation) of values; sorts a copy.
+double lower_quantile(std::vector<double> values, double q);
+
+}  // namespace ird

@@ -1,0 +1,26 @@
+add_library(ird
+  common.cpp
+  parallel.cpp
+  progress.cpp
+  proxy_table.cpp
+  posterior_planning.cpp
+  evaluation.cpp
+  designer.cpp
+  training_set.cpp
+  experiment.cpp
+  plot.cpp
+  io/json_reader.cpp
+  io/world_file.cpp
+  io/formats.cpp
+  grid/grid_domain.cpp
+  inference/likelihood.cpp
+  inference/prior.cpp
+  inference/diagnostics.cpp
+  inference/metropolis.cpp
+  inference/posterior.cpp
+)
+add_library(ird::ird ALIAS ird)
+target_include_directories(ird PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_compile_features(ird PUBLIC cxx_std_20)
+target_link_libraries(ird PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE ird_warnings)

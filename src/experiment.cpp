@@ -1,0 +1,200 @@
+#include "ird/experiment.hpp"
+
+#include "ird/io/formats.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace ird {
+
+// --- configuration as data: each struct's fields are listed once for reading and once for
+// writing, next to each other --------------------------------------------------------------
+json sampler_options_json(const SamplerOptions& o) {
+  return {{"chains", o.chains},           {"warmup", o.warmup},
+          {"samples", o.samples},         {"thin", o.thin},
+          {"initial_scale", o.initial_scale}, {"target_acceptance", o.target_acceptance},
+          {"min_acceptance", o.min_acceptance}, {"max_rhat", o.max_rhat}};
+}
+
+SamplerOptions parse_sampler_options(const json& j, const std::string& where, SamplerOptions o) {
+  ObjectReader r(j, where);
+  o.chains = static_cast<int>(r.integer("chains", o.chains, 1, 1024));
+  o.warmup = static_cast<int>(r.integer("warmup", o.warmup, 0, 100000000));
+  o.samples = static_cast<int>(r.integer("samples", o.samples, 4, 100000000));
+  o.thin = static_cast<int>(r.integer("thin", o.thin, 1, 100000));
+  o.initial_scale = r.number("initial_scale", o.initial_scale);
+  o.target_acceptance = r.number("target_acceptance", o.target_acceptance);
+  o.min_acceptance = r.number("min_acceptance", o.min_acceptance);
+  o.max_rhat = r.number("max_rhat", o.max_rhat);
+  r.finish();
+  std::string error;
+  if (!o.IsValid(&error)) throw InputError(where + "." + error);
+  return o;
+}
+
+ExperimentFile read_experiment(const std::string& path) {
+  json j = read_json_file(path);
+  ObjectReader r(j, path);
+  if (r.string("format") != "ird.experiment") throw InputError(r.path("format") + ": expected \"ird.experiment\"");
+  ExperimentFile f;
+  f.training_path = r.string("training");
+  std::filesystem::path p(f.training_path);
+  if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
+  f.training_path = p.lexically_normal().string();
+  f.training = read_world(f.training_path);
+  const Domain& domain = *f.training.domain;
+  const auto& names = domain.feature_names();
+  ExperimentConfig& c = f.config;
+  c.truth = require_named_vector(r.required("truth"), r.path("truth"), names);
+  check_in_box(c.truth, domain.proxy_space(), r.path("truth"));
+  c.beta = r.number("beta", c.beta);
+  if (!(c.beta > 0)) throw InputError(r.path("beta") + ": expected a positive number");
+  if (const json* d = r.optional("designer")) {
+    ObjectReader dr(*d, r.path("designer"));
+    c.designer.beta = dr.number("beta", c.designer.beta);
+    c.designer.candidates = static_cast<int>(dr.integer("candidates", c.designer.candidates, 1, 10000000));
+    if (!(c.designer.beta > 0)) throw InputError(dr.path("beta") + ": expected a positive number");
+    dr.finish();
+  }
+  c.proxies = static_cast<int>(r.integer("proxies", c.proxies, 1, 10000000));
+  c.test_count = static_cast<int>(r.integer("test_count", c.test_count, 1, 1000000));
+  c.prior = Prior::uniform(domain.proxy_space());
+  if (const json* pr = r.optional("prior")) c.prior = parse_prior(*pr, r.path("prior"), domain.proxy_space(), names);
+  if (const json* s = r.optional("sampler")) c.sampler = parse_sampler_options(*s, r.path("sampler"), c.sampler);
+  if (const json* ra = r.optional("risk_averse")) {
+    ObjectReader rr(*ra, r.path("risk_averse"));
+    c.risk.samples = static_cast<int>(rr.integer("samples", c.risk.samples, 1, 100000));
+    c.risk.quantile = rr.number("quantile", c.risk.quantile);
+    if (!(c.risk.quantile >= 0 && c.risk.quantile <= 1)) throw InputError(rr.path("quantile") + ": expected in [0, 1]");
+    rr.finish();
+  }
+  if (const json* s = r.optional("seed")) {
+    if (!s->is_number_unsigned()) throw InputError(r.path("seed") + ": expected a non-negative integer");
+    c.seed = s->get<std::uint64_t>();
+  }
+  r.finish();
+  return f;
+}
+
+json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& names, const std::string& training) {
+  return {{"format", "ird.experiment"},
+          {"training", training},
+          {"truth", named_vector(c.truth, names)},
+          {"beta", c.beta},
+          {"designer", {{"beta", c.designer.beta}, {"candidates", c.designer.candidates}}},
+          {"proxies", c.proxies},
+          {"test_count", c.test_count},
+          {"prior", prior_json(c.prior, names)},
+          {"sampler", sampler_options_json(c.sampler)},
+          {"risk_averse", {{"samples", c.risk.samples}, {"quantile", c.risk.quantile}}},
+          {"seed", c.seed}};
+}
+
+// --- the study ------------------------------------------------------------------------------
+ExperimentResult run_experiment(const World& training, const ExperimentConfig& c) {
+  auto start = std::chrono::steady_clock::now();
+  const Domain& domain = *training.domain;
+  const EnvironmentSet& envs = training.environments;
+  check_in_box(c.truth, domain.proxy_space(), "experiment: truth");
+  Prior prior = c.prior.support.dim() == domain.num_features() ? c.prior : Prior::uniform(domain.proxy_space());
+  ExperimentResult r;
+
+  // 1. The simulated designer picks proxies, independently and jointly.
+  DesignerOptions d = c.designer;
+  d.threads = c.threads;
+  d.progress = c.progress;
+  d.seed = derive_seed(c.seed, 11);
+  r.independent_proxies = simulate_designer(domain, envs, c.truth, DesignMode::kIndependent, d);
+  d.seed = derive_seed(c.seed, 12);
+  r.joint_proxy = simulate_designer(domain, envs, c.truth, DesignMode::kJoint, d)[0];
+
+  // 2. Proxy tables (common random numbers) and the two posteriors.
+  ProxySamples proxies = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, 10));
+  auto tables = build_tables(envs, proxies, {c.threads, c.progress});
+  SamplerOptions so = c.sampler;
+  so.threads = c.threads;
+  so.progress = c.progress;
+  so.seed = derive_seed(c.seed, 13);
+  r.independent = infer_posterior(domain, envs, tables, r.independent_proxies, DesignMode::kIndependent, c.beta, prior, so);
+  so.seed = derive_seed(c.seed, 14);
+  r.augmented = infer_posterior(domain, envs, tables, {r.joint_proxy}, DesignMode::kJoint, c.beta, prior, so);
+  r.feasible = feasible_sets(envs, tables, c.truth, domain.feasible_epsilon());
+
+  // 3. Regret on random test environments.
+  Rng test_rng(derive_seed(c.seed, 15));
+  EnvironmentSet tests;
+  for (int t = 0; t < c.test_count; ++t) tests.push_back(domain.random_environment(test_rng, "test-" + std::to_string(t + 1)));
+  const Vector ind_mean = r.independent.posterior.mean(), aug_mean = r.augmented.posterior.mean();
+  const FeatureMatrix& ind = r.independent.posterior.draws;
+  const FeatureMatrix& aug = r.augmented.posterior.draws;
+  const Vector joint = r.joint_proxy;
+  const RiskAverseOptions risk = c.risk;
+  std::vector<Policy> policies{
+      {"nominal joint", [joint](const Environment& e) { return e.plan(joint); }},
+      {"augmented joint, mean", [aug_mean](const Environment& e) { return plan_with_mean(e, aug_mean); }},
+      {"augmented joint, risk-averse",
+       [&aug, aug_mean, risk](const Environment& e) { return plan_risk_averse(e, aug, aug_mean, risk); }},
+      {"independent, mean", [ind_mean](const Environment& e) { return plan_with_mean(e, ind_mean); }},
+      {"independent, risk-averse",
+       [&ind, ind_mean, risk](const Environment& e) { return plan_risk_averse(e, ind, ind_mean, risk); }},
+  };
+  r.regret = evaluate_regret(tests, c.truth, policies, c.threads, c.progress);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+namespace {
+json posterior_summary(const SamplerResult& s, const std::vector<std::string>& names) {
+  json j = sampler_summary_json(s.summary, names);
+  j["mean"] = named_vector(s.posterior.mean(), names);
+  j["sd"] = named_vector(s.posterior.sd(), names);
+  return j;
+}
+}  // namespace
+
+json experiment_result_json(const ExperimentResult& r, const World& training, const ExperimentConfig& c) {
+  const auto& names = training.domain->feature_names();
+  json ind = json::object();
+  for (std::size_t e = 0; e < training.environments.size(); ++e)
+    ind[training.environments[e]->name()] = named_vector(r.independent_proxies[e], names);
+  json regret = json::array();
+  Vector mean = r.regret.mean(), sd = r.regret.sd();
+  for (std::size_t p = 0; p < r.regret.policies.size(); ++p) {
+    Vector col = r.regret.regret.col(static_cast<Eigen::Index>(p));
+    regret.push_back({{"policy", r.regret.policies[p]},
+                      {"mean", mean[static_cast<Eigen::Index>(p)]},
+                      {"sd", sd[static_cast<Eigen::Index>(p)]},
+                      {"per_environment", to_json_array(col)}});
+  }
+  json feasible = json::object();
+  for (std::size_t e = 0; e < training.environments.size(); ++e)
+    feasible[training.environments[e]->name()] = r.feasible.fraction[e];
+  return {{"format", "ird.experiment_result"},
+          {"seed", c.seed},
+          {"truth", named_vector(c.truth, names)},
+          {"proxies", {{"independent", ind}, {"joint", named_vector(r.joint_proxy, names)}}},
+          {"posteriors", {{"independent", posterior_summary(r.independent, names)},
+                          {"augmented_joint", posterior_summary(r.augmented, names)}}},
+          {"feasible_sets", {{"per_environment", feasible}, {"intersection", r.feasible.intersection}}},
+          {"regret", regret},
+          {"test_count", c.test_count},
+          {"wall_seconds", r.wall_seconds}};
+}
+
+std::string regret_table(const RegretReport& r) {
+  std::ostringstream os;
+  Vector mean = r.mean(), sd = r.sd();
+  char line[160];
+  std::snprintf(line, sizeof line, "%-32s %10s %10s\n", "method", "regret", "sd");
+  os << line;
+  for (std::size_t p = 0; p < r.policies.size(); ++p) {
+    std::snprintf(line, sizeof line, "%-32s %10.4f %10.4f\n", r.policies[p].c_str(),
+                  mean[static_cast<Eigen::Index>(p)], sd[static_cast<Eigen::Index>(p)]);
+    os << line;
+  }
+  return os.str();
+}
+
+}  // namespace ird

@@ -1,0 +1,63 @@
+#include "ird/inference/likelihood.hpp"
+
+#include <cmath>
+#include <map>
+
+namespace ird {
+
+LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
+                             const std::vector<Observation>& observations, double beta)
+    : beta_(beta) {
+  if (!(beta > 0) || !std::isfinite(beta)) throw InputError("likelihood: beta: expected a positive finite number");
+  if (tables.empty()) throw InputError("likelihood: expected at least one proxy table");
+  const Eigen::Index k = tables[0].features.cols();
+  // Merge identical feature rows per table; std::map keeps a deterministic order.
+  std::vector<std::vector<double>> rows;
+  std::vector<double> logw;
+  offsets_.push_back(0);
+  for (const auto& t : tables) {
+    std::map<std::vector<double>, long> merged;
+    for (int i = 0; i < t.num_distinct(); ++i) {
+      std::vector<double> f(t.features.row(i).data(), t.features.row(i).data() + k);
+      merged[f] += t.counts[i];
+    }
+    for (const auto& [f, count] : merged) {
+      rows.push_back(f);
+      logw.push_back(std::log(static_cast<double>(count) / t.num_proxies()));
+    }
+    offsets_.push_back(static_cast<int>(rows.size()));
+  }
+  atoms_.resize(static_cast<Eigen::Index>(rows.size()), k);
+  log_weights_.resize(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (Eigen::Index d = 0; d < k; ++d) atoms_(static_cast<Eigen::Index>(i), d) = beta * rows[i][d];
+    log_weights_[static_cast<Eigen::Index>(i)] = logw[i];
+  }
+  uses_.assign(tables.size(), 0.0);
+  linear_ = Vector::Zero(k);
+  for (std::size_t o = 0; o < observations.size(); ++o) {
+    const auto& obs = observations[o];
+    if (obs.table < 0 || obs.table >= static_cast<int>(tables.size()))
+      throw InputError("likelihood: observation " + std::to_string(o) + ": no such table");
+    if (obs.proxy_features.size() != k)
+      throw InputError("likelihood: observation " + std::to_string(o) + ": expected " +
+                       std::to_string(k) + " features");
+    check_finite(obs.proxy_features, "likelihood: observation " + std::to_string(o));
+    uses_[obs.table] += 1.0;
+    linear_ += beta * obs.proxy_features;
+  }
+}
+
+double LogLikelihood::operator()(const Vector& theta, Workspace& ws) const {
+  // All tables' scores in one matrix-vector product, then a log-sum-exp per table.
+  ws.scores.noalias() = atoms_ * theta;
+  ws.scores += log_weights_;
+  double value = linear_.dot(theta);
+  for (std::size_t t = 0; t + 1 < offsets_.size(); ++t) {
+    if (uses_[t] == 0.0) continue;
+    value -= uses_[t] * log_sum_exp(ws.scores.data() + offsets_[t], offsets_[t + 1] - offsets_[t]);
+  }
+  return value;
+}
+
+}  // namespace ird

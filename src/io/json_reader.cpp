@@ -1,0 +1,163 @@
+#include "ird/io/json_reader.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace ird {
+
+json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file for reading");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return json::parse(buffer.str());
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
+                     e.what());
+  }
+}
+
+void write_json_file(const std::string& path, const json& j) {
+  namespace fs = std::filesystem;
+  fs::path target(path);
+  if (target.has_parent_path()) {
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+  }
+  std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path + ": cannot open file for writing");
+    out << j.dump(1) << "\n";
+    if (!out) throw InputError(path + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) throw InputError(path + ": cannot replace file: " + ec.message());
+}
+
+namespace {
+std::string type_name(const json& j) { return j.type_name(); }
+}  // namespace
+
+ObjectReader::ObjectReader(const json& j, std::string where) : j_(j), where_(std::move(where)) {
+  if (!j_.is_object())
+    throw InputError(where_ + ": expected a JSON object, got " + type_name(j_));
+}
+
+std::string ObjectReader::path(const std::string& key) const {
+  // "file.json" + "a" -> "file.json: a"; "file.json: a" + "b" -> "file.json: a.b".
+  return where_ + (where_.find(": ") == std::string::npos ? ": " : ".") + key;
+}
+
+const json& ObjectReader::required(const std::string& key) {
+  auto it = j_.find(key);
+  if (it == j_.end()) throw InputError(path(key) + ": missing required field");
+  seen_.insert(key);
+  return *it;
+}
+
+const json* ObjectReader::optional(const std::string& key) {
+  auto it = j_.find(key);
+  if (it == j_.end()) return nullptr;
+  seen_.insert(key);
+  return &*it;
+}
+
+double ObjectReader::number(const std::string& key) { return require_number(required(key), path(key)); }
+
+double ObjectReader::number(const std::string& key, double fallback) {
+  const json* v = optional(key);
+  return v ? require_number(*v, path(key)) : fallback;
+}
+
+long ObjectReader::integer(const std::string& key, long lo, long hi) {
+  const json& v = required(key);
+  if (!v.is_number_integer())
+    throw InputError(path(key) + ": expected an integer, got " + v.dump());
+  long x = v.get<long>();
+  if (x < lo || x > hi)
+    throw InputError(path(key) + ": expected an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got " + std::to_string(x));
+  return x;
+}
+
+long ObjectReader::integer(const std::string& key, long fallback, long lo, long hi) {
+  return j_.contains(key) ? integer(key, lo, hi) : fallback;
+}
+
+std::string ObjectReader::string(const std::string& key) {
+  const json& v = required(key);
+  if (!v.is_string()) throw InputError(path(key) + ": expected a string, got " + type_name(v));
+  return v.get<std::string>();
+}
+
+std::string ObjectReader::string(const std::string& key, const std::string& fallback) {
+  return j_.contains(key) ? string(key) : fallback;
+}
+
+bool ObjectReader::boolean(const std::string& key, bool fallback) {
+  const json* v = optional(key);
+  if (!v) return fallback;
+  if (!v->is_boolean()) throw InputError(path(key) + ": expected true or false, got " + v->dump());
+  return v->get<bool>();
+}
+
+void ObjectReader::finish() const {
+  for (auto it = j_.begin(); it != j_.end(); ++it)
+    if (!seen_.count(it.key()))
+      throw InputError(path(it.key()) + ": unknown field");
+}
+
+const json& require_array(const json& j, const std::string& where) {
+  if (!j.is_array()) throw InputError(where + ": expected an array, got " + j.type_name());
+  return j;
+}
+
+double require_number(const json& j, const std::string& where) {
+  // JSON has no NaN or infinity; nlohmann reads overflowing literals like 1e999 as infinity.
+  if (!j.is_number()) throw InputError(where + ": expected a number, got " + j.dump());
+  double x = j.get<double>();
+  if (!std::isfinite(x)) throw InputError(where + ": expected a finite number, got " + j.dump());
+  return x;
+}
+
+Vector require_vector(const json& j, const std::string& where, int n) {
+  require_array(j, where);
+  if (n >= 0 && static_cast<int>(j.size()) != n)
+    throw InputError(where + ": expected " + std::to_string(n) + " numbers, got " +
+                     std::to_string(j.size()));
+  Vector v(static_cast<Eigen::Index>(j.size()));
+  for (std::size_t i = 0; i < j.size(); ++i)
+    v[static_cast<Eigen::Index>(i)] = require_number(j[i], where + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+Vector require_named_vector(const json& j, const std::string& where,
+                            const std::vector<std::string>& names) {
+  if (j.is_array()) return require_vector(j, where, static_cast<int>(names.size()));
+  ObjectReader r(j, where);
+  Vector v(static_cast<Eigen::Index>(names.size()));
+  for (std::size_t i = 0; i < names.size(); ++i)
+    v[static_cast<Eigen::Index>(i)] = r.number(names[i]);
+  r.finish();
+  return v;
+}
+
+json named_vector(const Vector& v, const std::vector<std::string>& names) {
+  json out = json::object();
+  for (std::size_t i = 0; i < names.size(); ++i) out[names[i]] = v[static_cast<Eigen::Index>(i)];
+  return out;
+}
+
+json to_json_array(const Vector& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  return out;
+}
+
+}  // namespace ird

@@ -1,0 +1,150 @@
+#include "ird/proxy_table.hpp"
+
+#include <unordered_map>
+
+#include "ird/io/world_file.hpp"
+#include "ird/parallel.hpp"
+#include "ird/progress.hpp"
+
+namespace ird {
+
+ProxySamples sample_proxies(const Box& box, int count, std::uint64_t seed) {
+  if (count < 1) throw InputError("proxies: expected at least 1 proxy, got " + std::to_string(count));
+  ProxySamples s;
+  s.seed = seed;
+  s.weights.resize(count, box.dim());
+  Rng rng(seed);
+  for (int m = 0; m < count; ++m) s.weights.row(m) = box.sample(rng).transpose();
+  return s;
+}
+
+std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
+                                     const TableOptions& options) {
+  const int n_env = static_cast<int>(envs.size()), m = proxies.size();
+  // Plan every (environment, proxy) pair into its own slot: order-independent results.
+  std::vector<Plan> plans(static_cast<std::size_t>(n_env) * m);
+  Progress progress("planning proxies", static_cast<long>(plans.size()), options.progress);
+  const int chunk = 256;  // amortise scheduling over a few hundred fast planner calls
+  const int n_chunks = (static_cast<int>(plans.size()) + chunk - 1) / chunk;
+  parallel_for(n_chunks, options.threads, [&](int c) {
+    int lo = c * chunk, hi = std::min<int>(lo + chunk, static_cast<int>(plans.size()));
+    for (int idx = lo; idx < hi; ++idx) {
+      const Environment& env = *envs[idx / m];
+      plans[idx] = env.plan(proxies.weights.row(idx % m).transpose());
+    }
+    progress.advance(hi - lo);
+  });
+  progress.finish();
+
+  // Deduplicate per environment, sequentially, in proxy order (deterministic).
+  std::vector<ProxyTable> tables(n_env);
+  for (int e = 0; e < n_env; ++e) {
+    ProxyTable& t = tables[e];
+    t.environment = envs[e]->name();
+    t.fingerprint = fingerprint(*envs[e]);
+    t.assignment.resize(m);
+    std::unordered_map<std::string, int> index;
+    std::vector<Vector> feats;
+    for (int p = 0; p < m; ++p) {
+      Plan& plan = plans[static_cast<std::size_t>(e) * m + p];
+      auto [it, inserted] = index.emplace(plan.trajectory->key(), t.num_distinct());
+      if (inserted) {
+        t.trajectories.push_back(plan.trajectory);
+        t.counts.push_back(0);
+        feats.push_back(plan.features);
+      }
+      t.counts[it->second] += 1;
+      t.assignment[p] = it->second;
+    }
+    t.features.resize(static_cast<Eigen::Index>(feats.size()), proxies.weights.cols());
+    for (std::size_t i = 0; i < feats.size(); ++i) t.features.row(static_cast<Eigen::Index>(i)) = feats[i].transpose();
+  }
+  return tables;
+}
+
+json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tables) {
+  json w = json::array();
+  for (int m = 0; m < proxies.size(); ++m) w.push_back(to_json_array(proxies.weights.row(m).transpose()));
+  json ts = json::array();
+  for (const auto& t : tables) {
+    json trajs = json::array();
+    for (int i = 0; i < t.num_distinct(); ++i)
+      trajs.push_back({{"trajectory", t.trajectories[i]->to_json()},
+                       {"features", to_json_array(t.features.row(i).transpose())},
+                       {"count", t.counts[i]}});
+    ts.push_back({{"environment", t.environment},
+                  {"fingerprint", t.fingerprint},
+                  {"trajectories", trajs},
+                  {"assignment", t.assignment}});
+  }
+  return {{"format", "ird.proxy_tables"}, {"proxy_seed", proxies.seed}, {"proxies", w}, {"tables", ts}};
+}
+
+std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, const std::string& where,
+                                                              const Domain& domain,
+                                                              const EnvironmentSet& envs) {
+  ObjectReader r(j, where);
+  if (r.string("format") != "ird.proxy_tables")
+    throw InputError(r.path("format") + ": expected \"ird.proxy_tables\"");
+  const json& seed = r.required("proxy_seed");
+  if (!seed.is_number_unsigned()) throw InputError(r.path("proxy_seed") + ": expected a non-negative integer");
+  ProxySamples proxies;
+  proxies.seed = seed.get<std::uint64_t>();
+  const int k = domain.num_features();
+  const json& w = require_array(r.required("proxies"), r.path("proxies"));
+  if (w.empty()) throw InputError(r.path("proxies") + ": expected at least one proxy");
+  const int m = static_cast<int>(w.size());
+  proxies.weights.resize(m, k);
+  for (int p = 0; p < m; ++p) {
+    std::string at = r.path("proxies") + "[" + std::to_string(p) + "]";
+    Vector theta = require_vector(w[p], at, k);
+    check_in_box(theta, domain.proxy_space(), at);
+    proxies.weights.row(p) = theta.transpose();
+  }
+  const json& ts = require_array(r.required("tables"), r.path("tables"));
+  if (ts.size() != envs.size())
+    throw InputError(r.path("tables") + ": expected " + std::to_string(envs.size()) +
+                     " tables (one per environment), got " + std::to_string(ts.size()));
+  std::vector<ProxyTable> tables(envs.size());
+  for (std::size_t e = 0; e < envs.size(); ++e) {
+    std::string at = r.path("tables") + "[" + std::to_string(e) + "]";
+    ObjectReader tr(ts[e], at);
+    ProxyTable& t = tables[e];
+    t.environment = tr.string("environment");
+    t.fingerprint = tr.string("fingerprint");
+    if (t.environment != envs[e]->name() || t.fingerprint != fingerprint(*envs[e]))
+      throw InputError(tr.path("fingerprint") + ": table was built for environment \"" +
+                       t.environment + "\" as it was then, not for \"" + envs[e]->name() +
+                       "\" as it is now; rebuild the tables");
+    const json& trajs = require_array(tr.required("trajectories"), tr.path("trajectories"));
+    t.features.resize(static_cast<Eigen::Index>(trajs.size()), k);
+    long total = 0;
+    for (std::size_t i = 0; i < trajs.size(); ++i) {
+      std::string ti = tr.path("trajectories") + "[" + std::to_string(i) + "]";
+      ObjectReader rr(trajs[i], ti);
+      t.trajectories.push_back(envs[e]->parse_trajectory(rr.required("trajectory"), rr.path("trajectory")));
+      t.features.row(static_cast<Eigen::Index>(i)) = require_vector(rr.required("features"), rr.path("features"), k).transpose();
+      t.counts.push_back(static_cast<int>(rr.integer("count", 1, m)));
+      total += t.counts.back();
+      rr.finish();
+    }
+    const json& assign = require_array(tr.required("assignment"), tr.path("assignment"));
+    if (static_cast<int>(assign.size()) != m)
+      throw InputError(tr.path("assignment") + ": expected one entry per proxy (" + std::to_string(m) + ")");
+    std::vector<int> recount(trajs.size(), 0);
+    for (int p = 0; p < m; ++p) {
+      if (!assign[p].is_number_integer() || assign[p].get<long>() < 0 ||
+          assign[p].get<long>() >= static_cast<long>(trajs.size()))
+        throw InputError(tr.path("assignment") + "[" + std::to_string(p) + "]: expected a trajectory index");
+      t.assignment.push_back(assign[p].get<int>());
+      recount[t.assignment.back()] += 1;
+    }
+    if (recount != t.counts || total != m)
+      throw InputError(tr.path("trajectories") + ": counts do not match the assignment");
+    tr.finish();
+  }
+  r.finish();
+  return {std::move(proxies), std::move(tables)};
+}
+
+}  // namespace ird
