@@ -10,6 +10,7 @@ std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet
                                       const Vector& truth, DesignMode mode,
                                       const DesignerOptions& o) {
   if (!(o.beta > 0) || !std::isfinite(o.beta)) throw InputError("designer: beta: expected a positive number");
+  if (!std::isfinite(o.joint_beta)) throw InputError("designer: joint_beta: expected a finite number");
   if (o.candidates < 1) throw InputError("designer: candidates: expected >= 1");
   check_in_box(truth, domain.proxy_space(), "designer: true weights");
   // The designer's candidates, planned in every environment.
@@ -22,8 +23,9 @@ std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet
       r(static_cast<Eigen::Index>(e), m) = reward(truth, tables[e].features.row(tables[e].assignment[m]).transpose());
   // Draw one candidate with probability ∝ exp(β_d · score), stably.
   Rng rng(derive_seed(o.seed, 1));
+  const double beta = mode == DesignMode::kJoint && o.joint_beta > 0 ? o.joint_beta : o.beta;
   auto choose = [&](const Vector& score) {
-    Vector w = (o.beta * (score.array() - score.maxCoeff())).exp();
+    Vector w = (beta * (score.array() - score.maxCoeff())).exp();
     std::discrete_distribution<int> pick(w.data(), w.data() + w.size());
     return Vector(pool.weights.row(pick(rng)).transpose());
   };

@@ -54,6 +54,8 @@ ExperimentFile read_experiment(const std::string& path) {
   if (const json* d = r.optional("designer")) {
     ObjectReader dr(*d, r.path("designer"));
     c.designer.beta = dr.number("beta", c.designer.beta);
+    c.designer.joint_beta = dr.number("joint_beta", c.designer.joint_beta);
+    if (c.designer.joint_beta < 0) throw InputError(dr.path("joint_beta") + ": expected >= 0 (0: same as beta)");
     c.designer.candidates = static_cast<int>(dr.integer("candidates", c.designer.candidates, 1, 10000000));
     if (!(c.designer.beta > 0)) throw InputError(dr.path("beta") + ": expected a positive number");
     dr.finish();
@@ -83,7 +85,7 @@ json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& 
           {"training", training},
           {"truth", named_vector(c.truth, names)},
           {"beta", c.beta},
-          {"designer", {{"beta", c.designer.beta}, {"candidates", c.designer.candidates}}},
+          {"designer", {{"beta", c.designer.beta}, {"joint_beta", c.designer.joint_beta}, {"candidates", c.designer.candidates}}},
           {"proxies", c.proxies},
           {"test_count", c.test_count},
           {"prior", prior_json(c.prior, names)},

@@ -1,1 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# ird_add_test(name source...): one GoogleTest binary per area, registered with CTest.
+function(ird_add_test name)
+  add_executable(${name} ${ARGN} support/main.cpp)
+  target_link_libraries(${name} PRIVATE ird::ird GTest::gtest ird_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}"
+                             IRD_CLI="$<TARGET_FILE:ird_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ird_add_test(test_grid grid/grid_domain_test.cpp)
+ird_add_test(test_inference inference/likelihood_test.cpp inference/metropolis_test.cpp
+             inference/diagnostics_test.cpp)
+ird_add_test(test_core proxy_table_test.cpp evaluation_test.cpp experiment_test.cpp)
+ird_add_test(test_io io/json_reader_test.cpp io/formats_test.cpp)
+ird_add_test(test_cli cli/cli_test.cpp)
+add_dependencies(test_cli ird_cli)

@@ -172,6 +172,7 @@ Command add_design(CLI::App& app) {
   app.add_option("--mode", s->mode, "independent (a proxy per environment) or joint (one for all)")
       ->check(CLI::IsMember({"independent", "joint"}))->capture_default_str();
   app.add_option("--beta", s->d.beta, "Designer rationality")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--joint-beta", s->d.joint_beta, "Designer rationality in joint mode (0: same as --beta)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--candidates", s->d.candidates, "Candidate proxies considered")->check(CLI::Range(1, 10000000))->capture_default_str();
   add_seed(app, *s);
   add_threads(app, *s);

@@ -13,6 +13,10 @@ namespace ird {
 
 struct DesignerOptions {
   double beta = 20.0;        ///< the designer's rationality β_d
+  /// β_d for joint design; ≤ 0 means "same as beta". Humans find joint design harder (the
+  /// paper's finding); a lower joint β models that, since a Boltzmann designer with equal β
+  /// reproduces the desired behaviour in both conditions and the posteriors then coincide.
+  double joint_beta = 0.0;
   int candidates = 2000;     ///< proxies the designer considers
   std::uint64_t seed = 2;
   int threads = 0;
