@@ -14,9 +14,10 @@ find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-# Warnings are errors in our own code, so "clean" stays true.
+# Warnings are errors in our own code, so "clean" stays true. -Wrestrict is off: g++ 12 at -O3
+# reports false positives inside std::string concatenation (GCC bug 105329).
 add_library(ird_warnings INTERFACE)
-target_compile_options(ird_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+target_compile_options(ird_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror -Wno-restrict)
 
 add_subdirectory(src)
 add_subdirectory(apps)

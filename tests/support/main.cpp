@@ -1,9 +1,8 @@
-// Test main: any GoogleTest warning-level failure counts; nothing special beyond that, but one
-// place to add fixtures that every test binary shares.
+// Shared test main: a test binary that registers no test is a failure, not a silent pass.
 #include <gtest/gtest.h>
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  ::testing::GTEST_FLAG(fail_if_no_test_registered) = true;
+  if (::testing::UnitTest::GetInstance()->total_test_count() == 0) return 1;
   return RUN_ALL_TESTS();
 }

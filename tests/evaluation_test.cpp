@@ -1,0 +1,140 @@
+#include "ird/evaluation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "ird/designer.hpp"
+#include "ird/io/world_file.hpp"
+#include "ird/posterior_planning.hpp"
+#include "ird/training_set.hpp"
+
+namespace ird {
+namespace {
+
+World bundled() { return read_world(std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"); }
+
+Vector truth() {
+  Vector t(5);
+  t << -0.1, -0.35, -0.5, -0.7, -0.95;
+  return t;
+}
+
+TEST(Regret, ZeroForTheTruthAndNonNegativeForAnyWeights) {
+  World w = bundled();
+  Rng rng(5);
+  EnvironmentSet tests;
+  for (int i = 0; i < 20; ++i) tests.push_back(w.domain->random_environment(rng, "t"));
+  Vector other = w.domain->proxy_space().sample(rng);
+  RegretReport r = evaluate_regret(tests, truth(), {{"truth", [](const Environment& e) { return e.plan(truth()); }},
+                                                    {"other", [other](const Environment& e) { return e.plan(other); }}},
+                                   2, false);
+  EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GE(r.regret.col(1).minCoeff(), -1e-12);  // exact planner: never better than optimal
+  EXPECT_GT(r.regret.col(1).maxCoeff(), 0.0);
+  EXPECT_EQ(r.mean().size(), 2);
+}
+
+TEST(FeasibleSets, MatchDirectReplanning) {
+  World w = bundled();
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 1000, 4);
+  auto tables = build_tables(w.environments, proxies, {0, false});
+  FeasibleSets f = feasible_sets(w.environments, tables, truth(), 0.0);
+  int all = 0;
+  for (int m = 0; m < proxies.size(); ++m) {
+    bool everywhere = true;
+    for (std::size_t e = 0; e < w.environments.size(); ++e) {
+      bool same = w.environments[e]->plan(proxies.weights.row(m).transpose()).trajectory->key() ==
+                  w.environments[e]->plan(truth()).trajectory->key();
+      EXPECT_EQ(same, static_cast<bool>(f.member[e][m]));
+      everywhere = everywhere && same;
+    }
+    all += everywhere;
+  }
+  EXPECT_DOUBLE_EQ(f.intersection, all / 1000.0);
+  for (double x : f.fraction) EXPECT_GE(x, f.intersection);
+}
+
+TEST(RiskAverse, DegeneratePosteriorPlansLikeTheMean) {
+  World w = bundled();
+  FeatureMatrix draws = truth().transpose().replicate(50, 1);
+  for (const auto& env : w.environments)
+    EXPECT_EQ(plan_risk_averse(*env, draws, truth()).trajectory->key(), env->plan(truth()).trajectory->key());
+}
+
+TEST(RiskAverse, PicksTheBestLowerQuantileAmongCandidates) {
+  World w = bundled();
+  Rng rng(9);
+  FeatureMatrix draws(64, 5);
+  for (int i = 0; i < 64; ++i) draws.row(i) = w.domain->proxy_space().sample(rng).transpose();
+  Vector mean = draws.colwise().mean().transpose();
+  RiskAverseOptions o{16, 0.1};
+  for (const auto& env : w.environments) {
+    Plan chosen = plan_risk_averse(*env, draws, mean, o);
+    FeatureMatrix scen(16, 5);
+    for (int i = 0; i < 16; ++i) scen.row(i) = draws.row(i * 64 / 16);
+    auto score = [&](const Plan& p) {
+      Vector r = scen * p.features;
+      return lower_quantile(std::vector<double>(r.data(), r.data() + r.size()), 0.1);
+    };
+    EXPECT_GE(score(chosen), score(env->plan(mean)) - 1e-12);
+    for (int i = 0; i < 16; ++i) EXPECT_GE(score(chosen), score(env->plan(scen.row(i).transpose())) - 1e-12);
+  }
+}
+
+TEST(RiskAverse, LowerQuantile) {
+  EXPECT_DOUBLE_EQ(lower_quantile({3, 1, 2}, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(lower_quantile({3, 1, 2}, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(lower_quantile({4, 0}, 0.25), 1.0);
+}
+
+TEST(Designer, VeryRationalDesignerPicksTheBestCandidate) {
+  World w = bundled();
+  DesignerOptions o;
+  o.beta = 1e6;
+  o.candidates = 300;
+  o.progress = false;
+  auto ind = simulate_designer(*w.domain, w.environments, truth(), DesignMode::kIndependent, o);
+  auto joint = simulate_designer(*w.domain, w.environments, truth(), DesignMode::kJoint, o);
+  ASSERT_EQ(ind.size(), w.environments.size());
+  ASSERT_EQ(joint.size(), 1u);
+  ProxySamples pool = sample_proxies(w.domain->proxy_space(), 300, o.seed);
+  double best_sum = -INFINITY, joint_sum = 0;
+  for (int m = 0; m < 300; ++m) {
+    double s = 0;
+    for (const auto& env : w.environments) s += reward(truth(), env->plan(pool.weights.row(m).transpose()).features);
+    best_sum = std::max(best_sum, s);
+  }
+  for (std::size_t e = 0; e < w.environments.size(); ++e) {
+    double best = -INFINITY;
+    for (int m = 0; m < 300; ++m)
+      best = std::max(best, reward(truth(), w.environments[e]->plan(pool.weights.row(m).transpose()).features));
+    EXPECT_NEAR(reward(truth(), w.environments[e]->plan(ind[e]).features), best, 1e-12);
+    joint_sum += reward(truth(), w.environments[e]->plan(joint[0]).features);
+  }
+  EXPECT_NEAR(joint_sum, best_sum, 1e-12);
+}
+
+TEST(TrainingSet, RejectionMeetsTheBounds) {
+  World w = bundled();
+  TrainingSetOptions o;
+  o.count = 4;
+  o.proxies = 500;
+  o.min_intersection = 0.002;
+  o.seed = 3;
+  o.progress = false;
+  auto [envs, s] = generate_training_set(*w.domain, truth(), o);
+  ASSERT_TRUE(s.success);
+  ASSERT_EQ(envs.size(), 4u);
+  for (double f : s.feasible) {
+    EXPECT_GE(f, o.min_feasible);
+    EXPECT_LE(f, o.max_feasible);
+  }
+  EXPECT_GE(s.intersection, o.min_intersection);
+  EXPECT_LE(s.intersection, o.max_intersection);
+  std::set<std::vector<bool>> shown;
+  for (const auto& e : envs) EXPECT_TRUE(shown.insert(e->features_present()).second);  // no two alike
+}
+
+}  // namespace
+}  // namespace ird

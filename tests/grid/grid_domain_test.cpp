@@ -1,0 +1,225 @@
+#include "ird/grid/grid_domain.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+
+#include "support/worlds.hpp"
+
+namespace ird::grid {
+namespace {
+
+const GridEnvironment& as_grid(const World& w, int i = 0) {
+  return dynamic_cast<const GridEnvironment&>(*w.environments[i]);
+}
+
+// Features of every simple path from start to goal, by exhaustive search (distinct rows).
+std::vector<Vector> all_simple_path_features(const GridEnvironment& env) {
+  std::vector<char> visited(env.rows() * env.cols(), 0);
+  std::set<std::vector<double>> found;
+  Vector phi = Vector::Zero(5);
+  std::function<void(Cell)> dfs = [&](Cell c) {
+    if (c == env.goal()) {
+      found.insert(std::vector<double>(phi.data(), phi.data() + phi.size()));
+      return;
+    }
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        Cell n{c.row + dr, c.col + dc};
+        if ((dr == 0 && dc == 0) || !env.can_move(c, n) || visited[env.index(n)]) continue;
+        double len = (dr != 0 && dc != 0) ? std::sqrt(2.0) : 1.0;
+        visited[env.index(n)] = 1;
+        phi[env.terrain(n)] += len;
+        dfs(n);
+        phi[env.terrain(n)] -= len;
+        visited[env.index(n)] = 0;
+      }
+  };
+  visited[env.index(env.start())] = 1;
+  dfs(env.start());
+  std::vector<Vector> out;
+  for (const auto& f : found) out.push_back(Eigen::Map<const Vector>(f.data(), 5));
+  return out;
+}
+
+double brute_force_best(const std::vector<Vector>& paths, const Vector& theta) {
+  double best = -INFINITY;
+  for (const auto& f : paths) best = std::max(best, theta.dot(f));
+  return best;
+}
+
+TEST(GridPlanner, MatchesBruteForceOnTinyGrids) {
+  // Random 3x3 and 3x4 grids with occasional walls; random weights in the proxy box.
+  GridDomain domain;
+  GridSpec spec;
+  Rng rng(42);
+  std::uniform_int_distribution<int> letter(0, 5);
+  int compared = 0;
+  for (int g = 0; g < 40; ++g) {
+    int rows = 3, cols = 3 + g % 2;
+    json env_rows = json::array();
+    for (int r = 0; r < rows; ++r) {
+      std::string line;
+      for (int c = 0; c < cols; ++c) {
+        int l = letter(rng);
+        line += (l == 5 && !(r == 0 && c == 0) && !(r == rows - 1 && c == cols - 1)) ? '#' : spec.letters[l % 5];
+      }
+      env_rows.push_back(line);
+    }
+    json e = {{"name", "tiny"}, {"rows", env_rows}, {"start", {0, 0}}, {"goal", {rows - 1, cols - 1}}};
+    std::unique_ptr<Environment> env;
+    try {
+      env = domain.parse_environment(e, "tiny");
+    } catch (const InputError&) {
+      continue;  // walls made the goal unreachable; tested separately
+    }
+    auto paths = all_simple_path_features(dynamic_cast<const GridEnvironment&>(*env));
+    for (int t = 0; t < 25; ++t) {
+      Vector theta = domain.proxy_space().sample(rng);
+      Plan plan = env->plan(theta);
+      EXPECT_NEAR(reward(theta, plan.features), brute_force_best(paths, theta), 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 500);
+}
+
+TEST(GridPlanner, FeaturesAreDistancesInEachTerrain) {
+  // r g s in a row: two straight steps, entering g then s.
+  World w = test::grid_world(R"([{"name": "row", "rows": ["rgs"], "start": [0, 0], "goal": [0, 2]}])");
+  Plan p = w.environments[0]->plan(Vector::Constant(5, -0.5));
+  EXPECT_DOUBLE_EQ(p.features[0], 0.0);  // start cell is not charged
+  EXPECT_DOUBLE_EQ(p.features[1], 1.0);
+  EXPECT_DOUBLE_EQ(p.features[2], 1.0);
+  // A diagonal step is charged √2.
+  World d = test::grid_world(R"([{"name": "diag", "rows": ["rr", "rw"], "start": [0, 0], "goal": [1, 1]}])");
+  Plan q = d.environments[0]->plan(Vector::Constant(5, -0.5));
+  EXPECT_NEAR(q.features[3], std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(q.features.sum(), q.features[3]);
+}
+
+TEST(GridPlanner, AvoidsCostlyTerrainWhenCheaperDetourExists) {
+  World w = test::grid_world(R"([{"name": "detour", "rows": ["rrrrr", "rllll", "rllll", "rrrrr"],
+                                  "start": [0, 4], "goal": [3, 4]}])");
+  Vector theta(5);
+  theta << -0.05, -0.5, -0.5, -0.5, -1.0;  // lava is ten times worse than road
+  Plan p = w.environments[0]->plan(theta);
+  EXPECT_EQ(p.features[4], 0.0);
+  theta << -1.0, -0.5, -0.5, -0.5, -0.05;  // now lava is cheap: straight down through it
+  Plan q = w.environments[0]->plan(theta);
+  EXPECT_GT(q.features[4], 0.0);
+}
+
+TEST(GridPlanner, DiagonalsDoNotCutWallCorners) {
+  World w = test::grid_world(R"([{"name": "corner", "rows": ["r#", "rr"], "start": [0, 0], "goal": [1, 1]}])");
+  const auto& env = as_grid(w);
+  EXPECT_FALSE(env.can_move({0, 0}, {1, 1}));
+  Plan p = env.plan(Vector::Constant(5, -0.5));
+  EXPECT_DOUBLE_EQ(p.features[0], 2.0);  // around the corner: two straight steps
+}
+
+TEST(GridPlanner, DeterministicTieBreaking) {
+  // A uniform grid has many optimal paths; the planner must return the same one every time.
+  World w = test::grid_world(R"([{"name": "flat", "rows": ["rrrr", "rrrr", "rrrr", "rrrr"],
+                                  "start": [0, 0], "goal": [3, 2]}])");
+  Vector theta = Vector::Constant(5, -0.3);
+  std::string key = w.environments[0]->plan(theta).trajectory->key();
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(w.environments[0]->plan(theta).trajectory->key(), key);
+}
+
+TEST(GridPlanner, RejectsWeightsOutsideTheProxySpace) {
+  World w = test::grid_world(R"([{"name": "row", "rows": ["rgs"], "start": [0, 0], "goal": [0, 2]}])");
+  EXPECT_THROW(w.environments[0]->plan(Vector::Constant(5, 0.1)), InputError);   // loops would pay
+  EXPECT_THROW(w.environments[0]->plan(Vector::Constant(4, -0.5)), InputError);  // wrong size
+  Vector nan = Vector::Constant(5, -0.5);
+  nan[2] = NAN;
+  EXPECT_THROW(w.environments[0]->plan(nan), InputError);
+}
+
+TEST(GridEnvironmentFormat, ErrorsNameTheField) {
+  auto message = [](const std::string& envs) {
+    try {
+      test::grid_world(envs);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rxs"], "start": [0, 0], "goal": [0, 2]}])").find("environments[0].rows[0]: unknown terrain letter 'x'"), std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rgs"], "start": [0, 5], "goal": [0, 2]}])").find("environments[0].start"), std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["r#s"], "start": [0, 0], "goal": [0, 2]}])").find("unreachable"), std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg", "r"], "start": [0, 0], "goal": [0, 1]}])").find("rows[1]"), std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg"], "strat": [0, 0], "start": [0, 0], "goal": [0, 1]}])").find("strat: unknown field"), std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg"], "goal": [0, 1]}])").find("start: missing"), std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg"], "start": [0, 0], "goal": [0, 1]},
+                        {"name": "a", "rows": ["rg"], "start": [0, 0], "goal": [0, 1]}])").find("used twice"), std::string::npos);
+}
+
+TEST(GridEnvironmentFormat, RoundTripsThroughJson) {
+  GridDomain domain;
+  Rng rng(7);
+  for (int i = 0; i < 10; ++i) {
+    auto env = domain.random_environment(rng, "r" + std::to_string(i));
+    auto again = domain.parse_environment(env->to_json(), "round trip");
+    EXPECT_EQ(env->to_json(), again->to_json());
+    Vector theta = domain.proxy_space().sample(rng);
+    Plan p = env->plan(theta);
+    auto t = again->parse_trajectory(p.trajectory->to_json(), "trajectory");
+    EXPECT_EQ(t->key(), p.trajectory->key());
+    EXPECT_EQ(env->distance(*t, *p.trajectory), 0.0);
+  }
+}
+
+TEST(GridEnvironment, DistanceIsZeroOnlyForIdenticalPaths) {
+  GridDomain domain;
+  Rng rng(3);
+  auto env = domain.random_environment(rng, "d");
+  int different = 0;
+  for (int i = 0; i < 50; ++i) {
+    Plan a = env->plan(domain.proxy_space().sample(rng)), b = env->plan(domain.proxy_space().sample(rng));
+    double d = env->distance(*a.trajectory, *b.trajectory);
+    EXPECT_EQ(d == 0.0, a.trajectory->key() == b.trajectory->key());
+    EXPECT_LE(d, 1.0);
+    EXPECT_EQ(d, env->distance(*b.trajectory, *a.trajectory));
+    different += d > 0;
+  }
+  EXPECT_GT(different, 0);
+}
+
+TEST(GridDomain, RandomEnvironmentsFollowTheSpec) {
+  GridSpec spec;
+  spec.min_present = 2;
+  spec.max_present = 3;
+  spec.wall_fraction = 0.1;
+  GridDomain domain(spec);
+  Rng a(11), b(11);
+  for (int i = 0; i < 30; ++i) {
+    auto e = domain.random_environment(a, "x");
+    EXPECT_EQ(e->to_json(), domain.random_environment(b, "x")->to_json());  // seeded
+    const auto& g = dynamic_cast<const GridEnvironment&>(*e);
+    auto present = g.features_present();
+    int n = static_cast<int>(std::count(present.begin(), present.end(), true));
+    EXPECT_GE(n, 1);  // walls may cover a small patch entirely
+    EXPECT_LE(n, 3);
+    EXPECT_GE(std::hypot(g.start().row - g.goal().row, g.start().col - g.goal().col), 0.5 * std::hypot(11, 11));
+    EXPECT_NO_THROW(e->plan(domain.proxy_space().upper));  // goal reachable
+  }
+}
+
+TEST(GridDomain, SpecValidation) {
+  GridSpec bad;
+  bad.weight_max = 0.1;
+  EXPECT_THROW(GridDomain{bad}, InputError);
+  GridSpec letters;
+  letters.letters = "rrswl";
+  EXPECT_THROW(GridDomain{letters}, InputError);
+  EXPECT_THROW(GridDomain::parse_spec(json{{"kind", "grid"}, {"random", {{"rows", 1}}}}, "spec"), InputError);
+  GridSpec ok = GridDomain::parse_spec(json{{"kind", "grid"}, {"random", {{"rows", 6}}}}, "spec");
+  EXPECT_EQ(ok.rows, 6);
+  EXPECT_EQ(GridDomain(ok).to_json(), GridDomain(GridDomain::parse_spec(GridDomain(ok).to_json(), "again")).to_json());
+}
+
+}  // namespace
+}  // namespace ird::grid
