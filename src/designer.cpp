@@ -2,40 +2,48 @@
 
 #include <cmath>
 
-#include "ird/proxy_table.hpp"
-
 namespace ird {
 
-std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet& envs,
-                                      const Vector& truth, DesignMode mode,
-                                      const DesignerOptions& o) {
+SimulatedDesigner::SimulatedDesigner(const Domain& domain, const EnvironmentSet& envs, const Vector& truth,
+                                     const DesignerOptions& o)
+    : options_(o) {
   if (!(o.beta > 0) || !std::isfinite(o.beta)) throw InputError("designer: beta: expected a positive number");
-  if (!std::isfinite(o.joint_beta)) throw InputError("designer: joint_beta: expected a finite number");
+  if (!(o.joint_beta >= 0) || !std::isfinite(o.joint_beta))
+    throw InputError("designer: joint_beta: expected a finite number >= 0 (0: same as beta)");
   if (o.candidates < 1) throw InputError("designer: candidates: expected >= 1");
   check_in_box(truth, domain.proxy_space(), "designer: true weights");
-  // The designer's candidates, planned in every environment.
-  ProxySamples pool = sample_proxies(domain.proxy_space(), o.candidates, o.seed);
-  auto tables = build_tables(envs, pool, {o.threads, o.progress});
-  // True reward R_im of candidate m's optimum in environment i.
-  Matrix r(static_cast<Eigen::Index>(envs.size()), o.candidates);
+  // Plan the candidates in every environment once; keep each one's true reward.
+  pool_ = sample_proxies(domain.proxy_space(), o.candidates, o.seed);
+  auto tables = build_tables(envs, pool_, {o.threads, o.progress});
+  true_reward_.resize(static_cast<Eigen::Index>(envs.size()), o.candidates);
   for (std::size_t e = 0; e < envs.size(); ++e)
     for (int m = 0; m < o.candidates; ++m)
-      r(static_cast<Eigen::Index>(e), m) = reward(truth, tables[e].features.row(tables[e].assignment[m]).transpose());
-  // Draw one candidate with probability ∝ exp(β_d · score), stably.
-  Rng rng(derive_seed(o.seed, 1));
-  const double beta = mode == DesignMode::kJoint && o.joint_beta > 0 ? o.joint_beta : o.beta;
+      true_reward_(static_cast<Eigen::Index>(e), m) =
+          reward(truth, tables[e].features.row(tables[e].assignment[m]).transpose());
+}
+
+std::vector<Vector> SimulatedDesigner::design(DesignMode mode, Rng& rng) const {
+  const bool joint = mode == DesignMode::kJoint;
+  const double beta = joint && options_.joint_beta > 0 ? options_.joint_beta : options_.beta;
+  // One candidate with probability ∝ exp(β_d · score), shifted by the maximum for stability.
   auto choose = [&](const Vector& score) {
     Vector w = (beta * (score.array() - score.maxCoeff())).exp();
     std::discrete_distribution<int> pick(w.data(), w.data() + w.size());
-    return Vector(pool.weights.row(pick(rng)).transpose());
+    return Vector(pool_.weights.row(pick(rng)).transpose());
   };
   std::vector<Vector> proxies;
-  if (mode == DesignMode::kJoint) {
-    proxies.push_back(choose(r.colwise().sum().transpose()));
+  if (joint) {
+    proxies.push_back(choose(true_reward_.colwise().sum().transpose()));
   } else {
-    for (Eigen::Index e = 0; e < r.rows(); ++e) proxies.push_back(choose(r.row(e).transpose()));
+    for (Eigen::Index e = 0; e < true_reward_.rows(); ++e) proxies.push_back(choose(true_reward_.row(e).transpose()));
   }
   return proxies;
+}
+
+std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet& envs, const Vector& truth,
+                                      DesignMode mode, const DesignerOptions& options) {
+  Rng rng(derive_seed(options.seed, 1));
+  return SimulatedDesigner(domain, envs, truth, options).design(mode, rng);
 }
 
 }  // namespace ird

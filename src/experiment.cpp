@@ -57,6 +57,7 @@ ExperimentFile read_experiment(const std::string& path) {
     c.designer.joint_beta = dr.number("joint_beta", c.designer.joint_beta);
     if (c.designer.joint_beta < 0) throw InputError(dr.path("joint_beta") + ": expected >= 0 (0: same as beta)");
     c.designer.candidates = static_cast<int>(dr.integer("candidates", c.designer.candidates, 1, 10000000));
+    c.designers = static_cast<int>(dr.integer("count", c.designers, 1, 100000));
     if (!(c.designer.beta > 0)) throw InputError(dr.path("beta") + ": expected a positive number");
     dr.finish();
   }
@@ -85,7 +86,7 @@ json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& 
           {"training", training},
           {"truth", named_vector(c.truth, names)},
           {"beta", c.beta},
-          {"designer", {{"beta", c.designer.beta}, {"joint_beta", c.designer.joint_beta}, {"candidates", c.designer.candidates}}},
+          {"designer", {{"count", c.designers}, {"beta", c.designer.beta}, {"joint_beta", c.designer.joint_beta}, {"candidates", c.designer.candidates}}},
           {"proxies", c.proxies},
           {"test_count", c.test_count},
           {"prior", prior_json(c.prior, names)},
@@ -100,49 +101,61 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
   const Domain& domain = *training.domain;
   const EnvironmentSet& envs = training.environments;
   check_in_box(c.truth, domain.proxy_space(), "experiment: truth");
+  if (c.designers < 1) throw InputError("experiment: designers: expected >= 1");
   Prior prior = c.prior.support.dim() == domain.num_features() ? c.prior : Prior::uniform(domain.proxy_space());
   ExperimentResult r;
 
-  // 1. The simulated designer picks proxies, independently and jointly.
+  // Shared by every designer: the candidate pool, the proxy tables (common random numbers),
+  // and the random test environments.
   DesignerOptions d = c.designer;
   d.threads = c.threads;
   d.progress = c.progress;
   d.seed = derive_seed(c.seed, 11);
-  r.independent_proxies = simulate_designer(domain, envs, c.truth, DesignMode::kIndependent, d);
-  d.seed = derive_seed(c.seed, 12);
-  r.joint_proxy = simulate_designer(domain, envs, c.truth, DesignMode::kJoint, d)[0];
-
-  // 2. Proxy tables (common random numbers) and the two posteriors.
+  SimulatedDesigner designer(domain, envs, c.truth, d);
   ProxySamples proxies = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, 10));
   auto tables = build_tables(envs, proxies, {c.threads, c.progress});
-  SamplerOptions so = c.sampler;
-  so.threads = c.threads;
-  so.progress = c.progress;
-  so.seed = derive_seed(c.seed, 13);
-  r.independent = infer_posterior(domain, envs, tables, r.independent_proxies, DesignMode::kIndependent, c.beta, prior, so);
-  so.seed = derive_seed(c.seed, 14);
-  r.augmented = infer_posterior(domain, envs, tables, {r.joint_proxy}, DesignMode::kJoint, c.beta, prior, so);
   r.feasible = feasible_sets(envs, tables, c.truth, domain.feasible_epsilon());
-
-  // 3. Regret on random test environments.
   Rng test_rng(derive_seed(c.seed, 15));
   EnvironmentSet tests;
   for (int t = 0; t < c.test_count; ++t) tests.push_back(domain.random_environment(test_rng, "test-" + std::to_string(t + 1)));
-  const Vector ind_mean = r.independent.posterior.mean(), aug_mean = r.augmented.posterior.mean();
-  const FeatureMatrix& ind = r.independent.posterior.draws;
-  const FeatureMatrix& aug = r.augmented.posterior.draws;
-  const Vector joint = r.joint_proxy;
-  const RiskAverseOptions risk = c.risk;
-  std::vector<Policy> policies{
-      {"nominal joint", [joint](const Environment& e) { return e.plan(joint); }},
-      {"augmented joint, mean", [aug_mean](const Environment& e) { return plan_with_mean(e, aug_mean); }},
-      {"augmented joint, risk-averse",
-       [&aug, aug_mean, risk](const Environment& e) { return plan_risk_averse(e, aug, aug_mean, risk); }},
-      {"independent, mean", [ind_mean](const Environment& e) { return plan_with_mean(e, ind_mean); }},
-      {"independent, risk-averse",
-       [&ind, ind_mean, risk](const Environment& e) { return plan_risk_averse(e, ind, ind_mean, risk); }},
-  };
-  r.regret = evaluate_regret(tests, c.truth, policies, c.threads, c.progress);
+
+  for (int i = 0; i < c.designers; ++i) {
+    // 1. One participant designs independently and jointly.
+    DesignerRun run;
+    Rng rng(derive_seed(c.seed, 100 + static_cast<std::uint64_t>(i)));
+    run.independent_proxies = designer.design(DesignMode::kIndependent, rng);
+    run.joint_proxy = designer.design(DesignMode::kJoint, rng)[0];
+    // 2. The two posteriors.
+    SamplerOptions so = c.sampler;
+    so.threads = c.threads;
+    so.progress = c.progress;
+    so.seed = derive_seed(c.seed, 1000 + 2 * static_cast<std::uint64_t>(i));
+    run.independent = infer_posterior(domain, envs, tables, run.independent_proxies, DesignMode::kIndependent, c.beta, prior, so);
+    so.seed = derive_seed(c.seed, 1001 + 2 * static_cast<std::uint64_t>(i));
+    run.augmented = infer_posterior(domain, envs, tables, {run.joint_proxy}, DesignMode::kJoint, c.beta, prior, so);
+    // 3. Regret of the five ways of planning on the shared test environments.
+    const Vector ind_mean = run.independent.posterior.mean(), aug_mean = run.augmented.posterior.mean();
+    const FeatureMatrix& ind = run.independent.posterior.draws;
+    const FeatureMatrix& aug = run.augmented.posterior.draws;
+    const Vector joint = run.joint_proxy;
+    const RiskAverseOptions risk = c.risk;
+    std::vector<Policy> policies{
+        {"nominal joint", [joint](const Environment& e) { return e.plan(joint); }},
+        {"augmented joint, mean", [aug_mean](const Environment& e) { return plan_with_mean(e, aug_mean); }},
+        {"augmented joint, risk-averse",
+         [&aug, aug_mean, risk](const Environment& e) { return plan_risk_averse(e, aug, aug_mean, risk); }},
+        {"independent, mean", [ind_mean](const Environment& e) { return plan_with_mean(e, ind_mean); }},
+        {"independent, risk-averse",
+         [&ind, ind_mean, risk](const Environment& e) { return plan_risk_averse(e, ind, ind_mean, risk); }},
+    };
+    RegretReport one = evaluate_regret(tests, c.truth, policies, c.threads, c.progress);
+    if (i == 0) {
+      r.regret.policies = one.policies;
+      r.regret.regret.resize(static_cast<Eigen::Index>(c.designers) * c.test_count, one.regret.cols());
+    }
+    r.regret.regret.middleRows(static_cast<Eigen::Index>(i) * c.test_count, c.test_count) = one.regret;
+    r.designers.push_back(std::move(run));
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -158,17 +171,26 @@ json posterior_summary(const SamplerResult& s, const std::vector<std::string>& n
 
 json experiment_result_json(const ExperimentResult& r, const World& training, const ExperimentConfig& c) {
   const auto& names = training.domain->feature_names();
-  json ind = json::object();
-  for (std::size_t e = 0; e < training.environments.size(); ++e)
-    ind[training.environments[e]->name()] = named_vector(r.independent_proxies[e], names);
+  json designers = json::array();
+  for (const auto& run : r.designers) {
+    json ind = json::object();
+    for (std::size_t e = 0; e < training.environments.size(); ++e)
+      ind[training.environments[e]->name()] = named_vector(run.independent_proxies[e], names);
+    designers.push_back({{"proxies", {{"independent", ind}, {"joint", named_vector(run.joint_proxy, names)}}},
+                         {"posteriors", {{"independent", posterior_summary(run.independent, names)},
+                                         {"augmented_joint", posterior_summary(run.augmented, names)}}}});
+  }
   json regret = json::array();
   Vector mean = r.regret.mean(), sd = r.regret.sd();
+  const Eigen::Index per = c.test_count;
   for (std::size_t p = 0; p < r.regret.policies.size(); ++p) {
-    Vector col = r.regret.regret.col(static_cast<Eigen::Index>(p));
+    const auto col = r.regret.regret.col(static_cast<Eigen::Index>(p));
+    json per_designer = json::array();
+    for (std::size_t i = 0; i < r.designers.size(); ++i) per_designer.push_back(col.segment(static_cast<Eigen::Index>(i) * per, per).mean());
     regret.push_back({{"policy", r.regret.policies[p]},
                       {"mean", mean[static_cast<Eigen::Index>(p)]},
                       {"sd", sd[static_cast<Eigen::Index>(p)]},
-                      {"per_environment", to_json_array(col)}});
+                      {"per_designer_mean", per_designer}});
   }
   json feasible = json::object();
   for (std::size_t e = 0; e < training.environments.size(); ++e)
@@ -176,9 +198,7 @@ json experiment_result_json(const ExperimentResult& r, const World& training, co
   return {{"format", "ird.experiment_result"},
           {"seed", c.seed},
           {"truth", named_vector(c.truth, names)},
-          {"proxies", {{"independent", ind}, {"joint", named_vector(r.joint_proxy, names)}}},
-          {"posteriors", {{"independent", posterior_summary(r.independent, names)},
-                          {"augmented_joint", posterior_summary(r.augmented, names)}}},
+          {"designers", designers},
           {"feasible_sets", {{"per_environment", feasible}, {"intersection", r.feasible.intersection}}},
           {"regret", regret},
           {"test_count", c.test_count},

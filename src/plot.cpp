@@ -34,9 +34,23 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
   const int n = static_cast<int>(report.policies.size());
   const double width = 120.0 * n + 120, height = 380, left = 70, bottom = 300, top = 50;
   Vector mean = report.mean(), sd = report.sd();
-  double ymax = 1e-9;
-  for (int p = 0; p < n; ++p) ymax = std::max(ymax, mean[p] + sd[p]);
-  double ymin = std::min(0.0, (mean - sd).minCoeff());
+  // Whiskers span ±1 sd, clipped to the observed range (regret is often ≥ 0 by construction).
+  Vector lo(n), hi(n);
+  for (int p = 0; p < n; ++p) {
+    lo[p] = std::max(mean[p] - sd[p], report.regret.col(p).minCoeff());
+    hi[p] = std::min(mean[p] + sd[p], report.regret.col(p).maxCoeff());
+  }
+  // Axis from a "nice" step (1, 2 or 5 × 10^k) covering [min(0, lo), hi].
+  double raw_min = std::min(0.0, n ? lo.minCoeff() : 0.0), raw_max = std::max(1e-9, n ? hi.maxCoeff() : 1.0);
+  if (raw_min > -1e-9 * raw_max) raw_min = 0;  // rounding noise of an exact planner's zero regret
+  double step = std::pow(10.0, std::floor(std::log10((raw_max - raw_min) / 4)));
+  for (double f : {1.0, 2.0, 5.0, 10.0})
+    if ((raw_max - raw_min) / (f * step) <= 5) {
+      step *= f;
+      break;
+    }
+  const double ymin = std::floor(raw_min / step) * step, ymax = std::ceil(raw_max / step) * step;
+  const int ticks = static_cast<int>(std::lround((ymax - ymin) / step));
   auto y = [&](double v) { return bottom - (v - ymin) / (ymax - ymin) * (bottom - top); };
   std::ostringstream os;
   os << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << height
@@ -44,13 +58,13 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
   os << "<text x='" << width / 2 << "' y='24' text-anchor='middle' font-size='15'>" << escape(title) << "</text>\n";
   // Axis with five ticks.
   os << "<line x1='" << left << "' y1='" << top << "' x2='" << left << "' y2='" << bottom << "' stroke='black'/>\n";
-  for (int t = 0; t <= 4; ++t) {
-    double v = ymin + (ymax - ymin) * t / 4;
+  for (int t = 0; t <= ticks; ++t) {
+    double v = ymin + step * t;
     os << "<line x1='" << left - 4 << "' x2='" << width - 20 << "' y1='" << y(v) << "' y2='" << y(v)
        << "' stroke='#ddd'/><text x='" << left - 8 << "' y='" << y(v) + 4 << "' text-anchor='end'>" << fmt(v) << "</text>\n";
   }
   os << "<text transform='translate(18," << (top + bottom) / 2 << ") rotate(-90)' text-anchor='middle'>"
-     << "regret (mean ± sd)</text>\n";
+     << "regret (mean, ±1 sd)</text>\n";
   // Bars with whiskers and labels.
   for (int p = 0; p < n; ++p) {
     double x = left + 30 + 120.0 * p, w = 70;
@@ -58,7 +72,7 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
        << std::abs(y(0) - y(mean[p])) << "' fill='" << kPalette[p % 7] << "'><title>"
        << escape(report.policies[p]) << ": " << fmt(mean[p]) << " ± " << fmt(sd[p]) << "</title></rect>\n";
     double cx = x + w / 2;
-    os << "<line x1='" << cx << "' x2='" << cx << "' y1='" << y(mean[p] - sd[p]) << "' y2='" << y(mean[p] + sd[p])
+    os << "<line x1='" << cx << "' x2='" << cx << "' y1='" << y(lo[p]) << "' y2='" << y(hi[p])
        << "' stroke='black'/>\n";
     os << "<text x='" << cx << "' y='" << y(mean[p]) - 6 << "' text-anchor='middle'>" << fmt(mean[p]) << "</text>\n";
     // Wrap long policy names at the comma.

@@ -14,6 +14,7 @@ ExperimentConfig small(const ExperimentConfig& base, int threads) {
   ExperimentConfig c = base;
   c.proxies = 1000;
   c.test_count = 12;
+  c.designers = 2;
   c.designer.candidates = 300;
   c.sampler.warmup = 300;
   c.sampler.samples = 500;
@@ -28,12 +29,14 @@ TEST(Experiment, BundledDemoReadsAndRunsDeterministically) {
   ExperimentResult one = run_experiment(f.training, small(f.config, 1));
   ExperimentResult two = run_experiment(f.training, small(f.config, 2));
   EXPECT_TRUE(one.regret.regret == two.regret.regret);  // same seed, any thread count
-  EXPECT_TRUE(one.independent.posterior.draws == two.independent.posterior.draws);
+  EXPECT_TRUE(one.designers[1].independent.posterior.draws == two.designers[1].independent.posterior.draws);
   ASSERT_EQ(one.regret.policies.size(), 5u);
+  ASSERT_EQ(one.regret.regret.rows(), 2 * 12);
   EXPECT_GE(one.regret.regret.minCoeff(), -1e-12);  // exact grid planner: no negative regret
   json j = experiment_result_json(one, f.training, small(f.config, 1));
   EXPECT_EQ(j["regret"].size(), 5u);
-  EXPECT_EQ(j["proxies"]["independent"].size(), 5u);
+  EXPECT_EQ(j["designers"].size(), 2u);
+  EXPECT_EQ(j["designers"][0]["proxies"]["independent"].size(), 5u);
   // Another seed changes the result.
   ExperimentConfig other = small(f.config, 2);
   other.seed = f.config.seed + 1;

@@ -1,7 +1,8 @@
 #include "commands.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -25,30 +26,55 @@ struct Common {
   int threads = 0;
 };
 
+// Flag checks whose messages say what was expected. CLI11's NonNegativeNumber and
+// PositiveNumber print their range with the largest double written out in full, and an unsigned
+// option silently wraps "-1" (or saturates on overflow), so seeds are checked here too.
+template <typename T>
+bool parse_whole(const std::string& s, T& x) {
+  const char* begin = s.data() + (s.size() > 1 && s[0] == '+' ? 1 : 0);  // from_chars refuses '+'
+  auto [end, ec] = std::from_chars(begin, s.data() + s.size(), x);
+  return ec == std::errc() && end == s.data() + s.size();
+}
+const CLI::Validator kSeed(
+    [](std::string& s) -> std::string {
+      std::uint64_t x = 0;
+      return parse_whole(s, x) ? "" : "expected an integer in [0, 18446744073709551615], got " + s;
+    },
+    "SEED");
+const CLI::Validator kNonNegativeInteger(
+    [](std::string& s) -> std::string {
+      long x = 0;
+      return parse_whole(s, x) && x >= 0 ? "" : "expected an integer >= 0, got " + s;
+    },
+    "NONNEGATIVE");
+const CLI::Validator kNonNegativeNumber(
+    [](std::string& s) -> std::string {
+      double x = 0;
+      return parse_whole(s, x) && std::isfinite(x) && x >= 0 ? "" : "expected a finite number >= 0, got " + s;
+    },
+    "NONNEGATIVE");
+const CLI::Validator kPositiveNumber(
+    [](std::string& s) -> std::string {
+      double x = 0;
+      return parse_whole(s, x) && std::isfinite(x) && x > 0 ? "" : "expected a finite number > 0, got " + s;
+    },
+    "POSITIVE");
+
 void add_out(CLI::App& app, Common& c, bool required = false) {
   auto* o = app.add_option("-o,--out", c.out, "Output JSON file (default: standard output)");
   if (required) o->required();
 }
-void add_seed(CLI::App& app, Common& c) { app.add_option("--seed", c.seed, "Seed of every random choice")->capture_default_str(); }
+void add_seed(CLI::App& app, Common& c) {
+  app.add_option("--seed", c.seed, "Seed of every random choice")->check(kSeed)->capture_default_str();
+}
 void add_threads(CLI::App& app, Common& c) {
   app.add_option("--threads", c.threads, "Threads (0: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(kNonNegativeInteger)->capture_default_str();
 }
 
 void emit(const Common& c, const json& j) {
   if (c.out.empty() || c.out == "-") std::cout << j.dump(1) << "\n";
   else write_json_file(c.out, j);
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!(f << text)) throw InputError(path + ": cannot write file");
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 Vector read_weights(const std::string& path, const Domain& d) {
@@ -99,6 +125,14 @@ Command add_generate(CLI::App& app) {
     EnvironmentSet envs;
     if (s->training) {
       if (s->truth.empty()) throw InputError("generate: --training needs --truth FILE");
+      // Contradictory bounds would reject every set, slowly, for --max-attempts sets.
+      auto bounds = [](double lo, double hi, const char* flags) {
+        if (!(lo >= 0 && lo <= hi && hi <= 1))
+          throw InputError(std::string("generate: ") + flags + ": expected 0 <= min <= max <= 1, got " +
+                           std::to_string(lo) + " and " + std::to_string(hi));
+      };
+      bounds(s->t.min_feasible, s->t.max_feasible, "--min-feasible/--max-feasible");
+      bounds(s->t.min_intersection, s->t.max_intersection, "--min-intersection/--max-intersection");
       s->t.count = s->count;
       s->t.seed = s->seed;
       s->t.threads = s->threads;
@@ -171,8 +205,8 @@ Command add_design(CLI::App& app) {
   app.add_option("--truth", s->truth, "True weights file")->required();
   app.add_option("--mode", s->mode, "independent (a proxy per environment) or joint (one for all)")
       ->check(CLI::IsMember({"independent", "joint"}))->capture_default_str();
-  app.add_option("--beta", s->d.beta, "Designer rationality")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--joint-beta", s->d.joint_beta, "Designer rationality in joint mode (0: same as --beta)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--beta", s->d.beta, "Designer rationality")->check(kPositiveNumber)->capture_default_str();
+  app.add_option("--joint-beta", s->d.joint_beta, "Designer rationality in joint mode (0: same as --beta)")->check(kNonNegativeNumber)->capture_default_str();
   app.add_option("--candidates", s->d.candidates, "Candidate proxies considered")->check(CLI::Range(1, 10000000))->capture_default_str();
   add_seed(app, *s);
   add_threads(app, *s);
@@ -199,10 +233,10 @@ Command add_infer(CLI::App& app) {
   app.add_option("-p,--proxies", s->proxies, "Designed proxies file (ird.proxies)")->required();
   app.add_option("-t,--tables", s->tables, "Proxy tables file (default: build them now)");
   app.add_option("-m,--table-size", s->table_size, "Proxies per table when building them")->check(CLI::Range(1, 10000000))->capture_default_str();
-  app.add_option("--beta", s->beta, "Observation model's rationality beta")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--beta", s->beta, "Observation model's rationality beta")->check(kPositiveNumber)->capture_default_str();
   app.add_option("--prior", s->prior, "Prior file ({\"kind\": \"uniform\"} or gaussian); default uniform");
   app.add_option("--chains", s->so.chains, "Chains")->check(CLI::Range(1, 1024))->capture_default_str();
-  app.add_option("--warmup", s->so.warmup, "Warm-up steps per chain")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--warmup", s->so.warmup, "Warm-up steps per chain")->check(kNonNegativeInteger)->capture_default_str();
   app.add_option("--samples", s->so.samples, "Kept draws per chain")->check(CLI::Range(4, 100000000))->capture_default_str();
   app.add_option("--thin", s->so.thin, "Keep every n-th step")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--plot", s->plot, "Also write the posterior marginals as SVG");
@@ -222,7 +256,7 @@ Command add_infer(CLI::App& app) {
     std::cerr << r.summary.BriefReport() << "\n";
     if (!s->plot.empty()) {
       Vector none = Vector::Constant(d.num_features(), NAN);
-      write_text(s->plot, posterior_svg(d.feature_names(), {{mode_name(p.mode), &r.posterior.draws}}, none,
+      write_text_file(s->plot, posterior_svg(d.feature_names(), {{mode_name(p.mode), &r.posterior.draws}}, none,
                                         d.proxy_space(), "posterior (" + mode_name(p.mode) + ")"));
     }
     emit(*s, posterior_json(r, p.mode, s->beta, d.feature_names()));
@@ -281,7 +315,7 @@ Command add_evaluate(CLI::App& app) {
     }
     RegretReport r = evaluate_regret(tests, truth, policies, s->threads, true);
     std::cout << regret_table(r);
-    if (!s->plot.empty()) write_text(s->plot, regret_svg(r, "regret on " + std::to_string(tests.size()) + " test environments"));
+    if (!s->plot.empty()) write_text_file(s->plot, regret_svg(r, "regret on " + std::to_string(tests.size()) + " test environments"));
     json rows = json::array();
     Vector mean = r.mean(), sd = r.sd();
     for (std::size_t p = 0; p < r.policies.size(); ++p)
@@ -324,35 +358,45 @@ Command add_demo(CLI::App& app) {
     bool seed_given = false;
     int threads = 0;
     int test_count = 0;
+    int designers = 0;
   };
   auto s = std::make_shared<State>();
   app.add_option("--config", s->config, "Experiment file (ird.experiment)")->capture_default_str();
   app.add_option("--out-dir", s->out_dir, "Folder for results.json, regret.svg, posterior.svg")->capture_default_str();
-  app.add_option("--seed", s->seed, "Override the experiment's seed");
+  app.add_option("--seed", s->seed, "Override the experiment's seed")->check(kSeed);
   app.add_option("-n,--test-count", s->test_count, "Override the number of test environments")->check(CLI::Range(1, 1000000));
-  app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")->check(CLI::NonNegativeNumber);
+  app.add_option("--designers", s->designers, "Override the number of simulated designers")->check(CLI::Range(1, 100000));
+  app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")->check(kNonNegativeInteger);
   return [s, &app] {
     ExperimentFile f = read_experiment(s->config);
     ExperimentConfig& c = f.config;
     if (app.count("--seed")) c.seed = s->seed;
     if (s->test_count > 0) c.test_count = s->test_count;
+    if (s->designers > 0) c.designers = s->designers;
     c.threads = s->threads;
     const Domain& d = *f.training.domain;
     std::cout << "ird demo: " << f.training.environments.size() << " training environments (" << f.training_path
               << "), " << c.proxies << " proxies, " << c.test_count << " test environments, seed " << c.seed << "\n";
     ExperimentResult r = run_experiment(f.training, c);
-    std::cout << "independent posterior:     " << r.independent.summary.BriefReport() << "\n"
-              << "augmented joint posterior: " << r.augmented.summary.BriefReport() << "\n"
+    int poor = 0;
+    for (const auto& run : r.designers) poor += !run.independent.is_success() + !run.augmented.is_success();
+    const DesignerRun& first = r.designers[0];
+    std::cout << "designer 1, independent posterior:     " << first.independent.summary.BriefReport() << "\n"
+              << "designer 1, augmented joint posterior: " << first.augmented.summary.BriefReport() << "\n"
+              << "posteriors whose sampler reported a problem: " << poor << " of " << 2 * r.designers.size() << "\n"
               << "feasible-set intersection of the training set: " << r.feasible.intersection << "\n\n"
+              << "regret over " << r.designers.size() << " simulated designers x " << c.test_count
+              << " test environments:\n"
               << regret_table(r.regret);
     write_json_file(s->out_dir + "/results.json", experiment_result_json(r, f.training, c));
-    write_text(s->out_dir + "/regret.svg",
-               regret_svg(r.regret, "grid study: regret on " + std::to_string(c.test_count) + " test environments"));
-    write_text(s->out_dir + "/posterior.svg",
+    write_text_file(s->out_dir + "/regret.svg",
+               regret_svg(r.regret, "regret: " + std::to_string(r.designers.size()) + " simulated designers x " +
+                                      std::to_string(c.test_count) + " test environments"));
+    write_text_file(s->out_dir + "/posterior.svg",
                posterior_svg(d.feature_names(),
-                             {{"independent", &r.independent.posterior.draws},
-                              {"augmented joint", &r.augmented.posterior.draws}},
-                             c.truth, d.proxy_space(), "posterior marginals"));
+                             {{"independent", &first.independent.posterior.draws},
+                              {"augmented joint", &first.augmented.posterior.draws}},
+                             c.truth, d.proxy_space(), "posterior marginals of designer 1"));
     std::cout << "\nwrote " << s->out_dir << "/results.json, regret.svg, posterior.svg (" << r.wall_seconds << " s)\n";
   };
 }

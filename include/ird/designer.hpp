@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ird/domain.hpp"
+#include "ird/proxy_table.hpp"
 
 namespace ird {
 
@@ -18,14 +19,30 @@ struct DesignerOptions {
   /// reproduces the desired behaviour in both conditions and the posteriors then coincide.
   double joint_beta = 0.0;
   int candidates = 2000;     ///< proxies the designer considers
-  std::uint64_t seed = 2;
+  std::uint64_t seed = 2;    ///< seeds the candidate pool
   int threads = 0;
   bool progress = true;
 };
 
 enum class DesignMode { kIndependent, kJoint };
 
-/// Proxies chosen by the designer: one per environment (independent) or a single one (joint).
+/// The designer's candidate pool, planned once in every environment; each design() call is
+/// then arithmetic only, so many simulated designers are cheap.
+class SimulatedDesigner {
+ public:
+  /// Throws InputError on invalid options or true weights outside the proxy space.
+  SimulatedDesigner(const Domain& domain, const EnvironmentSet& envs, const Vector& truth,
+                    const DesignerOptions& options);
+  /// Proxies chosen by one designer: one per environment (independent) or one (joint).
+  std::vector<Vector> design(DesignMode mode, Rng& rng) const;
+
+ private:
+  DesignerOptions options_;
+  ProxySamples pool_;
+  Matrix true_reward_;  ///< environments × candidates: R(ξ*_candidate; θ*)
+};
+
+/// One designer with a generator seeded from options.seed (convenience for the CLI).
 std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet& envs,
                                       const Vector& truth, DesignMode mode,
                                       const DesignerOptions& options);

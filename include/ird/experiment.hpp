@@ -17,6 +17,7 @@ struct ExperimentConfig {
   Vector truth;               ///< θ*, inside the proxy space
   double beta = 20.0;         ///< the observation model's β (inference)
   DesignerOptions designer;   ///< the simulated designer (its β, candidates)
+  int designers = 10;         ///< simulated participants; regret is pooled over them
   int proxies = 10000;        ///< M, Monte Carlo proxies per environment for Ẑ
   int test_count = 100;       ///< T random test environments
   Prior prior;                ///< default: uniform on the proxy space
@@ -39,13 +40,18 @@ ExperimentFile read_experiment(const std::string& path);
 json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& names,
                      const std::string& training);
 
-struct ExperimentResult {
+/// What one simulated participant designed and what inference made of it.
+struct DesignerRun {
   std::vector<Vector> independent_proxies;  ///< one per training environment
   Vector joint_proxy;
   SamplerResult independent;
   SamplerResult augmented;
-  FeasibleSets feasible;                    ///< of the training set under θ*
-  RegretReport regret;
+};
+
+struct ExperimentResult {
+  std::vector<DesignerRun> designers;
+  FeasibleSets feasible;   ///< of the training set under θ*
+  RegretReport regret;     ///< rows: (designer, test environment), designer-major
   double wall_seconds = 0;
 };
 

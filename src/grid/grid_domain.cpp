@@ -26,6 +26,12 @@ bool neighbours(Cell a, Cell b) {
 Cell parse_cell(const json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 2 || !j[0].is_number_integer() || !j[1].is_number_integer())
     throw InputError(where + ": expected [row, col] as two integers, got " + j.dump());
+  auto fits = [](const json& x) {  // get<int>() would wrap e.g. 3000000000 into the grid
+    return x.is_number_unsigned() ? x.get<std::uint64_t>() <= 40000
+                                  : x.get<std::int64_t>() >= -40000 && x.get<std::int64_t>() <= 40000;
+  };
+  if (!fits(j[0]) || !fits(j[1]))
+    throw InputError(where + ": " + j.dump() + " is outside the grid");
   return {j[0].get<int>(), j[1].get<int>()};
 }
 
@@ -328,7 +334,8 @@ std::unique_ptr<Environment> GridDomain::parse_environment(const json& j,
     if (!rows[i].is_string()) throw InputError(rp + ": expected a string of terrain letters");
     std::string line = rows[i].get<std::string>();
     if (ncols < 0) ncols = static_cast<int>(line.size());
-    if (static_cast<int>(line.size()) != ncols || ncols == 0)
+    if (line.empty()) throw InputError(rp + ": expected at least one terrain letter");
+    if (static_cast<int>(line.size()) != ncols)
       throw InputError(rp + ": expected " + std::to_string(ncols) + " letters, got " +
                        std::to_string(line.size()));
     for (int c = 0; c < ncols; ++c) {

@@ -1,6 +1,7 @@
 #include "ird/io/json_reader.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,20 +9,74 @@
 
 namespace ird {
 
+namespace {
+
+// JSON path of the value being parsed when the parser stopped, e.g. "weights.road" or
+// "environments[2].start[0]". Found by re-parsing with a callback that tracks the position.
+std::string path_of_parse_failure(const std::string& text) {
+  struct Frame {
+    bool array;
+    long index;
+    std::string key;
+  };
+  std::vector<Frame> stack;
+  auto callback = [&stack](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: stack.push_back({false, 0, ""}); break;
+      case json::parse_event_t::array_start: stack.push_back({true, 0, ""}); break;
+      case json::parse_event_t::key:
+        if (!stack.empty()) stack.back().key = parsed.get<std::string>();
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!stack.empty()) stack.pop_back();
+        [[fallthrough]];
+      case json::parse_event_t::value:
+        if (!stack.empty() && stack.back().array) ++stack.back().index;
+        break;
+    }
+    return true;
+  };
+  try {
+    json ignored = json::parse(text, callback);
+  } catch (const json::exception&) {
+  }
+  std::string path;
+  for (const Frame& f : stack) {
+    if (f.array) path += "[" + std::to_string(f.index) + "]";
+    else path += (path.empty() ? "" : ".") + f.key;
+  }
+  return path;
+}
+
+}  // namespace
+
 json read_json_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  const std::string text = buffer.str();
   try {
-    return json::parse(buffer.str());
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
                      e.what());
+  } catch (const json::out_of_range& e) {
+    // A number literal too large for a double (e.g. 1e999): nlohmann refuses it while parsing.
+    std::string what = e.what();
+    auto open = what.find('\''), close = what.rfind('\'');
+    std::string literal =
+        open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
+    std::string at = path_of_parse_failure(text);
+    throw InputError(path + ": " + (at.empty() ? "" : at + ": ") +
+                     "expected a finite number, got " + literal);
   }
 }
 
-void write_json_file(const std::string& path, const json& j) {
+void write_json_file(const std::string& path, const json& j) { write_text_file(path, j.dump(1) + "\n"); }
+
+void write_text_file(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   fs::path target(path);
   if (target.has_parent_path()) {
@@ -32,12 +87,21 @@ void write_json_file(const std::string& path, const json& j) {
   {
     std::ofstream out(tmp);
     if (!out) throw InputError(path + ": cannot open file for writing");
-    out << j.dump(1) << "\n";
-    if (!out) throw InputError(path + ": write failed");
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw InputError(path + ": write failed");
+    }
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
-  if (ec) throw InputError(path + ": cannot replace file: " + ec.message());
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);  // leave no stray temporary behind; the target is untouched
+    throw InputError(path + ": cannot replace file: " + ec.message());
+  }
 }
 
 namespace {
@@ -79,10 +143,19 @@ long ObjectReader::integer(const std::string& key, long lo, long hi) {
   const json& v = required(key);
   if (!v.is_number_integer())
     throw InputError(path(key) + ": expected an integer, got " + v.dump());
-  long x = v.get<long>();
-  if (x < lo || x > hi)
+  // Compare in the literal's own signedness: get<long>() would wrap a huge unsigned literal.
+  bool in_range;
+  if (v.is_number_unsigned()) {
+    auto u = v.get<std::uint64_t>();
+    in_range = hi >= 0 && u <= static_cast<std::uint64_t>(hi) &&
+               (lo <= 0 || u >= static_cast<std::uint64_t>(lo));
+  } else {
+    in_range = v.get<long>() >= lo && v.get<long>() <= hi;
+  }
+  if (!in_range)
     throw InputError(path(key) + ": expected an integer in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got " + std::to_string(x));
+                     std::to_string(hi) + "], got " + v.dump());
+  long x = v.get<long>();
   return x;
 }
 
@@ -119,7 +192,8 @@ const json& require_array(const json& j, const std::string& where) {
 }
 
 double require_number(const json& j, const std::string& where) {
-  // JSON has no NaN or infinity; nlohmann reads overflowing literals like 1e999 as infinity.
+  // JSON has no NaN or infinity (read_json_file rejects overflowing literals like 1e999, but
+  // JSON built in memory may still hold them).
   if (!j.is_number()) throw InputError(where + ": expected a number, got " + j.dump());
   double x = j.get<double>();
   if (!std::isfinite(x)) throw InputError(where + ": expected a finite number, got " + j.dump());

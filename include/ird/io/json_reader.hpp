@@ -18,6 +18,8 @@ json read_json_file(const std::string& path);
 /// Writes JSON to a file (pretty-printed) atomically: a temporary file renamed into place, so
 /// an existing file is never left half-written. Throws InputError if it cannot be written.
 void write_json_file(const std::string& path, const json& j);
+/// Writes text (an SVG, a report) the same way: atomically, InputError if it cannot be written.
+void write_text_file(const std::string& path, const std::string& text);
 
 /// View of one JSON object at a path, e.g. "train.json: environments[2]".
 class ObjectReader {
