@@ -25,6 +25,18 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(name, entry.first);
     commands[sub] = entry.second(*sub);
   }
+  // CLI11 reports a misspelt command only as "A subcommand is required"; name it instead.
+  auto known = [&table](const std::string& word) {
+    for (const auto& entry : table)
+      if (word == entry.first) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+    std::cerr << "ird: error: unknown command \"" << argv[1] << "\" (expected one of:";
+    for (const auto& entry : table) std::cerr << " " << entry.first;
+    std::cerr << ")\nRun with --help for more information.\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,604 @@
+// End-to-end tests of the `ird` command line: bad input of every kind must end with exit code 2
+// and a message on stderr naming the file and the JSON field (or the flag), never a crash, a
+// hang or a half-written output file; and the happy paths must work and be reproducible.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ird/common.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;  ///< exit code; -1 when the process did not exit normally
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << "cannot write " << p;
+}
+
+// World and weights files in the formats of include/ird/io/world_file.hpp and formats.hpp.
+std::string environment(const std::string& name, const std::vector<std::string>& rows,
+                        const std::string& start = "[0, 0]", const std::string& goal = "[1, 3]") {
+  std::string r;
+  for (const auto& row : rows) r += (r.empty() ? "\"" : ", \"") + row + "\"";
+  return R"({"name": ")" + name + R"(", "rows": [)" + r + R"(], "start": )" + start +
+         R"(, "goal": )" + goal + "}";
+}
+
+std::string world(const std::string& environments) {
+  return R"({"format": "ird.environments", "domain": {"kind": "grid"}, "environments": [)" +
+         environments + "]}";
+}
+
+std::string weights_body(double road, double grass, double sand, double water, double lava) {
+  std::ostringstream os;
+  os.precision(17);
+  os << R"({"road": )" << road << R"(, "grass": )" << grass << R"(, "sand": )" << sand
+     << R"(, "water": )" << water << R"(, "lava": )" << lava << "}";
+  return os.str();
+}
+
+std::string weights(double road = -0.1, double grass = -0.35, double sand = -0.5,
+                    double water = -0.7, double lava = -0.95) {
+  return R"({"format": "ird.weights", "weights": )" + weights_body(road, grass, sand, water, lava) +
+         "}";
+}
+
+const std::string kTrain5 = std::string(IRD_DATA_DIR) + "/examples/grid/train5.json";
+
+// Each test runs the binary in its own fresh directory, so file names in messages are short
+// and tests may run in parallel.
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    static std::atomic<int> counter{0};
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("ird-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+            info->name());
+    fs::remove_all(dir_);
+    ASSERT_TRUE(fs::create_directories(dir_));
+    // The valid files most tests start from.
+    write("world.json", world(environment("a", {"rrrr", "rrrr"}) + ", " +
+                              environment("b", {"rgrr", "rrlr"})));
+    write("weights.json", weights());
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!HasFailure()) fs::remove_all(dir_, ec);  // kept on failure, for a look
+  }
+
+  fs::path path(const std::string& name) const { return dir_ / name; }
+  void write(const std::string& name, const std::string& text) { spit(path(name), text); }
+  std::string read(const std::string& name) const { return slurp(path(name)); }
+
+  /// Runs `ird <args>` in the test directory; a hang is cut off by `timeout` (exit 124).
+  Result run(const std::string& args) const {
+    std::string cmd = "cd '" + dir_.string() + "' && timeout -k 10 300 '" + std::string(IRD_CLI) +
+                      "' " + args + " >stdout.txt 2>stderr.txt";
+    int status = std::system(cmd.c_str());
+    Result r;
+    if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
+    r.out = read("stdout.txt");
+    r.err = read("stderr.txt");
+    return r;
+  }
+
+  /// Bad input: exit code 2, one clear message naming each of `expected`, no crash.
+  void expect_input_error(const std::string& args, const std::vector<std::string>& expected) {
+    SCOPED_TRACE("ird " + args);
+    Result r = run(args);
+    EXPECT_EQ(r.code, 2) << "stderr: " << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("terminate called"), std::string::npos) << r.err;
+    for (const auto& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in stderr: " << r.err;
+  }
+
+  fs::path dir_;
+};
+
+// --- malformed files -------------------------------------------------------------------------
+
+TEST_F(Cli, TruncatedJsonNamesFileAndPosition) {
+  std::string full = world(environment("a", {"rrrr", "rrrr"}));
+  write("truncated.json", full.substr(0, full.size() / 2));
+  expect_input_error("plan -w truncated.json --weights weights.json", {"truncated.json", "malformed JSON at byte"});
+}
+
+TEST_F(Cli, MissingFileIsNamed) {
+  expect_input_error("plan -w missing.json --weights weights.json", {"missing.json", "cannot open"});
+  expect_input_error("plan -w world.json --weights nope.json", {"nope.json", "cannot open"});
+}
+
+TEST_F(Cli, ArrayWhereObjectExpected) {
+  write("array.json", "[" + environment("a", {"rrrr", "rrrr"}) + "]");
+  expect_input_error("plan -w array.json --weights weights.json", {"array.json", "expected a JSON object", "array"});
+  write("warray.json", "[-0.1, -0.2, -0.3, -0.4, -0.5]");
+  expect_input_error("plan -w world.json --weights warray.json", {"warray.json", "expected a JSON object"});
+}
+
+TEST_F(Cli, EnvironmentWithoutStart) {
+  write("w.json", world(R"({"name": "a", "rows": ["rrrr", "rrrr"], "goal": [1, 3]})"));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].start", "missing required field"});
+}
+
+TEST_F(Cli, UnknownFieldIsRejected) {
+  write("w.json", world(R"({"name": "a", "rows": ["rrrr", "rrrr"], "start": [0, 0], "strat": [0, 0], "goal": [1, 3]})"));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].strat", "unknown field"});
+  // The typo alone: the real field is then missing.
+  write("w2.json", world(R"({"name": "a", "rows": ["rrrr", "rrrr"], "strat": [0, 0], "goal": [1, 3]})"));
+  expect_input_error("plan -w w2.json --weights weights.json", {"w2.json: environments[0].start", "missing"});
+  // And at the top level of a weights file.
+  write("wt.json", R"({"format": "ird.weights", "weights": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) +
+                       R"(, "comment": "x"})");
+  expect_input_error("plan -w world.json --weights wt.json", {"wt.json: comment", "unknown field"});
+}
+
+TEST_F(Cli, WrongTypeNamesField) {
+  write("w.json", world(R"({"name": "a", "rows": "rrrr", "start": [0, 0], "goal": [0, 3]})"));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].rows", "expected an array"});
+  write("w2.json", world(R"({"name": 7, "rows": ["rrrr"], "start": [0, 0], "goal": [0, 3]})"));
+  expect_input_error("plan -w w2.json --weights weights.json", {"w2.json: environments[0].name", "expected a string"});
+  write("w3.json", world(R"({"name": "a", "rows": ["rrrr"], "start": "0,0", "goal": [0, 3]})"));
+  expect_input_error("plan -w w3.json --weights weights.json", {"w3.json: environments[0].start", "[row, col]"});
+  write("w4.json", world(R"({"name": "a", "rows": ["rrrr"], "start": [0, 0.5], "goal": [0, 3]})"));
+  expect_input_error("plan -w w4.json --weights weights.json", {"w4.json: environments[0].start", "integers"});
+  write("ws.json", R"({"format": "ird.weights", "weights": {"road": "-0.1", "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5}})");
+  expect_input_error("plan -w world.json --weights ws.json", {"ws.json: weights.road", "expected a number"});
+}
+
+TEST_F(Cli, WrongFormatTag) {
+  write("wf.json", R"({"format": "ird.proxies", "weights": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  expect_input_error("plan -w world.json --weights wf.json", {"wf.json: format", "ird.weights"});
+}
+
+// --- dimensions ------------------------------------------------------------------------------
+
+TEST_F(Cli, WeightsMissingFeature) {
+  write("w.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4}})");
+  expect_input_error("plan -w world.json --weights w.json", {"w.json: weights.lava", "missing"});
+}
+
+TEST_F(Cli, WeightsExtraFeature) {
+  write("w.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5, "ice": -0.5}})");
+  expect_input_error("plan -w world.json --weights w.json", {"w.json: weights.ice", "unknown field"});
+}
+
+TEST_F(Cli, WeightsArrayOfWrongLength) {
+  write("short.json", R"({"format": "ird.weights", "weights": [-0.1, -0.2, -0.3]})");
+  expect_input_error("plan -w world.json --weights short.json", {"short.json: weights", "expected 5 numbers, got 3"});
+  write("long.json", R"({"format": "ird.weights", "weights": [-0.1, -0.2, -0.3, -0.4, -0.5, -0.6]})");
+  expect_input_error("plan -w world.json --weights long.json", {"long.json: weights", "expected 5 numbers, got 6"});
+}
+
+// --- numbers ---------------------------------------------------------------------------------
+
+TEST_F(Cli, NonFiniteWeight) {
+  write("inf.json", R"({"format": "ird.weights", "weights": {"road": 1e999, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5}})");
+  expect_input_error("plan -w world.json --weights inf.json", {"inf.json: weights.road", "finite"});
+  write("ninf.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -1e999, "water": -0.4, "lava": -0.5}})");
+  expect_input_error("plan -w world.json --weights ninf.json", {"ninf.json: weights.sand", "finite"});
+  write("ainf.json", R"({"format": "ird.weights", "weights": [-0.1, -0.2, -0.3, 1e400, -0.5]})");
+  expect_input_error("plan -w world.json --weights ainf.json", {"ainf.json: weights[3]", "finite"});
+}
+
+TEST_F(Cli, NonFiniteNumberInWorld) {
+  write("w.json", world(environment("a", {"rrrr", "rrrr"}) + ", " + environment("b", {"rrrr", "rrrr"}, "[0, 1e999]")));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[1].start[1]", "finite"});
+}
+
+TEST_F(Cli, WeightsOutsideTheProxyBox) {
+  write("pos.json", weights(-0.1, 0.5, -0.3, -0.4, -0.5));
+  expect_input_error("plan -w world.json --weights pos.json", {"pos.json: weights", "outside the proxy space", "[-1, -0.05]"});
+  write("neg.json", weights(-0.1, -0.2, -0.3, -0.4, -2));
+  expect_input_error("plan -w world.json --weights neg.json", {"neg.json: weights", "outside the proxy space"});
+  write("zero.json", weights(-0.1, -0.2, 0.0, -0.4, -0.5));  // just above the box: steps must cost
+  expect_input_error("plan -w world.json --weights zero.json", {"zero.json: weights", "outside the proxy space"});
+  // The same check guards designed truths.
+  expect_input_error("design -w world.json --truth pos.json", {"pos.json: weights", "outside the proxy space"});
+}
+
+// --- environments ----------------------------------------------------------------------------
+
+TEST_F(Cli, StartOrGoalOutsideTheGrid) {
+  write("s.json", world(environment("a", {"rrrr", "rrrr"}, "[2, 0]", "[1, 3]")));
+  expect_input_error("plan -w s.json --weights weights.json", {"s.json: environments[0].start", "outside the 2x4 grid"});
+  write("g.json", world(environment("a", {"rrrr", "rrrr"}, "[0, 0]", "[1, -1]")));
+  expect_input_error("plan -w g.json --weights weights.json", {"g.json: environments[0].goal", "outside"});
+  write("g4.json", world(environment("a", {"rrrr", "rrrr"}, "[0, 0]", "[0, 4]")));
+  expect_input_error("plan -w g4.json --weights weights.json", {"g4.json: environments[0].goal", "outside"});
+}
+
+TEST_F(Cli, HugeCoordinateIsNotWrappedIntoTheGrid) {
+  // 2^32 + 3 would wrap to 3 in a 32-bit int, a cell inside the grid.
+  write("g.json", world(environment("a", {"rrrr", "rrrr"}, "[0, 0]", "[1, 4294967299]")));
+  expect_input_error("plan -w g.json --weights weights.json", {"g.json: environments[0].goal", "4294967299", "outside"});
+}
+
+TEST_F(Cli, GoalOnAWall) {
+  write("w.json", world(environment("a", {"rrrr", "rrr#"}, "[0, 0]", "[1, 3]")));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].goal", "wall"});
+  write("s.json", world(environment("a", {"#rrr", "rrrr"}, "[0, 0]", "[1, 3]")));
+  expect_input_error("plan -w s.json --weights weights.json", {"s.json: environments[0].start", "wall"});
+}
+
+TEST_F(Cli, UnreachableGoal) {
+  // Walls enclose the goal's corner (diagonals may not cut a wall's corner).
+  write("w.json", world(environment("ok", {"rrrr", "rrrr"}) + ", " +
+                        environment("closed", {"rrrrr", "rr###", "rr#rr"}, "[0, 0]", "[2, 4]")));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[1].goal", "unreachable"});
+  expect_input_error("tables -w w.json -m 5 -o t.json", {"w.json: environments[1].goal", "unreachable"});
+  EXPECT_FALSE(fs::exists(path("t.json")));
+}
+
+TEST_F(Cli, UnknownTerrainLetter) {
+  write("w.json", world(environment("a", {"rrrr", "rrxr"})));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].rows[1]", "unknown terrain letter 'x'", "column 2"});
+}
+
+TEST_F(Cli, RowsOfUnequalLength) {
+  write("w.json", world(environment("a", {"rrrr", "rrr"}, "[0, 0]", "[1, 2]")));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].rows[1]", "expected 4 letters, got 3"});
+  write("e.json", world(environment("a", {"", ""}, "[0, 0]", "[1, 0]")));
+  expect_input_error("plan -w e.json --weights weights.json", {"e.json: environments[0].rows[0]", "at least one"});
+  write("n.json", world(R"({"name": "a", "rows": [], "start": [0, 0], "goal": [1, 3]})"));
+  expect_input_error("plan -w n.json --weights weights.json", {"n.json: environments[0].rows", "at least one row"});
+}
+
+TEST_F(Cli, DuplicatedEnvironmentNames) {
+  write("w.json", world(environment("a", {"rrrr", "rrrr"}) + ", " + environment("b", {"rrrr", "rrrr"}) + ", " +
+                        environment("a", {"gggg", "rrrr"})));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[2].name", "\"a\"", "twice"});
+}
+
+TEST_F(Cli, EmptyWorldAndBadDomain) {
+  write("empty.json", world(""));
+  expect_input_error("plan -w empty.json --weights weights.json", {"empty.json: environments", "at least one"});
+  write("dom.json", R"({"format": "ird.environments", "domain": {"kind": "arm"}, "environments": []})");
+  expect_input_error("plan -w dom.json --weights weights.json", {"dom.json: domain.kind", "unknown domain \"arm\""});
+}
+
+// --- flags -----------------------------------------------------------------------------------
+
+TEST_F(Cli, UnknownFlag) {
+  expect_input_error("plan -w world.json --weights weights.json --bogus", {"--bogus"});
+}
+
+TEST_F(Cli, NonNumericSeed) {
+  expect_input_error("generate -n 2 --seed abc", {"--seed", "abc"});
+  EXPECT_EQ(run("generate -n 2 --seed 7").code, 0);
+}
+
+TEST_F(Cli, NegativeOrOverflowingSeed) {
+  // An unsigned seed must not silently wrap or saturate.
+  expect_input_error("generate -n 2 --seed -5", {"--seed", "-5"});
+  expect_input_error("generate -n 2 --seed 99999999999999999999999", {"--seed"});
+}
+
+TEST_F(Cli, NegativeThreads) {
+  expect_input_error("tables -w world.json -m 5 -o t.json --threads -1", {"--threads", "-1"});
+  expect_input_error("tables -w world.json -m 5 -o t.json --threads many", {"--threads"});
+  EXPECT_FALSE(fs::exists(path("t.json")));
+}
+
+TEST_F(Cli, BogusMode) {
+  expect_input_error("design -w world.json --truth weights.json --mode bogus", {"--mode", "bogus"});
+}
+
+TEST_F(Cli, MissingRequiredWorld) {
+  expect_input_error("plan --weights weights.json", {"--world"});
+  expect_input_error("tables -m 5 -o t.json", {"--world"});
+  expect_input_error("infer -p proxies.json", {"--world"});
+}
+
+TEST_F(Cli, OutOfRangeNumericFlags) {
+  expect_input_error("infer -w world.json -p p.json --beta 0", {"--beta"});
+  expect_input_error("design -w world.json --truth weights.json --joint-beta -1", {"--joint-beta"});
+  expect_input_error("infer -w world.json -p p.json --samples 3", {"--samples"});
+  expect_input_error("generate -n 0", {"--count"});
+}
+
+TEST_F(Cli, MissingOrUnknownSubcommand) {
+  expect_input_error("", {"subcommand"});
+  expect_input_error("frobnicate -w world.json", {"frobnicate", "plan"});
+}
+
+TEST_F(Cli, ContradictoryTrainingBoundsFailFast) {
+  expect_input_error("generate --training --truth weights.json --min-feasible 0.9 --max-feasible 0.1",
+                     {"--min-feasible", "--max-feasible"});
+  expect_input_error("generate --training -n 3", {"--truth"});
+}
+
+// --- tables ----------------------------------------------------------------------------------
+
+TEST_F(Cli, TablesFromAnotherWorldAreRejected) {
+  ASSERT_EQ(run("tables -w world.json -m 20 -o tables.json").code, 0);
+  write("proxies.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" +
+                            weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  // Same names, one cell changed: the fingerprint no longer matches.
+  write("other.json", world(environment("a", {"rrrr", "rrrr"}) + ", " + environment("b", {"rgrr", "rrsr"})));
+  expect_input_error("infer -w other.json -t tables.json -p proxies.json --samples 8 --warmup 8",
+                     {"tables.json: tables[1].fingerprint", "rebuild"});
+  expect_input_error("feasible -w other.json -t tables.json --truth weights.json", {"tables.json: tables[1].fingerprint"});
+  // A different number of environments.
+  write("one.json", world(environment("a", {"rrrr", "rrrr"})));
+  expect_input_error("feasible -w one.json -t tables.json --truth weights.json", {"tables.json: tables", "expected 1 tables"});
+  // The world the tables were built for is accepted.
+  EXPECT_EQ(run("feasible -w world.json -t tables.json --truth weights.json").code, 0);
+}
+
+TEST_F(Cli, TablesFileWithWrongFormat) {
+  expect_input_error("feasible -w world.json -t weights.json --truth weights.json", {"weights.json: format", "ird.proxy_tables"});
+}
+
+// --- proxies ---------------------------------------------------------------------------------
+
+class CliProxies : public Cli {
+ protected:
+  void SetUp() override {
+    Cli::SetUp();
+    ASSERT_EQ(run("tables -w world.json -m 20 -o tables.json").code, 0);
+  }
+  std::string proxies(const std::string& mode, const std::vector<std::string>& envs) {
+    std::string per;
+    for (const auto& e : envs) per += (per.empty() ? "\"" : ", \"") + e + "\": " + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5);
+    return R"({"format": "ird.proxies", "mode": ")" + mode + R"(", "proxies": {)" + per + "}}";
+  }
+  std::string infer(const std::string& proxies_file) {
+    return "infer -w world.json -t tables.json -p " + proxies_file + " --samples 8 --warmup 8 --chains 1";
+  }
+};
+
+TEST_F(CliProxies, ValidProxiesAreAccepted) {
+  write("p.json", proxies("independent", {"a", "b"}));
+  Result r = run(infer("p.json"));
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(CliProxies, UnknownMode) {
+  write("p.json", proxies("sideways", {"a", "b"}));
+  expect_input_error(infer("p.json"), {"p.json: mode", "\"independent\" or \"joint\"", "sideways"});
+}
+
+TEST_F(CliProxies, ModeDoesNotMatchContent) {
+  // Marked joint but written per environment: the joint proxy is missing.
+  write("p.json", proxies("joint", {"a", "b"}));
+  expect_input_error(infer("p.json"), {"p.json: proxy", "missing"});
+  // Marked independent but written as one joint proxy.
+  write("q.json", R"({"format": "ird.proxies", "mode": "independent", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  expect_input_error(infer("q.json"), {"q.json: proxies", "missing"});
+}
+
+TEST_F(CliProxies, MissingEnvironment) {
+  write("p.json", proxies("independent", {"a"}));
+  expect_input_error(infer("p.json"), {"p.json: proxies.b", "missing"});
+}
+
+TEST_F(CliProxies, ExtraEnvironment) {
+  write("p.json", proxies("independent", {"a", "b", "c"}));
+  expect_input_error(infer("p.json"), {"p.json: proxies.c", "unknown field"});
+}
+
+TEST_F(CliProxies, ProxyOutsideTheBox) {
+  write("p.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, 0.5) + "}");
+  expect_input_error(infer("p.json"), {"p.json: proxy", "outside the proxy space"});
+}
+
+// --- outputs are never half-written ----------------------------------------------------------
+
+TEST_F(Cli, FailingCommandLeavesExistingOutputIntact) {
+  const std::string sentinel = "sentinel: must survive\n";
+  write("bad.json", weights(-0.1, -0.2, -0.3, -0.4, 3.0));
+  write("truncated.json", world(environment("a", {"rrrr", "rrrr"})).substr(0, 40));
+  const std::vector<std::string> failing = {
+      "plan -w world.json --weights bad.json -o out.json",
+      "plan -w truncated.json --weights weights.json -o out.json",
+      "tables -w truncated.json -m 5 -o out.json",
+      "tables -w world.json -m 5 --threads -3 -o out.json",
+      "design -w world.json --truth bad.json -o out.json",
+      "infer -w world.json -p missing.json -m 5 -o out.json",
+      "feasible -w world.json --truth bad.json -m 5 -o out.json",
+      "generate -n 2 --seed x -o out.json",
+  };
+  for (const auto& args : failing) {
+    write("out.json", sentinel);
+    expect_input_error(args, {});
+    EXPECT_EQ(read("out.json"), sentinel) << args;
+    EXPECT_FALSE(fs::exists(path("out.json.tmp"))) << args;
+  }
+}
+
+TEST_F(Cli, OutputPathThatIsADirectory) {
+  fs::create_directories(path("outdir"));
+  expect_input_error("plan -w world.json --weights weights.json -o outdir", {"outdir", "cannot"});
+  EXPECT_TRUE(fs::is_directory(path("outdir")));
+  EXPECT_FALSE(fs::exists(path("outdir.tmp")));  // no stray temporary left behind
+  write("file", "x");
+  expect_input_error("plan -w world.json --weights weights.json -o file/out.json", {"file/out.json", "cannot"});
+  EXPECT_EQ(read("file"), "x");
+}
+
+TEST_F(Cli, PlotPathThatCannotBeWritten) {
+  ASSERT_EQ(run("tables -w world.json -m 20 -o tables.json").code, 0);
+  write("p.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  fs::create_directories(path("plotdir"));
+  write("file", "x");
+  expect_input_error("infer -w world.json -t tables.json -p p.json --samples 8 --warmup 8 --chains 1 --plot plotdir",
+                     {"plotdir", "cannot"});
+  expect_input_error("infer -w world.json -t tables.json -p p.json --samples 8 --warmup 8 --chains 1 --plot file/x.svg",
+                     {"file/x.svg", "cannot"});
+  EXPECT_EQ(read("file"), "x");
+}
+
+TEST_F(Cli, DemoWithBadConfig) {
+  expect_input_error("demo --config missing.json --out-dir res", {"missing.json"});
+  expect_input_error("demo --config weights.json --out-dir res", {"weights.json: format"});
+  EXPECT_FALSE(fs::exists(path("res/results.json")));
+}
+
+// --- happy paths -----------------------------------------------------------------------------
+
+TEST_F(Cli, HelpExitsZero) {
+  Result top = run("--help");
+  EXPECT_EQ(top.code, 0) << top.err;
+  for (const char* sub : {"generate", "plan", "tables", "design", "infer", "evaluate", "feasible", "demo"})
+    EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
+  Result infer = run("infer --help");
+  EXPECT_EQ(infer.code, 0) << infer.err;
+  EXPECT_NE(infer.out.find("--proxies"), std::string::npos) << infer.out;
+  EXPECT_NE(infer.out.find("--world"), std::string::npos) << infer.out;
+}
+
+TEST_F(Cli, GenerateIsDeterministic) {
+  Result a = run("generate -n 3 --seed 5");
+  ASSERT_EQ(a.code, 0) << a.err;
+  Result b = run("generate -n 3 --seed 5");
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_FALSE(a.out.empty());
+  Result c = run("generate -n 3 --seed 6");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(a.out, c.out);  // the seed matters
+  // The output is a world file that reads back.
+  ird::json w = ird::json::parse(a.out);
+  EXPECT_EQ(w["format"], "ird.environments");
+  EXPECT_EQ(w["environments"].size(), 3u);
+  write("gen.json", a.out);
+  Result p = run("plan -w gen.json --weights weights.json");
+  EXPECT_EQ(p.code, 0) << p.err;
+  // Written with -o, the file holds the same JSON.
+  ASSERT_EQ(run("generate -n 3 --seed 5 -o g1.json").code, 0);
+  EXPECT_EQ(ird::json::parse(read("g1.json")), w);
+}
+
+TEST_F(Cli, PlanRewardIsWeightsDotFeatures) {
+  const double theta[5] = {-0.1, -0.35, -0.5, -0.7, -0.95};
+  const char* names[5] = {"road", "grass", "sand", "water", "lava"};
+  write("truth.json", weights(theta[0], theta[1], theta[2], theta[3], theta[4]));
+  Result r = run("plan -w '" + kTrain5 + "' --weights truth.json -o plans.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ird::json out = ird::json::parse(read("plans.json"));
+  EXPECT_EQ(out["format"], "ird.plans");
+  ird::json world_file = ird::json::parse(slurp(kTrain5));
+  const auto& envs = world_file["environments"];
+  const auto& plans = out["plans"];
+  ASSERT_EQ(plans.size(), envs.size());
+  ASSERT_EQ(plans.size(), 5u);
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    SCOPED_TRACE(plans[i]["environment"].dump());
+    EXPECT_EQ(plans[i]["environment"], envs[i]["name"]);
+    double dot = 0, length = 0;
+    for (int f = 0; f < 5; ++f) {
+      double phi = plans[i]["features"][names[f]].get<double>();
+      EXPECT_GE(phi, 0.0);
+      dot += theta[f] * phi;
+      length += phi;
+    }
+    EXPECT_NEAR(plans[i]["reward"].get<double>(), dot, 1e-9);
+    EXPECT_LT(dot, 0.0);  // every step costs
+    const auto& path = plans[i]["trajectory"]["path"];
+    ASSERT_GE(path.size(), 2u);
+    EXPECT_EQ(path.front(), envs[i]["start"]);
+    EXPECT_EQ(path.back(), envs[i]["goal"]);
+    // Path length: straight steps 1, diagonals sqrt(2); the features sum to it.
+    double walked = 0;
+    for (std::size_t s = 1; s < path.size(); ++s) {
+      int dr = std::abs(path[s][0].get<int>() - path[s - 1][0].get<int>());
+      int dc = std::abs(path[s][1].get<int>() - path[s - 1][1].get<int>());
+      ASSERT_EQ(std::max(dr, dc), 1);
+      walked += (dr && dc) ? std::sqrt(2.0) : 1.0;
+    }
+    EXPECT_NEAR(length, walked, 1e-9);
+  }
+  // Without -o the same plans go to standard output.
+  Result s = run("plan -w '" + kTrain5 + "' --weights truth.json");
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_EQ(ird::json::parse(s.out), out);
+}
+
+TEST_F(Cli, TablesDoNotDependOnThreads) {
+  Result one = run("tables -w '" + kTrain5 + "' -m 300 --seed 3 --threads 1 -o t1.json");
+  ASSERT_EQ(one.code, 0) << one.err;
+  Result two = run("tables -w '" + kTrain5 + "' -m 300 --seed 3 --threads 2 -o t2.json");
+  ASSERT_EQ(two.code, 0) << two.err;
+  std::string a = read("t1.json"), b = read("t2.json");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  ird::json t = ird::json::parse(a);
+  EXPECT_EQ(t["format"], "ird.proxy_tables");
+  EXPECT_EQ(t["proxies"].size(), 300u);
+  EXPECT_EQ(t["tables"].size(), 5u);
+  // A different seed draws different proxies.
+  ASSERT_EQ(run("tables -w '" + kTrain5 + "' -m 300 --seed 4 --threads 2 -o t3.json").code, 0);
+  EXPECT_NE(read("t3.json"), a);
+}
+
+TEST_F(Cli, FullPipeline) {
+  write("truth.json", weights(-0.1, -0.35, -0.5, -0.7, -0.95));
+  const std::string w = "-w '" + kTrain5 + "'";
+  Result design = run("design " + w + " --truth truth.json --candidates 300 --seed 2 -o proxies.json");
+  ASSERT_EQ(design.code, 0) << design.err;
+  ird::json proxies = ird::json::parse(read("proxies.json"));
+  EXPECT_EQ(proxies["mode"], "independent");
+  EXPECT_EQ(proxies["proxies"].size(), 5u);
+
+  Result tables = run("tables " + w + " -m 500 -o tables.json");
+  ASSERT_EQ(tables.code, 0) << tables.err;
+
+  Result infer = run("infer " + w + " -p proxies.json -t tables.json --samples 200 --warmup 200 -o posterior.json");
+  ASSERT_EQ(infer.code, 0) << infer.err;
+  ird::json post = ird::json::parse(read("posterior.json"));
+  EXPECT_EQ(post["format"], "ird.posterior");
+  EXPECT_EQ(post["draws"].size(), 4u * 200u);  // default 4 chains
+  for (const auto& d : post["draws"])
+    for (const auto& x : d) {
+      EXPECT_GE(x.get<double>(), -1.0);
+      EXPECT_LE(x.get<double>(), -0.05);
+    }
+
+  Result eval = run("evaluate " + w + " --truth truth.json --posterior posterior.json --weights truth.json -n 5 -o regret.json");
+  ASSERT_EQ(eval.code, 0) << eval.err;
+  // A header and one row per policy: the truth as is, the posterior's mean and risk-averse plans.
+  std::vector<std::string> lines;
+  std::istringstream in(eval.out);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4u) << eval.out;
+  EXPECT_NE(lines[0].find("regret"), std::string::npos) << eval.out;
+  EXPECT_EQ(lines[1].rfind("truth", 0), 0u) << eval.out;
+  EXPECT_EQ(lines[2].rfind("posterior, mean", 0), 0u) << eval.out;
+  EXPECT_EQ(lines[3].rfind("posterior, risk-averse", 0), 0u) << eval.out;
+  ird::json regret = ird::json::parse(read("regret.json"));
+  ASSERT_EQ(regret["regret"].size(), 3u);
+  EXPECT_NEAR(regret["regret"][0]["mean"].get<double>(), 0.0, 1e-9);  // the truth has no regret
+  for (const auto& row : regret["regret"]) {
+    EXPECT_EQ(row["per_environment"].size(), 5u);
+    EXPECT_GE(row["mean"].get<double>(), -1e-9);
+  }
+
+  // The same files feed the next steps strictly: a posterior is not a weights file.
+  expect_input_error("evaluate " + w + " --truth posterior.json --weights truth.json -n 2", {"posterior.json: format"});
+}
+
+}  // namespace
