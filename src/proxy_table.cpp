@@ -123,7 +123,12 @@ std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, con
       std::string ti = tr.path("trajectories") + "[" + std::to_string(i) + "]";
       ObjectReader rr(trajs[i], ti);
       t.trajectories.push_back(envs[e]->parse_trajectory(rr.required("trajectory"), rr.path("trajectory")));
-      t.features.row(static_cast<Eigen::Index>(i)) = require_vector(rr.required("features"), rr.path("features"), k).transpose();
+      Vector phi = require_vector(rr.required("features"), rr.path("features"), k);
+      // The stored features must be those of the stored trajectory: the likelihood uses them.
+      if ((phi - envs[e]->features(*t.trajectories.back())).cwiseAbs().maxCoeff() > 1e-9)
+        throw InputError(rr.path("features") + ": do not match the trajectory's features in \"" +
+                         envs[e]->name() + "\"");
+      t.features.row(static_cast<Eigen::Index>(i)) = phi.transpose();
       t.counts.push_back(static_cast<int>(rr.integer("count", 1, m)));
       total += t.counts.back();
       rr.finish();

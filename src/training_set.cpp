@@ -20,12 +20,20 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
     // Draw environments one at a time, rejecting single ones early (cheap) ...
     envs.clear();
     std::set<std::vector<bool>> shown;
-    int guard = 0;
+    int guard = 0, alike_in_a_row = 0;
     while (static_cast<int>(envs.size()) < o.count && guard++ < 100 * o.count) {
       auto env = domain.random_environment(rng, "train-" + std::to_string(envs.size() + 1));
       if (o.distinct_terrain_sets && !env->features_present().empty() &&
-          !shown.insert(env->features_present()).second)
+          !shown.insert(env->features_present()).second) {
+        // Every draw repeats a feature set already shown: there are not enough distinct ones.
+        if (++alike_in_a_row >= 1000) {
+          summary.message = "could not find " + std::to_string(o.count) +
+                            " environments that show different sets of features";
+          return {std::move(envs), summary};
+        }
         continue;
+      }
+      alike_in_a_row = 0;
       EnvironmentSet one;
       one.push_back(std::move(env));
       auto table = build_tables(one, proxies, {o.threads, false});
@@ -45,6 +53,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
     }
   }
   summary.attempts = o.max_attempts;
+  summary.message = "no set met the bounds in " + std::to_string(o.max_attempts) + " attempts";
   return {std::move(envs), summary};
 }
 

@@ -18,3 +18,6 @@ ird_add_test(test_core proxy_table_test.cpp evaluation_test.cpp experiment_test.
 ird_add_test(test_io io/json_reader_test.cpp io/formats_test.cpp)
 ird_add_test(test_cli cli/cli_test.cpp)
 add_dependencies(test_cli ird_cli)
+
+# JSON Schemas of every file format: bundled examples and fresh CLI outputs (docs/schemas/).
+add_test(NAME schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schemas/validate.sh $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR})

@@ -61,7 +61,7 @@ const CLI::Validator kPositiveNumber(
     "POSITIVE");
 
 void add_out(CLI::App& app, Common& c, bool required = false) {
-  auto* o = app.add_option("-o,--out", c.out, "Output JSON file (default: standard output)");
+  auto* o = app.add_option("-o,--out", c.out, required ? "Output JSON file" : "Output JSON file (default or '-': standard output)");
   if (required) o->required();
 }
 void add_seed(CLI::App& app, Common& c) {
@@ -102,12 +102,12 @@ Command add_generate(CLI::App& app) {
   struct State : Common {
     std::string spec, truth;
     int count = 100;
-    bool training = false;
+    bool training = false, allow_alike = false;
     TrainingSetOptions t;
   };
   auto s = std::make_shared<State>();
   app.add_option("--spec", s->spec, "Domain settings JSON ({\"kind\": \"grid\", ...}); default: the grid defaults");
-  app.add_option("-n,--count", s->count, "Number of environments")->check(CLI::Range(1, 1000000))->capture_default_str();
+  app.add_option("-n,--count", s->count, "Number of environments (default: 100, or 5 with --training)")->check(CLI::Range(1, 1000000));
   app.add_flag("--training", s->training, "Draw a training set by rejection (needs --truth)");
   app.add_option("--truth", s->truth, "True weights file (for --training)");
   app.add_option("--proxies", s->t.proxies, "Proxies for feasible-set estimates")->check(CLI::Range(1, 10000000))->capture_default_str();
@@ -116,10 +116,12 @@ Command add_generate(CLI::App& app) {
   app.add_option("--min-intersection", s->t.min_intersection, "Reject sets below this intersection")->capture_default_str();
   app.add_option("--max-intersection", s->t.max_intersection, "Reject sets above this intersection")->capture_default_str();
   app.add_option("--max-attempts", s->t.max_attempts, "Give up after this many sets")->check(CLI::Range(1, 1000000))->capture_default_str();
+  app.add_flag("--allow-alike", s->allow_alike, "With --training: allow environments showing the same set of terrains");
   add_seed(app, *s);
   add_threads(app, *s);
   add_out(app, *s);
-  return [s] {
+  return [s, &app] {
+    s->t.distinct_terrain_sets = !s->allow_alike;
     auto domain = s->spec.empty() ? make_domain(json{{"kind", "grid"}}, "default grid")
                                   : make_domain(read_json_file(s->spec), s->spec);
     EnvironmentSet envs;
@@ -133,13 +135,13 @@ Command add_generate(CLI::App& app) {
       };
       bounds(s->t.min_feasible, s->t.max_feasible, "--min-feasible/--max-feasible");
       bounds(s->t.min_intersection, s->t.max_intersection, "--min-intersection/--max-intersection");
-      s->t.count = s->count;
+      s->t.count = app.count("--count") ? s->count : 5;
       s->t.seed = s->seed;
       s->t.threads = s->threads;
       auto [set, summary] = generate_training_set(*domain, read_weights(s->truth, *domain), s->t);
       if (!summary.success)
-        throw InputError("generate: no training set met the bounds in " + std::to_string(summary.attempts) +
-                         " attempts; widen --min/--max-feasible or --min/--max-intersection");
+        throw InputError("generate: " + summary.message +
+                         "; widen --min/--max-feasible or --min/--max-intersection, lower --count, or --allow-alike");
       std::cerr << "training set accepted after " << summary.attempts << " attempts; intersection "
                 << summary.intersection << "\n";
       envs = std::move(set);
@@ -247,7 +249,7 @@ Command add_infer(CLI::App& app) {
     World w = read_world(s->world);
     const Domain& d = *w.domain;
     ProxySet p = parse_proxies(read_json_file(s->proxies), s->proxies, env_names(w), d.feature_names(), d.proxy_space());
-    auto tables = load_or_build_tables(s->tables, w, s->table_size, derive_seed(s->seed, 10), s->threads);
+    auto tables = load_or_build_tables(s->tables, w, s->table_size, s->seed, s->threads);
     Prior prior = s->prior.empty() ? Prior::uniform(d.proxy_space())
                                    : parse_prior(read_json_file(s->prior), s->prior, d.proxy_space(), d.feature_names());
     s->so.seed = s->seed;
@@ -276,7 +278,7 @@ Command add_evaluate(CLI::App& app) {
   app.add_option("--test", s->test, "Test environments file (default: --test-count random ones)");
   app.add_option("-n,--test-count", s->test_count, "Random test environments")->check(CLI::Range(1, 1000000))->capture_default_str();
   app.add_option("--posterior", s->posteriors, "Posterior file; adds its mean and risk-averse plans (repeatable)");
-  app.add_option("--weights", s->weights, "Weights file planned as is, e.g. a nominal joint proxy (repeatable)");
+  app.add_option("--weights", s->weights, "Weights file, or a joint design (ird.proxies), planned as is: nominal (repeatable)");
   app.add_option("--risk-samples", s->risk.samples, "Posterior draws for risk-averse planning")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--risk-quantile", s->risk.quantile, "Lower quantile maximised")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--plot", s->plot, "Also write the regret comparison as SVG");
@@ -301,7 +303,15 @@ Command add_evaluate(CLI::App& app) {
     std::vector<Policy> policies;
     auto risk = s->risk;
     for (const auto& f : s->weights) {
-      auto theta = std::make_shared<Vector>(read_weights(f, d));
+      json j = read_json_file(f);
+      // A joint design file (ird.proxies, mode joint) is a set of weights too.
+      const bool design = j.is_object() && j.contains("format") && j["format"] == "ird.proxies";
+      if (design && j.contains("mode") && j["mode"] == "independent")
+        throw InputError(f + ": mode: --weights needs one set of weights; an independent design has one per "
+                         "environment (infer a posterior from it and pass --posterior)");
+      auto theta = std::make_shared<Vector>(
+          design ? parse_proxies(j, f, env_names(w), d.feature_names(), d.proxy_space()).proxies.at(0)
+                 : parse_weights(j, f, d.feature_names(), d.proxy_space()));
       policies.push_back({std::filesystem::path(f).stem().string(), [theta](const Environment& e) { return e.plan(*theta); }});
     }
     for (const auto& f : s->posteriors) {
@@ -314,7 +324,8 @@ Command add_evaluate(CLI::App& app) {
                           }});
     }
     RegretReport r = evaluate_regret(tests, truth, policies, s->threads, true);
-    std::cout << regret_table(r);
+    const bool json_to_stdout = s->out == "-";
+    (json_to_stdout ? std::cerr : std::cout) << regret_table(r);
     if (!s->plot.empty()) write_text_file(s->plot, regret_svg(r, "regret on " + std::to_string(tests.size()) + " test environments"));
     json rows = json::array();
     Vector mean = r.mean(), sd = r.sd();

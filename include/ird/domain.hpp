@@ -40,6 +40,8 @@ class Environment {
   /// Optimal trajectory under reward θ·φ; θ has k entries inside the domain's proxy space
   /// (throws InputError otherwise, or when the task is infeasible, e.g. an unreachable goal).
   virtual Plan plan(const Vector& theta) const = 0;
+  /// φ of a trajectory of this environment (e.g. one read back from a file).
+  virtual Vector features(const Trajectory& t) const = 0;
   /// Distance between two trajectories of this environment (0 for identical ones).
   virtual double distance(const Trajectory& a, const Trajectory& b) const = 0;
   /// Reads a trajectory written by Trajectory::to_json; `where` names it in errors.

@@ -25,6 +25,7 @@ struct TrainingSetOptions {
 
 struct TrainingSetSummary {
   bool success = false;
+  std::string message;  ///< why it failed
   int attempts = 0;
   std::vector<double> feasible;  ///< per environment of the accepted set
   double intersection = 0;

@@ -210,6 +210,10 @@ Plan GridEnvironment::plan(const Vector& theta) const {
   return {std::make_shared<GridPath>(std::move(path)), std::move(phi)};
 }
 
+Vector GridEnvironment::features(const Trajectory& t) const {
+  return path_features(dynamic_cast<const GridPath&>(t).cells());
+}
+
 double GridEnvironment::distance(const Trajectory& a, const Trajectory& b) const {
   // Jaccard distance between the sets of directed moves: 0 exactly for identical simple paths.
   if (a.key() == b.key()) return 0.0;

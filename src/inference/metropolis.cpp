@@ -176,10 +176,14 @@ SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
   }
   if (s.mean_acceptance() < o.min_acceptance) {
     s.status = SamplerSummary::Status::kLowAcceptance;
-    s.message = "acceptance below " + std::to_string(o.min_acceptance);
+    std::ostringstream m;
+    m << "acceptance below " << o.min_acceptance << "; lower initial_scale or lengthen warm-up";
+    s.message = m.str();
   } else if (!(s.rhat.array() <= o.max_rhat).all()) {
     s.status = SamplerSummary::Status::kNotConverged;
-    s.message = "split R-hat above " + std::to_string(o.max_rhat) + "; run longer chains";
+    std::ostringstream m;
+    m << "split R-hat above " << o.max_rhat << "; run longer chains";
+    s.message = m.str();
   }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

@@ -102,6 +102,7 @@ PosteriorFile parse_posterior(const json& j, const std::string& where, const std
   PosteriorFile f;
   f.mode = parse_mode(r.string("mode"), r.path("mode"));
   f.beta = r.number("beta");
+  if (!(f.beta > 0)) throw InputError(r.path("beta") + ": expected a positive number");
   const json& feats = r.required("features");
   if (feats != json(names)) throw InputError(r.path("features") + ": expected " + json(names).dump() + ", got " + feats.dump());
   r.required("mean");  // derived from draws; read for completeness, recomputed below

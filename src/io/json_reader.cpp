@@ -79,6 +79,14 @@ void write_json_file(const std::string& path, const json& j) { write_text_file(p
 void write_text_file(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   fs::path target(path);
+  std::error_code status_ec;
+  auto status = fs::status(target, status_ec);
+  if (fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status)) {
+    // A device or pipe (e.g. /dev/null, /dev/stdout): write straight to it, never replace it.
+    std::ofstream out(path);
+    if (!(out << text)) throw InputError(path + ": write failed");
+    return;
+  }
   if (target.has_parent_path()) {
     std::error_code ec;
     fs::create_directories(target.parent_path(), ec);

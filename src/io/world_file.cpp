@@ -43,7 +43,7 @@ json world_json(const Domain& domain, const EnvironmentSet& environments) {
 }
 
 std::string fingerprint(const Environment& env) {
-  // FNV-1a over the canonical dump (nlohmann sorts object keys, so the dump is canonical).
+  // FNV-1a over the dump of to_json(), whose fields come in a fixed order.
   std::string text = env.to_json().dump();
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;

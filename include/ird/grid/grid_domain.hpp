@@ -54,6 +54,7 @@ class GridEnvironment final : public Environment {
 
   const std::string& name() const override { return name_; }
   Plan plan(const Vector& theta) const override;
+  Vector features(const Trajectory& t) const override;
   double distance(const Trajectory& a, const Trajectory& b) const override;
   std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
                                                      const std::string& where) const override;

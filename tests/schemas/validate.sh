@@ -1,0 +1,177 @@
+#!/usr/bin/env bash
+# Schema test: validates the bundled examples and fresh outputs of every `ird` subcommand
+# against docs/schemas/*.schema.json (JSON Schema draft 2020-12). Prints one line per file;
+# exits non-zero on any validation error, a failing command, an invalid schema, a schema
+# property without a "description", or a schema that no file exercised.
+#
+# Usage: tests/schemas/validate.sh IRD_CLI [SOURCE_DIR]
+#   IRD_CLI     the built `ird` binary
+#   SOURCE_DIR  the repository (default: two folders up from this script); its docs/schemas/
+#               and examples/grid/ are used
+# Needs Debian's /usr/bin/python3 with python3-jsonschema (scripts/setup.sh installs it).
+set -euo pipefail
+
+cli=${1:?usage: validate.sh IRD_CLI [SOURCE_DIR]}
+src=${2:-$(dirname "${BASH_SOURCE[0]}")/../..}
+# Absolute paths: the commands run in a temporary folder.
+cli=$(cd "$(dirname "$cli")" && pwd)/$(basename "$cli")
+src=$(cd "$src" && pwd)
+py=/usr/bin/python3
+schemas="$src/docs/schemas"
+examples="$src/examples/grid"
+
+if ! "$py" -c 'import jsonschema' 2>/dev/null; then
+  echo "validate.sh: $py cannot import jsonschema; run scripts/setup.sh (python3-jsonschema)" >&2
+  exit 1
+fi
+[ -x "$cli" ] || { echo "validate.sh: $cli is not an executable" >&2; exit 1; }
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+
+# run ARGS...: runs `ird ARGS...`, stdout and stderr kept aside; a failure stops the test.
+run() {
+  local rc=0
+  "$cli" "$@" >"$tmp/cmd.out" 2>"$tmp/cmd.err" || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    echo "FAIL  ird $* exited with $rc"
+    sed 's/^/      /' "$tmp/cmd.err"
+    exit 1
+  fi
+}
+
+# Inputs written by hand, as a user would.
+cat >truth.json <<'JSON'
+{"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}}
+JSON
+cat >spec.json <<'JSON'
+{"kind": "grid", "random": {"rows": 8, "cols": 10, "patches": 8, "wall_fraction": 0.1}}
+JSON
+cat >prior.json <<'JSON'
+{"kind": "gaussian",
+ "mean": {"road": -0.5, "grass": -0.5, "sand": -0.5, "water": -0.5, "lava": -0.5},
+ "sd": {"road": 0.5, "grass": 0.5, "sand": 0.5, "water": 0.5, "lava": 0.5}}
+JSON
+
+# Fresh outputs of every subcommand, small enough to take seconds.
+run generate -n 3 --seed 3 -o world.json
+run generate --spec spec.json -n 2 -o walls.json
+run generate --training -n 3 --proxies 500 --truth truth.json -o training.json
+run plan -w world.json --weights truth.json -o plans.json
+run tables -w world.json -m 200 -o tables.json
+run design -w world.json --truth truth.json --candidates 500 -o proxies_independent.json
+run design -w world.json --truth truth.json --candidates 500 --mode joint --joint-beta 4 -o proxies_joint.json
+run infer -w world.json -p proxies_independent.json -t tables.json --samples 100 --warmup 100 -o posterior_independent.json
+run infer -w world.json -p proxies_joint.json -m 200 --samples 100 --warmup 100 --prior prior.json -o posterior_joint.json
+run evaluate -w world.json --truth truth.json -n 5 --weights truth.json \
+    --posterior posterior_independent.json --posterior posterior_joint.json -o regret.json
+run feasible -w world.json --truth truth.json -m 200 -o feasible.json
+run demo --out-dir demo -n 5
+
+# SCHEMA[#POINTER]  FILE  LABEL (a pointer validates against a part of a schema).
+cat >pairs.txt <<LIST
+environments $examples/train5.json examples/grid/train5.json
+experiment $examples/demo.json examples/grid/demo.json
+environments world.json ird-generate
+environments walls.json ird-generate-spec
+environments#/\$defs/grid_domain spec.json hand-written-spec
+environments training.json ird-generate-training
+weights truth.json hand-written-weights
+plans plans.json ird-plan
+proxy_tables tables.json ird-tables
+proxies proxies_independent.json ird-design-independent
+proxies proxies_joint.json ird-design-joint
+experiment#/properties/prior prior.json hand-written-prior
+posterior posterior_independent.json ird-infer-independent
+posterior posterior_joint.json ird-infer-joint
+regret regret.json ird-evaluate
+feasible_sets feasible.json ird-feasible
+experiment_result demo/results.json ird-demo-results
+LIST
+
+"$py" - "$schemas" pairs.txt <<'PY'
+import json, os, sys
+import jsonschema
+
+schema_dir, pairs_file = sys.argv[1], sys.argv[2]
+failed = False
+Validator = jsonschema.Draft202012Validator
+
+def lint(node, where, root):
+    """Every entry of every "properties" map has a description (its own or its $ref target's)."""
+    bad = []
+    if isinstance(node, dict):
+        for name, sub in (node.get("properties") or {}).items():
+            target = sub
+            if isinstance(sub, dict) and "description" not in sub and "$ref" in sub:
+                ref = sub["$ref"]
+                if ref.startswith("#/"):
+                    target = root
+                    for part in ref[2:].split("/"):
+                        target = target.get(part, {})
+            if not (isinstance(target, dict) and "description" in target):
+                bad.append(f"{where}/properties/{name}")
+        for key, sub in node.items():
+            bad += lint(sub, f"{where}/{key}", root)
+    elif isinstance(node, list):
+        for i, sub in enumerate(node):
+            bad += lint(sub, f"{where}/{i}", root)
+    return bad
+
+schemas = {}
+for name in sorted(os.listdir(schema_dir)):
+    if not name.endswith(".schema.json"):
+        continue
+    path = os.path.join(schema_dir, name)
+    try:
+        with open(path) as f:
+            s = json.load(f)
+        Validator.check_schema(s)
+    except Exception as e:  # malformed JSON or an invalid schema
+        print(f"FAIL  schema {name}: {e}".splitlines()[0])
+        failed = True
+        continue
+    for where in lint(s, "#", s):
+        print(f"FAIL  schema {name}: {where} has no description")
+        failed = True
+    schemas[name[: -len(".schema.json")]] = s
+
+used = set()
+for line in open(pairs_file):
+    if not line.strip():
+        continue
+    spec, rest = line.split(None, 1)
+    path, label = rest.rsplit(None, 1)  # the path may contain spaces
+    name, _, pointer = spec.partition("#")
+    used.add(name)
+    if name not in schemas:
+        print(f"FAIL  {label}: no valid schema {name}.schema.json")
+        failed = True
+        continue
+    root = schemas[name]
+    sub = root
+    for part in pointer.strip("/").split("/") if pointer else []:
+        sub = sub[part]
+    validator = Validator(sub, resolver=jsonschema.RefResolver.from_schema(root))
+    try:
+        with open(path) as f:
+            instance = json.load(f)
+    except Exception as e:
+        print(f"FAIL  {label} ({path}): cannot read JSON: {e}")
+        failed = True
+        continue
+    errors = sorted(validator.iter_errors(instance), key=lambda e: list(e.absolute_path))
+    if errors:
+        failed = True
+        print(f"FAIL  {label} against {spec}: {len(errors)} error(s)")
+        for e in errors[:5]:
+            print(f"      at {e.json_path}: {e.message[:300]}")
+    else:
+        print(f"ok    {label} against {spec}")
+
+for name in sorted(set(schemas) - used):
+    print(f"FAIL  schema {name}.schema.json: no file was validated against it")
+    failed = True
+sys.exit(1 if failed else 0)
+PY
