@@ -56,7 +56,7 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
   os << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << height
      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
   os << "<text x='" << width / 2 << "' y='24' text-anchor='middle' font-size='15'>" << escape(title) << "</text>\n";
-  // Axis with five ticks.
+  // Axis with a tick per step.
   os << "<line x1='" << left << "' y1='" << top << "' x2='" << left << "' y2='" << bottom << "' stroke='black'/>\n";
   for (int t = 0; t <= ticks; ++t) {
     double v = ymin + step * t;

@@ -73,8 +73,12 @@ void add_threads(CLI::App& app, Common& c) {
 }
 
 void emit(const Common& c, const json& j) {
-  if (c.out.empty() || c.out == "-") std::cout << j.dump(1) << "\n";
-  else write_json_file(c.out, j);
+  if (c.out.empty() || c.out == "-") {
+    std::cout << j.dump(1) << "\n" << std::flush;
+    if (!std::cout) throw InputError("standard output: write failed");
+  } else {
+    write_json_file(c.out, j);
+  }
 }
 
 Vector read_weights(const std::string& path, const Domain& d) {
@@ -285,6 +289,7 @@ Command add_evaluate(CLI::App& app) {
   add_seed(app, *s);
   add_threads(app, *s);
   add_out(app, *s);
+  app.get_option("--out")->description("Output JSON file ('-': standard output; default: none, only the table)");
   return [s] {
     World w = read_world(s->world);
     const Domain& d = *w.domain;

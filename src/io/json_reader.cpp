@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 
@@ -80,18 +81,23 @@ void write_text_file(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   fs::path target(path);
   std::error_code status_ec;
+  // A symbolic link: replace the file it points to, keep the link.
+  if (fs::is_symlink(fs::symlink_status(target, status_ec))) target = fs::weakly_canonical(target, status_ec);
   auto status = fs::status(target, status_ec);
   if (fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status)) {
     // A device or pipe (e.g. /dev/null, /dev/stdout): write straight to it, never replace it.
-    std::ofstream out(path);
-    if (!(out << text)) throw InputError(path + ": write failed");
+    std::ofstream out(target);
+    out << text;
+    out.flush();
+    if (!out) throw InputError(path + ": write failed");
     return;
   }
   if (target.has_parent_path()) {
     std::error_code ec;
     fs::create_directories(target.parent_path(), ec);
   }
-  std::string tmp = path + ".tmp";
+  // A temporary name of our own (pid), so concurrent writers and the user's files never collide.
+  std::string tmp = target.string() + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp);
     if (!out) throw InputError(path + ": cannot open file for writing");
