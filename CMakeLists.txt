@@ -13,6 +13,9 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+# Ipopt (Debian's coinor-libipopt-dev) solves the arm planner's convex subproblems.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # Warnings are errors in our own code, so "clean" stays true. -Wrestrict is off: g++ 12 at -O3
 # reports false positives inside std::string concatenation (GCC bug 105329).

@@ -18,9 +18,15 @@ add_library(ird
   inference/diagnostics.cpp
   inference/metropolis.cpp
   inference/posterior.cpp
+  arm/kinematics.cpp
+  arm/scene.cpp
+  arm/scene_io.cpp
+  arm/features.cpp
+  arm/planner.cpp
+  arm/arm_domain.cpp
 )
 add_library(ird::ird ALIAS ird)
 target_include_directories(ird PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_compile_features(ird PUBLIC cxx_std_20)
 target_link_libraries(ird PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE ird_warnings)
+                      PRIVATE ird_warnings PkgConfig::IPOPT)

@@ -1,5 +1,10 @@
 #include "ird/proxy_table.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
 #include <unordered_map>
 
 #include "ird/io/world_file.hpp"
@@ -18,22 +23,104 @@ ProxySamples sample_proxies(const Box& box, int count, std::uint64_t seed) {
   return s;
 }
 
+namespace {
+
+// Plans slots [lo, hi) of the (environment, proxy) grid.
+void plan_slots(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<Plan>& plans, int lo, int hi,
+                Progress* progress) {
+  const int m = proxies.size();
+  for (int idx = lo; idx < hi; ++idx) {
+    plans[idx] = envs[idx / m]->plan(proxies.weights.row(idx % m).transpose());
+    if (progress) progress->advance();
+  }
+}
+
+// For planners that are not thread-safe: workers-1 forked processes each plan a contiguous
+// share and write it to a temporary file as JSON; this process plans the first share, then
+// reads the others back through Environment::parse_trajectory. Same results as one process.
+void plan_in_processes(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<Plan>& plans,
+                       int workers, Progress& progress) {
+  const int total = static_cast<int>(plans.size()), m = proxies.size();
+  workers = std::max(1, std::min(workers, total));
+  auto share = [&](int w) { return std::make_pair(total * w / workers, total * (w + 1) / workers); };
+  std::vector<std::pair<pid_t, std::string>> children;
+  for (int w = 1; w < workers; ++w) {
+    char name[] = "/tmp/ird-plans-XXXXXX";
+    int fd = mkstemp(name);
+    if (fd < 0) throw InputError("proxy tables: cannot create a temporary file for a worker process");
+    close(fd);
+    std::fflush(nullptr);
+    pid_t pid = fork();
+    if (pid == 0) {  // child: plan its share, write it, leave without running destructors
+      int status = 0;
+      try {
+        auto [lo, hi] = share(w);
+        plan_slots(envs, proxies, plans, lo, hi, nullptr);
+        json out = json::array();
+        for (int i = lo; i < hi; ++i) out.push_back({{"t", plans[i].trajectory->to_json()}, {"f", to_json_array(plans[i].features)}});
+        std::ofstream(name) << out.dump();
+      } catch (const std::exception& e) {
+        std::ofstream(name) << json{{"error", e.what()}}.dump();
+        status = 2;
+      }
+      _exit(status);
+    }
+    if (pid < 0) throw InputError("proxy tables: cannot start a worker process");
+    children.emplace_back(pid, name);
+  }
+  std::exception_ptr error;
+  try {
+    auto [lo, hi] = share(0);
+    plan_slots(envs, proxies, plans, lo, hi, &progress);
+  } catch (...) {
+    error = std::current_exception();
+  }
+  // Collect every child (always, so none is left behind), then read their shares.
+  for (std::size_t c = 0; c < children.size(); ++c) {
+    int status = 0;
+    waitpid(children[c].first, &status, 0);
+    const std::string& file = children[c].second;
+    if (!error) {
+      try {
+        json in = read_json_file(file);
+        if (in.is_object()) throw InputError(in.value("error", std::string("worker process failed")));
+        auto [lo, hi] = share(static_cast<int>(c) + 1);
+        for (int i = lo; i < hi; ++i) {
+          const Environment& env = *envs[i / m];
+          const json& item = in.at(i - lo);
+          plans[i].trajectory = env.parse_trajectory(item.at("t"), "worker plan");
+          plans[i].features = require_vector(item.at("f"), "worker plan", static_cast<int>(proxies.weights.cols()));
+        }
+        progress.advance(hi - lo);
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
+    std::remove(file.c_str());
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
 std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
                                      const TableOptions& options) {
   const int n_env = static_cast<int>(envs.size()), m = proxies.size();
   // Plan every (environment, proxy) pair into its own slot: order-independent results.
   std::vector<Plan> plans(static_cast<std::size_t>(n_env) * m);
   Progress progress("planning proxies", static_cast<long>(plans.size()), options.progress);
-  const int chunk = 256;  // amortise scheduling over a few hundred fast planner calls
-  const int n_chunks = (static_cast<int>(plans.size()) + chunk - 1) / chunk;
-  parallel_for(n_chunks, options.threads, [&](int c) {
-    int lo = c * chunk, hi = std::min<int>(lo + chunk, static_cast<int>(plans.size()));
-    for (int idx = lo; idx < hi; ++idx) {
-      const Environment& env = *envs[idx / m];
-      plans[idx] = env.plan(proxies.weights.row(idx % m).transpose());
-    }
-    progress.advance(hi - lo);
-  });
+  bool threads_ok = true;
+  for (const auto& e : envs) threads_ok = threads_ok && e->concurrent_planning();
+  if (threads_ok) {
+    const int chunk = 256;  // amortise scheduling over a few hundred fast planner calls
+    const int n_chunks = (static_cast<int>(plans.size()) + chunk - 1) / chunk;
+    parallel_for(n_chunks, options.threads, [&](int c) {
+      int lo = c * chunk, hi = std::min<int>(lo + chunk, static_cast<int>(plans.size()));
+      plan_slots(envs, proxies, plans, lo, hi, &progress);
+    });
+  } else {
+    plan_in_processes(envs, proxies, plans, resolve_threads(options.threads), progress);
+  }
   progress.finish();
 
   // Deduplicate per environment, sequentially, in proxy order (deterministic).

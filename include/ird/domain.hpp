@@ -47,6 +47,9 @@ class Environment {
   /// Reads a trajectory written by Trajectory::to_json; `where` names it in errors.
   virtual std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
                                                              const std::string& where) const = 0;
+  /// False when plan() must not run on several threads at once (e.g. a solver with global
+  /// state); proxy tables are then built in worker processes instead of threads.
+  virtual bool concurrent_planning() const { return true; }
   /// Which features occur here (the paper varies how many are present); empty: all of them.
   virtual std::vector<bool> features_present() const { return {}; }
   /// The environment in the domain's JSON format (round-trips through Domain::parse_environment).

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <set>
 
+#include "ird/arm/arm_domain.hpp"
 #include "ird/grid/grid_domain.hpp"
 
 namespace ird {
@@ -11,7 +12,8 @@ std::shared_ptr<const Domain> make_domain(const json& spec, const std::string& w
   ObjectReader r(spec, where);
   std::string kind = r.string("kind");
   if (kind == "grid") return std::make_shared<grid::GridDomain>(grid::GridDomain::parse_spec(spec, where), where);
-  throw InputError(r.path("kind") + ": unknown domain \"" + kind + "\" (expected \"grid\")");
+  if (kind == "arm") return std::make_shared<arm::ArmDomain>(arm::ArmDomain::parse_spec(spec, where), where);
+  throw InputError(r.path("kind") + ": unknown domain \"" + kind + "\" (expected \"grid\" or \"arm\")");
 }
 
 World parse_world(const json& j, const std::string& where) {

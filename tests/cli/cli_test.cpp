@@ -275,8 +275,8 @@ TEST_F(Cli, DuplicatedEnvironmentNames) {
 TEST_F(Cli, EmptyWorldAndBadDomain) {
   write("empty.json", world(""));
   expect_input_error("plan -w empty.json --weights weights.json", {"empty.json: environments", "at least one"});
-  write("dom.json", R"({"format": "ird.environments", "domain": {"kind": "arm"}, "environments": []})");
-  expect_input_error("plan -w dom.json --weights weights.json", {"dom.json: domain.kind", "unknown domain \"arm\""});
+  write("dom.json", R"({"format": "ird.environments", "domain": {"kind": "hexgrid"}, "environments": []})");
+  expect_input_error("plan -w dom.json --weights weights.json", {"dom.json: domain.kind", "unknown domain \"hexgrid\""});
 }
 
 // --- flags -----------------------------------------------------------------------------------

@@ -68,6 +68,12 @@ run evaluate -w world.json --truth truth.json -n 5 --weights truth.json \
     --posterior posterior_independent.json --posterior posterior_joint.json -o regret.json
 run feasible -w world.json --truth truth.json -m 200 -o feasible.json
 run demo --out-dir demo -n 5
+# Each bundled arm scene, and a random one, against the scene schema.
+"$py" -c 'import json, sys
+w = json.load(open(sys.argv[1]))
+for i, e in enumerate(w["environments"]): json.dump(e, open("arm_scene_%d.json" % i, "w"))' "$(dirname "$examples")/arm/train3.json"
+run generate --spec <(echo '{"kind": "arm"}') -n 1 --seed 4 -o arm_world.json
+"$py" -c 'import json; json.dump(json.load(open("arm_world.json"))["environments"][0], open("arm_scene_random.json", "w"))'
 
 # SCHEMA[#POINTER]  FILE  LABEL (a pointer validates against a part of a schema).
 cat >pairs.txt <<LIST
@@ -88,6 +94,10 @@ posterior posterior_joint.json ird-infer-joint
 regret regret.json ird-evaluate
 feasible_sets feasible.json ird-feasible
 experiment_result demo/results.json ird-demo-results
+arm_scene arm_scene_0.json examples/arm/train3.json[0]
+arm_scene arm_scene_1.json examples/arm/train3.json[1]
+arm_scene arm_scene_2.json examples/arm/train3.json[2]
+arm_scene arm_scene_random.json ird-generate-arm
 LIST
 
 "$py" - "$schemas" pairs.txt <<'PY'

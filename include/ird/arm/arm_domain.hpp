@@ -1,0 +1,80 @@
+// The arm as a domain: environments are scenes, planning is the TrajOpt-style optimiser, and
+// trajectories are compared by the mean distance between their end-effector paths.
+#pragma once
+
+#include <memory>
+
+#include "ird/arm/planner.hpp"
+#include "ird/domain.hpp"
+
+namespace ird::arm {
+
+struct ArmSpec {
+  double weight_min = -1.0;         ///< proxy space: every weight in [weight_min, weight_max]
+  double weight_max = 1.0;
+  double feasible_epsilon = 0.05;   ///< m: mean end-effector distance that counts as the same behaviour
+  PlannerOptions planner;
+  void validate(const std::string& where) const;
+};
+
+/// A planned arm trajectory: waypoints, and for visualisation every frame's pose per waypoint.
+class ArmTrajectory final : public Trajectory {
+ public:
+  ArmTrajectory(std::vector<Config> waypoints, const JacoKinematics& kin, PlannerSummary summary);
+  const std::string& key() const override { return key_; }
+  /// {"waypoints": [[7 angles]...], "end_effector": [[x,y,z]...],
+  ///  "frames": [[{"position": [..], "quaternion": [w,x,y,z]} × 9] per waypoint], "planner": {...}}
+  json to_json() const override;
+  const std::vector<Config>& waypoints() const { return waypoints_; }
+  const std::vector<Vec3>& end_effector() const { return ee_; }
+  const PlannerSummary& summary() const { return summary_; }
+
+ private:
+  std::vector<Config> waypoints_;
+  std::vector<Vec3> ee_;
+  std::vector<std::array<Eigen::Isometry3d, kNumFrames>> frames_;
+  PlannerSummary summary_;
+  std::string key_;
+};
+
+class ArmEnvironment final : public Environment {
+ public:
+  ArmEnvironment(std::shared_ptr<const JacoKinematics> kin, std::shared_ptr<const ArmSpec> spec, Scene scene);
+  const std::string& name() const override { return scene_.name; }
+  Plan plan(const Vector& theta) const override;
+  Vector features(const Trajectory& t) const override;
+  double distance(const Trajectory& a, const Trajectory& b) const override;
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override;
+  json to_json() const override;
+  /// Ipopt's MUMPS is not thread-safe: plan in processes, not threads.
+  bool concurrent_planning() const override { return false; }
+  const Scene& scene() const { return scene_; }
+
+ private:
+  std::shared_ptr<const JacoKinematics> kin_;
+  std::shared_ptr<const ArmSpec> spec_;
+  Scene scene_;
+};
+
+class ArmDomain final : public Domain {
+ public:
+  explicit ArmDomain(ArmSpec spec = {}, const std::string& where = "arm spec");
+  std::string kind() const override { return "arm"; }
+  const std::vector<std::string>& feature_names() const override { return names_; }
+  const Box& proxy_space() const override { return box_; }
+  double feasible_epsilon() const override { return spec_->feasible_epsilon; }
+  std::unique_ptr<Environment> random_environment(Rng& rng, const std::string& name) const override;
+  std::unique_ptr<Environment> parse_environment(const json& j, const std::string& where) const override;
+  json to_json() const override;
+  /// Reads {"kind": "arm", "weight_min", "weight_max", "feasible_epsilon", "planner": {...}}.
+  static ArmSpec parse_spec(const json& j, const std::string& where);
+  const JacoKinematics& kinematics() const { return *kin_; }
+
+ private:
+  std::shared_ptr<const JacoKinematics> kin_;
+  std::shared_ptr<const ArmSpec> spec_;
+  std::vector<std::string> names_;
+  Box box_;
+};
+
+}  // namespace ird::arm

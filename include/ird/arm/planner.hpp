@@ -1,0 +1,74 @@
+// TrajOpt-style trajectory optimisation (Schulman et al. 2014) for the Jaco arm:
+//   minimise  c_s Σ_t |q_{t+1} − q_t|² − θ·φ(ξ)
+//   subject to joint limits, fixed endpoints, and clearance(link, object) ≥ margin.
+// Sequential convex optimisation: each step convexifies (smoothness exact, −θ·φ and the
+// clearances linearised), adds ℓ1 penalties μ·max(0, margin − clearance) for the constraints,
+// and solves the convex subproblem inside a trust region with Ipopt; the trust region grows or
+// shrinks with the ratio of true to predicted improvement; μ grows while constraints are
+// violated.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ird/arm/features.hpp"
+
+namespace ird::arm {
+
+struct PlannerOptions {
+  /// kSco: TrajOpt's sequential convex optimisation, Ipopt solving each convex subproblem.
+  /// kNlp: the whole non-convex problem handed to Ipopt at once (exact gradients,
+  /// limited-memory Hessian); same objective and constraints. docs/benchmarks.md compares them.
+  enum class Method { kSco, kNlp };
+  Method method = Method::kNlp;  ///< measured faster at equal or better objective (docs/benchmarks.md)
+  int waypoints = 25;                 ///< T, including both fixed endpoints
+  double smoothness_weight = 1.0;     ///< c_s
+  double margin = 0.03;               ///< m: required clearance of every link from every object
+  double constraint_tolerance = 1e-3; ///< m: a violation below this counts as satisfied
+  double initial_penalty = 10.0;      ///< μ at the start
+  double penalty_growth = 10.0;       ///< μ ← μ·growth while constraints are violated
+  int max_penalty_iterations = 5;
+  int max_convexify_iterations = 40;
+  double initial_trust = 0.2;         ///< rad: trust-region half-width per joint
+  double min_trust = 1e-4;            ///< rad: stop shrinking below this
+  double improve_ratio = 0.25;        ///< accept a step when true/predicted improvement exceeds this
+  double tolerance = 1e-4;            ///< stop when the model promises less merit improvement than this (TrajOpt's min_approx_improve)
+  int restarts = 0;                   ///< extra starts from perturbed straight lines; keep the best
+  double restart_noise = 0.3;         ///< rad: sd of the perturbation of interior waypoints
+  std::uint64_t seed = 1;             ///< of the restarts' perturbations
+  FeatureParams features;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct PlannerSummary {
+  enum class Status { kConverged, kIterationLimit, kInfeasible };
+  Status status = Status::kIterationLimit;
+  int iterations = 0;          ///< convex subproblems solved
+  double objective = 0;        ///< c_s·smoothness − θ·φ at the result
+  double max_violation = 0;    ///< m: max(0, margin − clearance) over waypoints, links, objects
+  double seconds = 0;
+  int restarts_run = 0;
+  std::string message;
+  static const char* status_name(Status s);
+};
+
+struct ArmPlan {
+  std::vector<Config> waypoints;  ///< T configurations, start to goal
+  FeatureVec features;            ///< φ(ξ), summed over waypoints
+  PlannerSummary summary;
+};
+
+/// Plans from scene.start to scene.goal under weights θ (4 entries, feature order). Throws
+/// InputError on invalid options or θ of the wrong size; a poor result is a status.
+[[nodiscard]] ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                                      const PlannerOptions& options);
+
+/// φ(ξ) and the smallest clearance of a given trajectory (for checks and tests).
+FeatureVec trajectory_features(const JacoKinematics& kin, const Scene& scene, const FeatureParams& params,
+                               const std::vector<Config>& waypoints);
+double min_clearance(const JacoKinematics& kin, const Scene& scene, const std::vector<Config>& waypoints,
+                     Object* which = nullptr);
+
+}  // namespace ird::arm

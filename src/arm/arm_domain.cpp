@@ -1,0 +1,182 @@
+#include "ird/arm/arm_domain.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "ird/arm/scene_io.hpp"
+#include "ird/io/json_reader.hpp"
+
+namespace ird::arm {
+
+void ArmSpec::validate(const std::string& where) const {
+  if (!std::isfinite(weight_min) || !std::isfinite(weight_max) || !(weight_min < weight_max))
+    throw InputError(where + ": weight_min < weight_max expected");
+  if (!(feasible_epsilon >= 0) || !std::isfinite(feasible_epsilon))
+    throw InputError(where + ": feasible_epsilon: expected a number >= 0");
+  std::string error;
+  if (!planner.IsValid(&error)) throw InputError(where + ": planner." + error);
+}
+
+// ---------------------------------------------------------------------------------------------
+ArmTrajectory::ArmTrajectory(std::vector<Config> waypoints, const JacoKinematics& kin, PlannerSummary summary)
+    : waypoints_(std::move(waypoints)), summary_(std::move(summary)) {
+  KinematicsData data;
+  for (const Config& q : waypoints_) {
+    kin.forward(q, data);
+    ee_.push_back(data.frame[kEndEffector].translation());
+    frames_.push_back(data.frame);
+  }
+  // Key: the angles' bytes; trajectories from the deterministic planner repeat exactly.
+  key_.resize(waypoints_.size() * sizeof(Config));
+  for (std::size_t t = 0; t < waypoints_.size(); ++t) std::memcpy(&key_[t * sizeof(Config)], waypoints_[t].data(), sizeof(Config));
+}
+
+json ArmTrajectory::to_json() const {
+  json w = json::array(), ee = json::array(), frames = json::array();
+  for (std::size_t t = 0; t < waypoints_.size(); ++t) {
+    w.push_back(to_json_array(waypoints_[t]));
+    ee.push_back(to_json_array(ee_[t]));
+    json poses = json::array();
+    for (const auto& f : frames_[t]) {
+      Eigen::Quaterniond q(f.rotation());
+      poses.push_back({{"position", to_json_array(f.translation())}, {"quaternion", {q.w(), q.x(), q.y(), q.z()}}});
+    }
+    frames.push_back(poses);
+  }
+  return {{"waypoints", w},
+          {"end_effector", ee},
+          {"frames", frames},
+          {"planner",
+           {{"status", PlannerSummary::status_name(summary_.status)},
+            {"iterations", summary_.iterations},
+            {"objective", summary_.objective},
+            {"max_violation", summary_.max_violation}}}};  // no wall time: tables must be reproducible
+}
+
+// ---------------------------------------------------------------------------------------------
+ArmEnvironment::ArmEnvironment(std::shared_ptr<const JacoKinematics> kin, std::shared_ptr<const ArmSpec> spec,
+                               Scene scene)
+    : kin_(std::move(kin)), spec_(std::move(spec)), scene_(std::move(scene)) {}
+
+Plan ArmEnvironment::plan(const Vector& theta) const {
+  check_in_box(theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
+               "arm plan: weights");
+  ArmPlan p = plan_trajectory(*kin_, scene_, theta, spec_->planner);
+  Vector phi = p.features;
+  return {std::make_shared<ArmTrajectory>(std::move(p.waypoints), *kin_, p.summary), phi};
+}
+
+Vector ArmEnvironment::features(const Trajectory& t) const {
+  return trajectory_features(*kin_, scene_, spec_->planner.features, dynamic_cast<const ArmTrajectory&>(t).waypoints());
+}
+
+double ArmEnvironment::distance(const Trajectory& a, const Trajectory& b) const {
+  // Mean distance between corresponding end-effector waypoints.
+  const auto& ea = dynamic_cast<const ArmTrajectory&>(a).end_effector();
+  const auto& eb = dynamic_cast<const ArmTrajectory&>(b).end_effector();
+  IRD_CHECK(ea.size() == eb.size(), "trajectories of one environment have one length");
+  double s = 0;
+  for (std::size_t t = 0; t < ea.size(); ++t) s += (ea[t] - eb[t]).norm();
+  return ea.empty() ? 0 : s / static_cast<double>(ea.size());
+}
+
+std::shared_ptr<const Trajectory> ArmEnvironment::parse_trajectory(const json& j, const std::string& where) const {
+  ObjectReader r(j, where);
+  const json& w = require_array(r.required("waypoints"), r.path("waypoints"));
+  // Derived fields are recomputed from the waypoints, not trusted.
+  r.optional("end_effector");
+  r.optional("frames");
+  PlannerSummary summary;
+  if (const json* p = r.optional("planner")) {
+    ObjectReader pr(*p, r.path("planner"));
+    std::string status = pr.string("status");
+    summary.status = status == "converged"         ? PlannerSummary::Status::kConverged
+                     : status == "iteration_limit" ? PlannerSummary::Status::kIterationLimit
+                     : status == "infeasible"      ? PlannerSummary::Status::kInfeasible
+                                                   : throw InputError(pr.path("status") + ": unknown planner status");
+    summary.iterations = static_cast<int>(pr.integer("iterations", 0, 1 << 30));
+    summary.objective = pr.number("objective");
+    summary.max_violation = pr.number("max_violation");
+    pr.finish();
+  }
+  r.finish();
+  if (static_cast<int>(w.size()) != spec_->planner.waypoints)
+    throw InputError(r.path("waypoints") + ": expected " + std::to_string(spec_->planner.waypoints) + " waypoints");
+  std::vector<Config> qs;
+  for (std::size_t t = 0; t < w.size(); ++t) qs.push_back(require_vector(w[t], r.path("waypoints") + "[" + std::to_string(t) + "]", kDof));
+  return std::make_shared<ArmTrajectory>(std::move(qs), *kin_, summary);
+}
+
+json ArmEnvironment::to_json() const { return scene_json(scene_); }
+
+// ---------------------------------------------------------------------------------------------
+ArmDomain::ArmDomain(ArmSpec spec, const std::string& where) {
+  spec.validate(where);
+  kin_ = std::make_shared<const JacoKinematics>();
+  spec_ = std::make_shared<const ArmSpec>(std::move(spec));
+  for (const char* n : arm::feature_names()) names_.emplace_back(n);
+  box_ = Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)};
+}
+
+std::unique_ptr<Environment> ArmDomain::random_environment(Rng& rng, const std::string& name) const {
+  return std::make_unique<ArmEnvironment>(kin_, spec_, random_scene(rng, name, *kin_));
+}
+
+std::unique_ptr<Environment> ArmDomain::parse_environment(const json& j, const std::string& where) const {
+  return std::make_unique<ArmEnvironment>(kin_, spec_, parse_scene(j, where, *kin_));
+}
+
+json ArmDomain::to_json() const {
+  const ArmSpec& s = *spec_;
+  const PlannerOptions& p = s.planner;
+  return {{"kind", "arm"},
+          {"weight_min", s.weight_min},
+          {"weight_max", s.weight_max},
+          {"feasible_epsilon", s.feasible_epsilon},
+          {"planner",
+           {{"method", p.method == PlannerOptions::Method::kNlp ? "nlp" : "sco"},
+            {"waypoints", p.waypoints},
+            {"smoothness_weight", p.smoothness_weight},
+            {"margin", p.margin},
+            {"restarts", p.restarts},
+            {"restart_noise", p.restart_noise},
+            {"seed", p.seed},
+            {"max_convexify_iterations", p.max_convexify_iterations},
+            {"max_penalty_iterations", p.max_penalty_iterations},
+            {"sigma_head", p.features.sigma_head},
+            {"sigma_torso", p.features.sigma_torso},
+            {"sigma_vase", p.features.sigma_vase}}}};
+}
+
+ArmSpec ArmDomain::parse_spec(const json& j, const std::string& where) {
+  ArmSpec s;
+  ObjectReader r(j, where);
+  if (r.string("kind") != "arm") throw InputError(r.path("kind") + ": expected \"arm\"");
+  s.weight_min = r.number("weight_min", s.weight_min);
+  s.weight_max = r.number("weight_max", s.weight_max);
+  s.feasible_epsilon = r.number("feasible_epsilon", s.feasible_epsilon);
+  if (const json* pj = r.optional("planner")) {
+    ObjectReader pr(*pj, r.path("planner"));
+    PlannerOptions& p = s.planner;
+    std::string method = pr.string("method", "nlp");
+    if (method != "nlp" && method != "sco") throw InputError(pr.path("method") + ": expected \"nlp\" or \"sco\"");
+    p.method = method == "nlp" ? PlannerOptions::Method::kNlp : PlannerOptions::Method::kSco;
+    p.waypoints = static_cast<int>(pr.integer("waypoints", p.waypoints, 2, 1000));
+    p.smoothness_weight = pr.number("smoothness_weight", p.smoothness_weight);
+    p.margin = pr.number("margin", p.margin);
+    p.restarts = static_cast<int>(pr.integer("restarts", p.restarts, 0, 1000));
+    p.restart_noise = pr.number("restart_noise", p.restart_noise);
+    p.seed = static_cast<std::uint64_t>(pr.integer("seed", static_cast<long>(p.seed), 0, std::numeric_limits<long>::max()));
+    p.max_convexify_iterations = static_cast<int>(pr.integer("max_convexify_iterations", p.max_convexify_iterations, 1, 100000));
+    p.max_penalty_iterations = static_cast<int>(pr.integer("max_penalty_iterations", p.max_penalty_iterations, 1, 100));
+    p.features.sigma_head = pr.number("sigma_head", p.features.sigma_head);
+    p.features.sigma_torso = pr.number("sigma_torso", p.features.sigma_torso);
+    p.features.sigma_vase = pr.number("sigma_vase", p.features.sigma_vase);
+    pr.finish();
+  }
+  r.finish();
+  s.validate(where);
+  return s;
+}
+
+}  // namespace ird::arm

@@ -1,0 +1,151 @@
+#include "ird/arm/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "ird/arm/arm_domain.hpp"
+#include "ird/arm/scene_io.hpp"
+#include "ird/io/world_file.hpp"
+#include "ird/proxy_table.hpp"
+
+namespace ird::arm {
+namespace {
+
+World bundled() { return read_world(std::string(IRD_DATA_DIR) + "/examples/arm/train3.json"); }
+
+double min_head_distance(const JacoKinematics& kin, const Scene& s, const std::vector<Config>& w) {
+  KinematicsData d;
+  double best = INFINITY;
+  for (const Config& q : w) {
+    kin.forward(q, d);
+    best = std::min(best, (d.frame[kEndEffector].translation() - s.head.center).norm());
+  }
+  return best;
+}
+
+TEST(ArmPlanner, ConvergesWithoutViolationOnRandomScenes) {
+  JacoKinematics kin;
+  PlannerOptions o;
+  Rng rng(21);
+  int converged = 0, n = 12;
+  for (int i = 0; i < n; ++i) {
+    Scene s = random_scene(rng, "r", kin);
+    Vector theta = Vector::Zero(4);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int d = 0; d < 4; ++d) theta[d] = u(rng);
+    ArmPlan p = plan_trajectory(kin, s, theta, o);
+    ASSERT_EQ(p.waypoints.size(), 25u);
+    EXPECT_TRUE(p.waypoints.front() == s.start && p.waypoints.back() == s.goal);  // fixed endpoints
+    for (const Config& q : p.waypoints)
+      EXPECT_TRUE((q.array() >= kin.limits().lower.array() - 1e-9).all() && (q.array() <= kin.limits().upper.array() + 1e-9).all());
+    // Independent check of the summary: clearance and features recomputed from the waypoints.
+    double clearance = min_clearance(kin, s, p.waypoints);
+    EXPECT_NEAR(p.summary.max_violation, std::max(0.0, o.margin - clearance), 1e-9);
+    EXPECT_LT((p.features - trajectory_features(kin, s, o.features, p.waypoints)).cwiseAbs().maxCoeff(), 1e-9);
+    if (p.summary.status == PlannerSummary::Status::kConverged) {
+      ++converged;
+      EXPECT_LE(p.summary.max_violation, o.constraint_tolerance);
+    }
+  }
+  EXPECT_GE(converged, n * 3 / 4) << converged << " of " << n << " converged";
+}
+
+TEST(ArmPlanner, ImprovesOnTheStraightLine) {
+  JacoKinematics kin;
+  World w = bundled();
+  PlannerOptions o;
+  Vector theta(4);
+  theta << -0.5, -0.5, -0.5, -0.2;
+  for (const auto& env : w.environments) {
+    const Scene& s = dynamic_cast<const ArmEnvironment&>(*env).scene();
+    ArmPlan p = plan_trajectory(kin, s, theta, o);
+    std::vector<Config> line;
+    for (int t = 0; t < o.waypoints; ++t) line.push_back(s.start + (s.goal - s.start) * (double(t) / (o.waypoints - 1)));
+    double smooth = 0;
+    for (int t = 0; t + 1 < o.waypoints; ++t) smooth += (line[t + 1] - line[t]).squaredNorm();
+    double line_objective = o.smoothness_weight * smooth - theta.dot(Vector(trajectory_features(kin, s, o.features, line)));
+    double line_violation = std::max(0.0, o.margin - min_clearance(kin, s, line));
+    if (line_violation <= o.constraint_tolerance) {
+      EXPECT_LE(p.summary.objective, line_objective + 1e-9);
+    }
+  }
+}
+
+TEST(ArmPlanner, StronglyNegativeHeadWeightKeepsTheHandAwayFromTheHead) {
+  JacoKinematics kin;
+  World w = bundled();
+  PlannerOptions o;
+  Vector neutral(4), avoid(4);
+  neutral << 0, 0, 0, 0;
+  avoid << -1, 0, 0, 0;
+  int farther = 0;
+  for (const auto& env : w.environments) {
+    const Scene& s = dynamic_cast<const ArmEnvironment&>(*env).scene();
+    double d0 = min_head_distance(kin, s, plan_trajectory(kin, s, neutral, o).waypoints);
+    double d1 = min_head_distance(kin, s, plan_trajectory(kin, s, avoid, o).waypoints);
+    EXPECT_GE(d1, d0 - 1e-6);
+    farther += d1 > d0 + 0.01;
+  }
+  EXPECT_GE(farther, 1);  // visibly farther in at least one scene
+}
+
+TEST(ArmPlanner, SequentialConvexMethodAlsoReachesFeasiblePlans) {
+  JacoKinematics kin;
+  World w = bundled();
+  PlannerOptions sco;
+  sco.method = PlannerOptions::Method::kSco;
+  Vector theta(4);
+  theta << -0.3, 0.2, -0.6, -0.1;
+  for (const auto& env : w.environments) {
+    const Scene& s = dynamic_cast<const ArmEnvironment&>(*env).scene();
+    ArmPlan p = plan_trajectory(kin, s, theta, sco);
+    EXPECT_NE(p.summary.status, PlannerSummary::Status::kInfeasible);
+    EXPECT_GE(min_clearance(kin, s, p.waypoints), sco.margin - sco.constraint_tolerance);
+  }
+}
+
+TEST(ArmPlanner, DeterministicForTheSameInput) {
+  JacoKinematics kin;
+  World w = bundled();
+  const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[0]).scene();
+  PlannerOptions o;
+  o.restarts = 1;
+  Vector theta(4);
+  theta << 0.3, -0.7, 0.2, -0.4;
+  ArmPlan a = plan_trajectory(kin, s, theta, o), b = plan_trajectory(kin, s, theta, o);
+  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+  for (std::size_t t = 0; t < a.waypoints.size(); ++t) EXPECT_TRUE(a.waypoints[t] == b.waypoints[t]);
+  EXPECT_EQ(a.summary.restarts_run, 1);
+}
+
+TEST(ArmPlanner, BadInputIsAnError) {
+  JacoKinematics kin;
+  World w = bundled();
+  const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[0]).scene();
+  PlannerOptions o;
+  EXPECT_THROW((void)plan_trajectory(kin, s, Vector::Zero(3), o), InputError);
+  Vector nan = Vector::Zero(4);
+  nan[1] = NAN;
+  EXPECT_THROW((void)plan_trajectory(kin, s, nan, o), InputError);
+  o.waypoints = 1;
+  EXPECT_THROW((void)plan_trajectory(kin, s, Vector::Zero(4), o), InputError);
+  o = {};
+  o.waypoints = 2;  // nothing to optimise: the segment itself
+  ArmPlan p = plan_trajectory(kin, s, Vector::Zero(4), o);
+  EXPECT_EQ(p.waypoints.size(), 2u);
+}
+
+TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
+  World w = bundled();
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 6, 3);
+  EnvironmentSet one;
+  one.push_back(w.domain->parse_environment(w.environments[0]->to_json(), "copy"));
+  auto a = build_tables(one, proxies, {1, false});
+  auto b = build_tables(one, proxies, {2, false});  // worker processes
+  EXPECT_EQ(tables_json(proxies, a), tables_json(proxies, b));
+  // Loaded back, the trajectories' features are recomputed and match.
+  auto [p2, t2] = parse_tables(tables_json(proxies, b), "tables.json", *w.domain, one);
+  EXPECT_EQ(tables_json(p2, t2), tables_json(proxies, a));
+}
+
+}  // namespace
+}  // namespace ird::arm
