@@ -319,7 +319,7 @@ class WholeProblem : public Ipopt::TNLP {
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
-    n = n_, m = m_, nnz_jac = m_ * kDof, nnz_h = 0, style = C_STYLE;
+    n = n_, m = m_, nnz_jac = m_ * kDof, nnz_h = 0, style = C_STYLE;  // limited-memory Hessian
     return true;
   }
   bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
@@ -414,7 +414,10 @@ Attempt optimise_nlp(Problem& p, const JacoKinematics& kin, const VectorXd& x0) 
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");
+    // Measured (docs/benchmarks.md): L-BFGS with the adaptive barrier beat both the monotone
+    // barrier and an exact smoothness-only Hessian, which stalled.
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+    app->Options()->SetStringValue("mu_strategy", "adaptive");
     app->Options()->SetNumericValue("tol", 1e-6);
     app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance * 0.1);
     app->Options()->SetIntegerValue("max_iter", 50 * o.max_convexify_iterations);
