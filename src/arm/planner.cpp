@@ -291,11 +291,17 @@ std::mutex& ipopt_mutex() {
   return m;
 }
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_qp_solver() {
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
+// An Ipopt application that prints nothing; callers add options and Initialize() it.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> quiet_ipopt() {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
+  return app;
+}
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_qp_solver() {
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = quiet_ipopt();
   app->Options()->SetStringValue("hessian_constant", "yes");
   app->Options()->SetStringValue("jac_c_constant", "yes");
   app->Options()->SetStringValue("jac_d_constant", "yes");
@@ -411,10 +417,8 @@ Attempt optimise_nlp(Problem& p, const JacoKinematics& kin, const VectorXd& x0) 
   Ipopt::SmartPtr<WholeProblem> nlp = new WholeProblem(p, kin, x0);
   {
     std::lock_guard<std::mutex> lock(ipopt_mutex());
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetIntegerValue("print_level", 0);
-    app->Options()->SetStringValue("sb", "yes");
-    // Measured (docs/benchmarks.md): L-BFGS with the adaptive barrier beat both the monotone
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = quiet_ipopt();
+    // Measured (docs/arm.md, "Planner"): L-BFGS with the adaptive barrier beat both the monotone
     // barrier and an exact smoothness-only Hessian, which stalled.
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
     app->Options()->SetStringValue("mu_strategy", "adaptive");

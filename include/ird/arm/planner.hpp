@@ -19,9 +19,9 @@ namespace ird::arm {
 struct PlannerOptions {
   /// kSco: TrajOpt's sequential convex optimisation, Ipopt solving each convex subproblem.
   /// kNlp: the whole non-convex problem handed to Ipopt at once (exact gradients,
-  /// limited-memory Hessian); same objective and constraints. docs/benchmarks.md compares them.
+  /// limited-memory Hessian); same objective and constraints. docs/arm.md compares them.
   enum class Method { kSco, kNlp };
-  Method method = Method::kNlp;  ///< measured faster at equal or better objective (docs/benchmarks.md)
+  Method method = Method::kNlp;  ///< measured faster at equal or better objective (docs/arm.md)
   int waypoints = 25;                 ///< T, including both fixed endpoints
   double smoothness_weight = 1.0;     ///< c_s
   double margin = 0.03;               ///< m: required clearance of every link from every object
