@@ -1,0 +1,18 @@
+# Google Benchmark suite: `make bench` (configures build-bench and runs ird_bench).
+# Targets and measured figures: docs/benchmarks.md.
+find_package(benchmark REQUIRED CONFIG)
+
+add_executable(ird_bench
+  main.cpp
+  support.cpp
+  grid_bench.cpp
+  tables_bench.cpp
+  likelihood_bench.cpp
+  sampler_bench.cpp
+  experiment_bench.cpp
+  log_sum_exp_bench.cpp
+  arm_kinematics_bench.cpp
+  arm_planner_bench.cpp
+)
+target_link_libraries(ird_bench PRIVATE ird::ird benchmark::benchmark ird_warnings)
+target_compile_definitions(ird_bench PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,51 @@
+// Item 1: one grid planner call (Dijkstra) on a 12×12 random environment.
+//   BM_GridPlan          GridEnvironment::plan: shortest path + features + GridPath (its key)
+//   BM_GridShortestPath  the bare shortest_path, no features and no trajectory object
+// θ cycles over kBoxPoints points of the proxy box. Target: plan ≤ 10 µs median.
+#include <benchmark/benchmark.h>
+
+#include "ird/grid/grid_domain.hpp"
+#include "support.hpp"
+
+namespace ird::bench {
+namespace {
+
+const grid::GridEnvironment& random_12x12() {
+  static const grid::GridDomain domain;  // default spec: 12×12, 2..5 of 5 terrains, 10 patches
+  static const std::unique_ptr<Environment> env = [] {
+    Rng rng(1);
+    return domain.random_environment(rng, "bench-12x12");
+  }();
+  return dynamic_cast<const grid::GridEnvironment&>(*env);
+}
+
+void BM_GridPlan(benchmark::State& state) {
+  const auto& env = random_12x12();
+  const auto& thetas = box_points();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    Plan p = env.plan(thetas[i++ % thetas.size()]);
+    benchmark::DoNotOptimize(p);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["cells"] = env.rows() * env.cols();
+}
+BENCHMARK(BM_GridPlan)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_GridShortestPath(benchmark::State& state) {
+  const auto& env = random_12x12();
+  const auto& thetas = box_points();
+  std::size_t i = 0;
+  double length = 0;
+  for (auto _ : state) {
+    const auto& path = grid::shortest_path(env, thetas[i++ % thetas.size()]);  // no copy
+    length += static_cast<double>(path.size());
+    benchmark::DoNotOptimize(path);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["path_cells"] = benchmark::Counter(length, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_GridShortestPath)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+}  // namespace ird::bench

@@ -1,0 +1,72 @@
+// Item 4: 4 chains × 20,000 Metropolis steps (warm-up 0, 10,000 kept draws × thin 2) over the
+// likelihood of item 3 with the uniform prior, on 1 and 2 threads (the argument).
+// Target: ≤ 0.5 s.
+// BM_SamplerDiagnostics: the split-R̂ and ESS that sample_posterior computes afterwards, per
+// dimension, on the calling thread only (not parallel), over the same 4 × 10,000 draws.
+#include <benchmark/benchmark.h>
+
+#include "ird/inference/diagnostics.hpp"
+#include "support.hpp"
+
+namespace ird::bench {
+namespace {
+
+void BM_SamplePosterior(benchmark::State& state) {
+  const LogLikelihood& ll = loglik();
+  const Prior prior = Prior::uniform(train5().domain->proxy_space());
+  SamplerOptions o;
+  o.chains = 4;
+  o.warmup = 0;
+  o.samples = 10000;
+  o.thin = 2;
+  o.seed = 7;
+  o.threads = static_cast<int>(state.range(0));
+  o.progress = false;
+  double acceptance = 0;
+  for (auto _ : state) {
+    SamplerResult r = sample_posterior(ll, prior, o);
+    acceptance = r.summary.mean_acceptance();
+    benchmark::DoNotOptimize(r);
+  }
+  const long steps = static_cast<long>(o.chains) * (o.warmup + static_cast<long>(o.samples) * o.thin);
+  state.SetItemsProcessed(state.iterations() * steps);  // Metropolis steps per second
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["acceptance"] = acceptance;
+}
+BENCHMARK(BM_SamplePosterior)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+void BM_SamplerDiagnostics(benchmark::State& state) {
+  const Prior prior = Prior::uniform(train5().domain->proxy_space());
+  SamplerOptions o;
+  o.chains = 4;
+  o.warmup = 0;
+  o.samples = 10000;
+  o.thin = 2;
+  o.seed = 7;
+  o.progress = false;
+  const SamplerResult r = sample_posterior(loglik(), prior, o);
+  const FeatureMatrix& draws = r.posterior.draws;
+  const int k = static_cast<int>(draws.cols());
+  for (auto _ : state) {
+    for (int d = 0; d < k; ++d) {
+      std::vector<std::vector<double>> per_chain(o.chains);
+      for (int c = 0; c < o.chains; ++c)
+        for (int i = 0; i < o.samples; ++i) per_chain[c].push_back(draws(static_cast<Eigen::Index>(c) * o.samples + i, d));
+      double rhat = split_rhat(per_chain), ess = effective_sample_size(per_chain);
+      benchmark::DoNotOptimize(rhat);
+      benchmark::DoNotOptimize(ess);
+    }
+  }
+  state.counters["min_ess"] = r.summary.ess.minCoeff();
+}
+BENCHMARK(BM_SamplerDiagnostics)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+}  // namespace ird::bench
