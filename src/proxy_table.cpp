@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <unordered_map>
 
 #include "ird/io/world_file.hpp"
@@ -101,51 +103,111 @@ void plan_in_processes(const EnvironmentSet& envs, const ProxySamples& proxies, 
   if (error) std::rethrow_exception(error);
 }
 
+// Distinct trajectories of one environment over a run of consecutive proxies, in first-seen
+// order, with counts and each proxy's (local) index: planning keeps only distinct plans.
+struct RunTable {
+  std::unordered_map<std::string, int> index;  ///< key → position in `distinct`
+  std::vector<Plan> distinct;
+  std::vector<int> counts;
+  std::vector<int> assignment;  ///< per proxy of the run, in order
+  void add(Plan plan) {
+    auto [it, inserted] = index.try_emplace(plan.trajectory->key(), static_cast<int>(distinct.size()));
+    if (inserted) {
+      distinct.push_back(std::move(plan));
+      counts.push_back(0);
+    }
+    counts[it->second] += 1;
+    assignment.push_back(it->second);
+  }
+};
+
+// One environment's table, assembled from runs appended in proxy order. Appending runs in
+// order gives exactly the table of one sequential pass: a trajectory is new to the table at
+// its first proxy, which lies in the first run that holds it, where it is listed in order.
+struct TableBuilder {
+  ProxyTable table;
+  std::unordered_map<std::string, int> index;
+  std::vector<Vector> features;
+  void append(RunTable& run) {
+    std::vector<int> global(run.distinct.size());
+    for (std::size_t i = 0; i < run.distinct.size(); ++i) {
+      Plan& plan = run.distinct[i];
+      auto [it, inserted] = index.try_emplace(plan.trajectory->key(), table.num_distinct());
+      if (inserted) {
+        table.trajectories.push_back(std::move(plan.trajectory));
+        table.counts.push_back(0);
+        features.push_back(std::move(plan.features));
+      }
+      table.counts[it->second] += run.counts[i];
+      global[i] = it->second;
+    }
+    for (int local : run.assignment) table.assignment.push_back(global[local]);
+    run = RunTable();  // free the run's plans now
+  }
+  ProxyTable finish(Eigen::Index k) {
+    table.features.resize(static_cast<Eigen::Index>(features.size()), k);
+    for (std::size_t i = 0; i < features.size(); ++i)
+      table.features.row(static_cast<Eigen::Index>(i)) = features[i].transpose();
+    return std::move(table);
+  }
+};
+
 }  // namespace
 
 std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
                                      const TableOptions& options) {
   const int n_env = static_cast<int>(envs.size()), m = proxies.size();
-  // Plan every (environment, proxy) pair into its own slot: order-independent results.
-  std::vector<Plan> plans(static_cast<std::size_t>(n_env) * m);
-  Progress progress("planning proxies", static_cast<long>(plans.size()), options.progress);
+  const Eigen::Index k = proxies.weights.cols();
+  std::vector<TableBuilder> builders(n_env);
+  for (int e = 0; e < n_env; ++e) {
+    builders[e].table.environment = envs[e]->name();
+    builders[e].table.fingerprint = fingerprint(*envs[e]);
+    builders[e].table.assignment.reserve(m);
+  }
+  Progress progress("planning proxies", static_cast<long>(n_env) * m, options.progress);
   bool threads_ok = true;
   for (const auto& e : envs) threads_ok = threads_ok && e->concurrent_planning();
   if (threads_ok) {
+    // Chunks of one environment's consecutive proxies, planned in parallel and deduplicated as
+    // they go; finished chunks are appended strictly in chunk order (a chunk that finishes
+    // early waits in `pending`), so the tables do not depend on the thread count and only
+    // distinct trajectories are ever kept.
     const int chunk = 256;  // amortise scheduling over a few hundred fast planner calls
-    const int n_chunks = (static_cast<int>(plans.size()) + chunk - 1) / chunk;
+    const int per_env = (m + chunk - 1) / chunk, n_chunks = n_env * per_env;
+    std::vector<std::optional<RunTable>> pending(n_chunks);
+    std::mutex merge_mutex;
+    int next_to_append = 0;
     parallel_for(n_chunks, options.threads, [&](int c) {
-      int lo = c * chunk, hi = std::min<int>(lo + chunk, static_cast<int>(plans.size()));
-      plan_slots(envs, proxies, plans, lo, hi, &progress);
+      const int e = c / per_env, lo = (c % per_env) * chunk, hi = std::min(lo + chunk, m);
+      RunTable run;
+      for (int p = lo; p < hi; ++p) {
+        run.add(envs[e]->plan(proxies.weights.row(p).transpose()));
+        progress.advance();
+      }
+      std::lock_guard<std::mutex> lock(merge_mutex);
+      pending[c] = std::move(run);
+      for (; next_to_append < n_chunks && pending[next_to_append]; ++next_to_append) {
+        builders[next_to_append / per_env].append(*pending[next_to_append]);
+        pending[next_to_append].reset();
+      }
     });
+    IRD_CHECK(next_to_append == n_chunks, "proxy tables: a chunk was never appended");
   } else {
+    // Worker processes hand back every plan (their planners are slow, so M is small there);
+    // deduplicate them per environment in proxy order.
+    std::vector<Plan> plans(static_cast<std::size_t>(n_env) * m);
     plan_in_processes(envs, proxies, plans, resolve_threads(options.threads), progress);
+    for (int e = 0; e < n_env; ++e) {
+      RunTable run;
+      for (int p = 0; p < m; ++p) run.add(std::move(plans[static_cast<std::size_t>(e) * m + p]));
+      builders[e].append(run);
+    }
   }
   progress.finish();
 
-  // Deduplicate per environment, sequentially, in proxy order (deterministic).
-  std::vector<ProxyTable> tables(n_env);
-  for (int e = 0; e < n_env; ++e) {
-    ProxyTable& t = tables[e];
-    t.environment = envs[e]->name();
-    t.fingerprint = fingerprint(*envs[e]);
-    t.assignment.resize(m);
-    std::unordered_map<std::string, int> index;
-    std::vector<Vector> feats;
-    for (int p = 0; p < m; ++p) {
-      Plan& plan = plans[static_cast<std::size_t>(e) * m + p];
-      auto [it, inserted] = index.emplace(plan.trajectory->key(), t.num_distinct());
-      if (inserted) {
-        t.trajectories.push_back(plan.trajectory);
-        t.counts.push_back(0);
-        feats.push_back(plan.features);
-      }
-      t.counts[it->second] += 1;
-      t.assignment[p] = it->second;
-    }
-    t.features.resize(static_cast<Eigen::Index>(feats.size()), proxies.weights.cols());
-    for (std::size_t i = 0; i < feats.size(); ++i) t.features.row(static_cast<Eigen::Index>(i)) = feats[i].transpose();
-  }
+  std::vector<ProxyTable> tables;
+  tables.reserve(n_env);
+  for (auto& b : builders) tables.push_back(b.finish(k));
   return tables;
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "ird/designer.hpp"
@@ -115,6 +117,26 @@ TEST(Designer, VeryRationalDesignerPicksTheBestCandidate) {
   EXPECT_NEAR(joint_sum, best_sum, 1e-12);
 }
 
+// Feasible fractions by direct replanning, without tables or feasible_sets: per environment the
+// share of proxies whose optimal path is the truth's, and the share for which that holds in all.
+std::pair<std::vector<double>, double> replanned_feasible(const EnvironmentSet& envs, const ProxySamples& proxies) {
+  std::vector<int> count(envs.size(), 0);
+  int everywhere = 0;
+  for (int m = 0; m < proxies.size(); ++m) {
+    bool all = true;
+    for (std::size_t e = 0; e < envs.size(); ++e) {
+      bool same = envs[e]->plan(proxies.weights.row(m).transpose()).trajectory->key() ==
+                  envs[e]->plan(truth()).trajectory->key();
+      count[e] += same;
+      all = all && same;
+    }
+    everywhere += all;
+  }
+  std::vector<double> fraction;
+  for (int c : count) fraction.push_back(static_cast<double>(c) / proxies.size());
+  return {fraction, static_cast<double>(everywhere) / proxies.size()};
+}
+
 TEST(TrainingSet, RejectionMeetsTheBounds) {
   World w = bundled();
   TrainingSetOptions o;
@@ -126,14 +148,35 @@ TEST(TrainingSet, RejectionMeetsTheBounds) {
   auto [envs, s] = generate_training_set(*w.domain, truth(), o);
   ASSERT_TRUE(s.success);
   ASSERT_EQ(envs.size(), 4u);
-  for (double f : s.feasible) {
-    EXPECT_GE(f, o.min_feasible);
-    EXPECT_LE(f, o.max_feasible);
-  }
-  EXPECT_GE(s.intersection, o.min_intersection);
-  EXPECT_LE(s.intersection, o.max_intersection);
   std::set<std::vector<bool>> shown;
   for (const auto& e : envs) EXPECT_TRUE(shown.insert(e->features_present()).second);  // no two alike
+
+  // The returned environments themselves, on the set's own proxy sample (drawn from the proxy
+  // space with seed derive_seed(seed, 0)), replanned here: the bounds hold exactly.
+  ProxySamples own = sample_proxies(w.domain->proxy_space(), o.proxies, derive_seed(o.seed, 0));
+  auto [fraction, intersection] = replanned_feasible(envs, own);
+  for (std::size_t e = 0; e < envs.size(); ++e) {
+    EXPECT_GE(fraction[e], o.min_feasible) << e;
+    EXPECT_LE(fraction[e], o.max_feasible) << e;
+  }
+  EXPECT_GE(intersection, o.min_intersection);
+  EXPECT_LE(intersection, o.max_intersection);
+  // The summary reports those same numbers.
+  ASSERT_EQ(s.feasible.size(), envs.size());
+  for (std::size_t e = 0; e < envs.size(); ++e) EXPECT_DOUBLE_EQ(s.feasible[e], fraction[e]) << e;
+  EXPECT_DOUBLE_EQ(s.intersection, intersection);
+
+  // An independent, larger sample: the set was selected on 500 proxies, so its true fractions
+  // may lie outside the bounds by that sample's error; allow 4 of its standard deviations.
+  ProxySamples fresh = sample_proxies(w.domain->proxy_space(), 4000, 977);
+  auto [fresh_fraction, fresh_intersection] = replanned_feasible(envs, fresh);
+  auto slack = [&](double f) { return 4 * std::sqrt(std::max(f * (1 - f), 1.0 / o.proxies) / o.proxies); };
+  for (std::size_t e = 0; e < envs.size(); ++e) {
+    EXPECT_GE(fresh_fraction[e], o.min_feasible - slack(fresh_fraction[e])) << e;
+    EXPECT_LE(fresh_fraction[e], o.max_feasible + slack(fresh_fraction[e])) << e;
+  }
+  EXPECT_GT(fresh_intersection, 0.0);
+  EXPECT_LE(fresh_intersection, o.max_intersection + slack(fresh_intersection));
 }
 
 }  // namespace

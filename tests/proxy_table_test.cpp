@@ -2,12 +2,101 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <unordered_map>
+
 #include "ird/io/world_file.hpp"
 
 namespace ird {
 namespace {
 
 World bundled() { return read_world(std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"); }
+
+// A trajectory that counts how many of its kind are alive, and the most ever alive at once.
+class CountedTrajectory final : public Trajectory {
+ public:
+  explicit CountedTrajectory(std::string key) : key_(std::move(key)) {
+    int now = ++live;
+    for (int seen = peak; now > seen && !peak.compare_exchange_weak(seen, now);) {
+    }
+  }
+  ~CountedTrajectory() override { --live; }
+  const std::string& key() const override { return key_; }
+  json to_json() const override { return {{"key", key_}}; }
+  static inline std::atomic<int> live{0}, peak{0};
+
+ private:
+  std::string key_;
+};
+
+// A stand-in environment: the trajectory is the bucket of θ₀ among `buckets` equal parts of
+// [lo, hi], visited in a scrambled order, so distinct trajectories first appear at scattered
+// proxies; φ = (bucket, 1, 0, ...).
+class BucketEnvironment final : public Environment {
+ public:
+  BucketEnvironment(std::string name, int buckets, int k, double lo, double hi, bool concurrent)
+      : name_(std::move(name)), buckets_(buckets), k_(k), lo_(lo), hi_(hi), concurrent_(concurrent) {}
+  const std::string& name() const override { return name_; }
+  Plan plan(const Vector& theta) const override {
+    int b = std::min(buckets_ - 1, static_cast<int>((theta[0] - lo_) / (hi_ - lo_) * buckets_));
+    b = (b * 7 + 3) % buckets_;
+    auto t = std::make_shared<CountedTrajectory>("bucket-" + std::to_string(b));
+    return {t, features(*t)};
+  }
+  Vector features(const Trajectory& t) const override {
+    Vector phi = Vector::Zero(k_);
+    phi[0] = std::stod(t.key().substr(7));
+    phi[1] = 1;
+    return phi;
+  }
+  double distance(const Trajectory& a, const Trajectory& b) const override { return a.key() == b.key() ? 0 : 1; }
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string&) const override {
+    return std::make_shared<CountedTrajectory>(j.at("key").get<std::string>());
+  }
+  bool concurrent_planning() const override { return concurrent_; }
+  json to_json() const override { return {{"name", name_}, {"buckets", buckets_}}; }
+
+ private:
+  std::string name_;
+  int buckets_, k_;
+  double lo_, hi_;
+  bool concurrent_;
+};
+
+// The tables of one sequential pass in proxy order: the reference build_tables must match.
+std::vector<ProxyTable> sequential_tables(const EnvironmentSet& envs, const ProxySamples& proxies) {
+  std::vector<ProxyTable> tables;
+  for (const auto& env : envs) {
+    ProxyTable t;
+    t.environment = env->name();
+    t.fingerprint = fingerprint(*env);
+    std::unordered_map<std::string, int> index;
+    std::vector<Vector> feats;
+    for (int m = 0; m < proxies.size(); ++m) {
+      Plan p = env->plan(proxies.weights.row(m).transpose());
+      auto [it, inserted] = index.emplace(p.trajectory->key(), t.num_distinct());
+      if (inserted) {
+        t.trajectories.push_back(p.trajectory);
+        t.counts.push_back(0);
+        feats.push_back(p.features);
+      }
+      t.counts[it->second] += 1;
+      t.assignment.push_back(it->second);
+    }
+    t.features.resize(static_cast<Eigen::Index>(feats.size()), proxies.weights.cols());
+    for (std::size_t i = 0; i < feats.size(); ++i) t.features.row(static_cast<Eigen::Index>(i)) = feats[i].transpose();
+    tables.push_back(std::move(t));
+  }
+  return tables;
+}
+
+EnvironmentSet bucket_world(bool concurrent, const Box& box) {
+  EnvironmentSet envs;
+  envs.push_back(std::make_unique<BucketEnvironment>("coarse", 3, box.dim(), box.lower[0], box.upper[0], concurrent));
+  envs.push_back(std::make_unique<BucketEnvironment>("fine", 200, box.dim(), box.lower[0], box.upper[0], concurrent));
+  return envs;
+}
 
 TEST(ProxyTables, CommonRandomNumbersAreReproducible) {
   World w = bundled();
@@ -42,6 +131,51 @@ TEST(ProxyTables, IdenticalForAnyThreadCount) {
   auto one = build_tables(w.environments, proxies, {1, false});
   auto two = build_tables(w.environments, proxies, {2, false});
   EXPECT_EQ(tables_json(proxies, one), tables_json(proxies, two));
+}
+
+TEST(ProxyTables, MatchSequentialDeduplicationForAnyThreadCount) {
+  // 1000 proxies: chunks of 256 end mid-table, and trajectories recur across chunks.
+  World w = bundled();
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 1000, 12);
+  const json expected = tables_json(proxies, sequential_tables(w.environments, proxies));
+  for (int threads : {1, 2, 3, 7})
+    EXPECT_EQ(tables_json(proxies, build_tables(w.environments, proxies, {threads, false})), expected) << threads;
+  // The stand-in environments, whose 200 buckets first appear in a scrambled order.
+  EnvironmentSet envs = bucket_world(true, w.domain->proxy_space());
+  const json buckets = tables_json(proxies, sequential_tables(envs, proxies));
+  EXPECT_EQ(tables_json(proxies, build_tables(envs, proxies, {3, false})), buckets);
+  EXPECT_EQ(build_tables(envs, proxies, {3, false})[1].num_distinct(), 200);
+}
+
+TEST(ProxyTables, OnlyDistinctTrajectoriesAreKeptWhilePlanning) {
+  // 2 environments × 5000 proxies, 3 + 200 distinct trajectories: holding every plan until
+  // deduplication would keep 10000 trajectories alive at once.
+  World w = bundled();
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 5000, 5);
+  EnvironmentSet envs = bucket_world(true, w.domain->proxy_space());
+  const int before = CountedTrajectory::live;
+  // One thread appends each chunk as soon as it is planned: alive at most are the tables'
+  // 203, one chunk's distinct trajectories (≤ 200) and the plan in hand.
+  CountedTrajectory::peak = before;
+  auto tables = build_tables(envs, proxies, {1, false});
+  EXPECT_EQ(CountedTrajectory::live - before, 203);  // what the tables hold
+  EXPECT_LE(CountedTrajectory::peak - before, 203 + 200 + 1);
+  // Two threads: even if one stalls on a chunk while the other plans all the rest, only the
+  // waiting chunks' distinct trajectories pile up (20 × 3 + 20 × 200), never all 10000 plans.
+  CountedTrajectory::peak = CountedTrajectory::live.load();
+  const int before2 = CountedTrajectory::live;
+  auto again = build_tables(envs, proxies, {2, false});
+  EXPECT_LE(CountedTrajectory::peak - before2, 203 + 20 * 3 + 20 * 200 + 2);
+  EXPECT_EQ(tables_json(proxies, again), tables_json(proxies, tables));
+}
+
+TEST(ProxyTables, WorkerProcessesGiveTheSameTables) {
+  // Environments that cannot plan on several threads are planned in forked processes.
+  World w = bundled();
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 700, 9);
+  EnvironmentSet envs = bucket_world(false, w.domain->proxy_space());
+  const json expected = tables_json(proxies, sequential_tables(envs, proxies));
+  for (int workers : {1, 3}) EXPECT_EQ(tables_json(proxies, build_tables(envs, proxies, {workers, false})), expected) << workers;
 }
 
 TEST(ProxyTables, RoundTripAndFingerprintCheck) {

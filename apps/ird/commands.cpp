@@ -29,6 +29,8 @@ struct Common {
 // Flag checks whose messages say what was expected. CLI11's NonNegativeNumber and
 // PositiveNumber print their range with the largest double written out in full, and an unsigned
 // option silently wraps "-1" (or saturates on overflow), so seeds are checked here too.
+// CLI::Range lets NaN through (every comparison with NaN is false), so every double flag takes
+// one of the number checks below, which reject "nan" and "inf".
 template <typename T>
 bool parse_whole(const std::string& s, T& x) {
   const char* begin = s.data() + (s.size() > 1 && s[0] == '+' ? 1 : 0);  // from_chars refuses '+'
@@ -53,6 +55,12 @@ const CLI::Validator kNonNegativeNumber(
       return parse_whole(s, x) && std::isfinite(x) && x >= 0 ? "" : "expected a finite number >= 0, got " + s;
     },
     "NONNEGATIVE");
+const CLI::Validator kFraction(
+    [](std::string& s) -> std::string {
+      double x = 0;
+      return parse_whole(s, x) && x >= 0 && x <= 1 ? "" : "expected a number in [0, 1], got " + s;
+    },
+    "FRACTION");
 const CLI::Validator kPositiveNumber(
     [](std::string& s) -> std::string {
       double x = 0;
@@ -91,6 +99,16 @@ std::vector<std::string> env_names(const World& w) {
   return n;
 }
 
+// Checks sampler settings before any work, naming a field by its flag ("samples: ..." is
+// reported as "--samples: ...").
+void check_sampler_flags(const SamplerOptions& so, const std::string& command) {
+  std::string error;
+  if (so.IsValid(&error)) return;
+  for (const char* field : {"chains", "warmup", "samples", "thin", "threads"})
+    if (error.rfind(std::string(field) + ":", 0) == 0) throw InputError(command + ": --" + error);
+  throw InputError(command + ": " + error);
+}
+
 // Loads tables from a file, or builds them when none is given.
 std::vector<ProxyTable> load_or_build_tables(const std::string& path, const World& w, int count,
                                              std::uint64_t seed, int threads) {
@@ -115,10 +133,10 @@ Command add_generate(CLI::App& app) {
   app.add_flag("--training", s->training, "Draw a training set by rejection (needs --truth)");
   app.add_option("--truth", s->truth, "True weights file (for --training)");
   app.add_option("--proxies", s->t.proxies, "Proxies for feasible-set estimates")->check(CLI::Range(1, 10000000))->capture_default_str();
-  app.add_option("--min-feasible", s->t.min_feasible, "Reject environments below this feasible fraction")->capture_default_str();
-  app.add_option("--max-feasible", s->t.max_feasible, "Reject environments above this feasible fraction")->capture_default_str();
-  app.add_option("--min-intersection", s->t.min_intersection, "Reject sets below this intersection")->capture_default_str();
-  app.add_option("--max-intersection", s->t.max_intersection, "Reject sets above this intersection")->capture_default_str();
+  app.add_option("--min-feasible", s->t.min_feasible, "Reject environments below this feasible fraction")->check(kFraction)->capture_default_str();
+  app.add_option("--max-feasible", s->t.max_feasible, "Reject environments above this feasible fraction")->check(kFraction)->capture_default_str();
+  app.add_option("--min-intersection", s->t.min_intersection, "Reject sets below this intersection")->check(kFraction)->capture_default_str();
+  app.add_option("--max-intersection", s->t.max_intersection, "Reject sets above this intersection")->check(kFraction)->capture_default_str();
   app.add_option("--max-attempts", s->t.max_attempts, "Give up after this many sets")->check(CLI::Range(1, 1000000))->capture_default_str();
   app.add_flag("--allow-alike", s->allow_alike, "With --training: allow environments showing the same set of terrains");
   add_seed(app, *s);
@@ -250,14 +268,15 @@ Command add_infer(CLI::App& app) {
   add_threads(app, *s);
   add_out(app, *s);
   return [s] {
+    s->so.seed = s->seed;
+    s->so.threads = s->threads;
+    check_sampler_flags(s->so, "infer");
     World w = read_world(s->world);
     const Domain& d = *w.domain;
     ProxySet p = parse_proxies(read_json_file(s->proxies), s->proxies, env_names(w), d.feature_names(), d.proxy_space());
     auto tables = load_or_build_tables(s->tables, w, s->table_size, s->seed, s->threads);
     Prior prior = s->prior.empty() ? Prior::uniform(d.proxy_space())
                                    : parse_prior(read_json_file(s->prior), s->prior, d.proxy_space(), d.feature_names());
-    s->so.seed = s->seed;
-    s->so.threads = s->threads;
     SamplerResult r = infer_posterior(d, w.environments, tables, p.proxies, p.mode, s->beta, prior, s->so);
     std::cerr << r.summary.BriefReport() << "\n";
     if (!s->plot.empty()) {
@@ -284,7 +303,7 @@ Command add_evaluate(CLI::App& app) {
   app.add_option("--posterior", s->posteriors, "Posterior file; adds its mean and risk-averse plans (repeatable)");
   app.add_option("--weights", s->weights, "Weights file, or a joint design (ird.proxies), planned as is: nominal (repeatable)");
   app.add_option("--risk-samples", s->risk.samples, "Posterior draws for risk-averse planning")->check(CLI::Range(1, 100000))->capture_default_str();
-  app.add_option("--risk-quantile", s->risk.quantile, "Lower quantile maximised")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--risk-quantile", s->risk.quantile, "Lower quantile maximised")->check(kFraction)->capture_default_str();
   app.add_option("--plot", s->plot, "Also write the regret comparison as SVG");
   add_seed(app, *s);
   add_threads(app, *s);
@@ -384,6 +403,17 @@ Command add_demo(CLI::App& app) {
   app.add_option("--designers", s->designers, "Override the number of simulated designers")->check(CLI::Range(1, 100000));
   app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")->check(kNonNegativeInteger);
   return [s, &app] {
+    // Before the study runs: an output folder (or a folder above it) that is a file.
+    for (std::filesystem::path p(s->out_dir); !p.empty(); p = p.parent_path()) {
+      std::error_code ec;
+      auto status = std::filesystem::status(p, ec);
+      if (std::filesystem::exists(status)) {
+        if (!std::filesystem::is_directory(status))
+          throw InputError("demo: --out-dir: " + p.string() + " is a file, expected a directory");
+        break;
+      }
+      if (p == p.parent_path()) break;
+    }
     ExperimentFile f = read_experiment(s->config);
     ExperimentConfig& c = f.config;
     if (app.count("--seed")) c.seed = s->seed;

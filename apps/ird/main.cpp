@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   CLI::App app{"ird: independent reward design. Run `ird demo` for the paper's grid study; "
                "`ird <command> --help` for each step."};
   app.require_subcommand(1);
+  // Flag errors read like every other error; subcommands inherit this when added.
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "ird: error: " + CLI::FailureMessage::simple(a, e); });
   std::map<CLI::App*, ird::cli::Command> commands;
   using Adder = ird::cli::Command (*)(CLI::App&);
   const std::pair<const char*, std::pair<const char*, Adder>> table[] = {

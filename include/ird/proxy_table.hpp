@@ -40,7 +40,10 @@ struct TableOptions {
   bool progress = true;   ///< on stderr, when it is a terminal
 };
 
-/// Plans every proxy in every environment (in parallel; identical for any thread count).
+/// Plans every proxy in every environment (in parallel; identical for any thread count) and
+/// deduplicates as it goes: besides the assignments, only distinct trajectories are kept, so
+/// memory grows with the distinct trajectories, not with environments × M (except for
+/// environments without concurrent_planning(), whose worker processes return every plan).
 /// Throws InputError if a planner call fails (e.g. an unreachable goal).
 std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
                                      const TableOptions& options = {});

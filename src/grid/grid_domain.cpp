@@ -37,19 +37,30 @@ Cell parse_cell(const json& j, const std::string& where) {
 
 json cell_json(Cell c) { return json::array({c.row, c.col}); }
 
-// Dijkstra's reusable workspace, one per thread, so a planner call allocates nothing once warm.
+// Dijkstra's reusable workspace, one per thread, so a planner call allocates nothing once warm
+// (vectors keep their capacity across calls).
 struct Workspace {
   std::vector<double> cost;
-  std::vector<int> parent;
   std::vector<char> settled;
   std::vector<std::pair<double, int>> heap;
+  std::vector<Cell> path;  ///< the last shortest path, start to goal
   void reset(int n) {
     cost.assign(n, std::numeric_limits<double>::infinity());
-    parent.assign(n, -1);
     settled.assign(n, 0);
     heap.clear();
+    path.clear();
+    path.reserve(n);  // a shortest path visits each cell at most once
   }
 };
+
+// Costs within a relative kTieTolerance of each other count as equal: equal-cost paths summed
+// in different orders differ in their last bits, and rounding must not decide ties.
+constexpr double kTieTolerance = 1e-12;
+double tie_tolerance(double cost) { return kTieTolerance * std::max(1.0, std::abs(cost)); }
+// True when `offered` is better than `current` by more than the tie tolerance.
+bool improves(double offered, double current) {
+  return current == std::numeric_limits<double>::infinity() || offered < current - tie_tolerance(current);
+}
 
 }  // namespace
 
@@ -153,7 +164,7 @@ Vector GridEnvironment::path_features(const std::vector<Cell>& path) const {
   return phi;
 }
 
-std::vector<Cell> shortest_path(const GridEnvironment& env, const Vector& theta) {
+const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta) {
   // Validate without building temporaries: this is the hot path of every proxy table.
   const GridSpec& spec = env.spec();
   if (theta.size() != static_cast<Eigen::Index>(spec.terrains.size()))
@@ -165,12 +176,16 @@ std::vector<Cell> shortest_path(const GridEnvironment& env, const Vector& theta)
                               Vector::Constant(theta.size(), spec.weight_max)},
                    "grid plan: weights");
   thread_local Workspace ws;
-  const int n = env.rows() * env.cols();
+  const int n = env.rows() * env.cols(), cols = env.cols();
   ws.reset(n);
   const int source = env.index(env.start()), target = env.index(env.goal());
   auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) {
     return a > b;  // min-heap on (cost, cell index): deterministic settling order
   };
+  // Cost of entering cell b from its neighbour a.
+  auto step_cost = [&](Cell a, Cell b) { return -theta[env.terrain(b)] * step_length(a, b); };
+
+  // Dijkstra from the start until the goal is settled; only clear improvements relax a cell.
   ws.cost[source] = 0.0;
   ws.heap.push_back({0.0, source});
   while (!ws.heap.empty()) {
@@ -180,16 +195,15 @@ std::vector<Cell> shortest_path(const GridEnvironment& env, const Vector& theta)
     if (ws.settled[u]) continue;
     ws.settled[u] = 1;
     if (u == target) break;
-    Cell cu{u / env.cols(), u % env.cols()};
+    Cell cu{u / cols, u % cols};
     for (int k = 0; k < 8; ++k) {
       Cell cv{cu.row + kDr[k], cu.col + kDc[k]};
       if (!env.can_move(cu, cv)) continue;
       int v = env.index(cv);
       if (ws.settled[v]) continue;
-      double nd = d - theta[env.terrain(cv)] * step_length(cu, cv);
-      if (nd < ws.cost[v]) {
+      double nd = d + step_cost(cu, cv);
+      if (improves(nd, ws.cost[v])) {
         ws.cost[v] = nd;
-        ws.parent[v] = u;
         ws.heap.push_back({nd, v});
         std::push_heap(ws.heap.begin(), ws.heap.end(), greater);
       }
@@ -197,17 +211,33 @@ std::vector<Cell> shortest_path(const GridEnvironment& env, const Vector& theta)
   }
   if (!ws.settled[target])
     throw InputError("grid plan: environment '" + env.name() + "': the goal is unreachable");
-  // Walk back from the goal.
-  std::vector<Cell> path;
-  for (int v = target; v != -1; v = ws.parent[v]) path.push_back({v / env.cols(), v % env.cols()});
-  std::reverse(path.begin(), path.end());
-  return path;
+
+  // Walk back from the goal: each cell's predecessor is its first neighbour, in the order N, NE,
+  // E, SE, S, SW, W, NW, that is settled and reaches it at its cost (within the tolerance).
+  // Every predecessor on an optimal path costs less than the cell, so it was settled before
+  // it; the neighbour that set the cell's cost matches exactly, so one is always found.
+  for (int v = target;;) {
+    Cell cv{v / cols, v % cols};
+    ws.path.push_back(cv);
+    if (v == source) break;
+    int pred = -1;
+    for (int k = 0; k < 8 && pred < 0; ++k) {
+      Cell cu{cv.row + kDr[k], cv.col + kDc[k]};
+      if (!env.can_move(cv, cu) || !ws.settled[env.index(cu)]) continue;  // moves are symmetric
+      double via = ws.cost[env.index(cu)] + step_cost(cu, cv);
+      if (std::abs(via - ws.cost[v]) <= tie_tolerance(ws.cost[v])) pred = env.index(cu);
+    }
+    IRD_CHECK(pred >= 0, "grid plan: no predecessor on the way back from the goal");
+    v = pred;
+  }
+  std::reverse(ws.path.begin(), ws.path.end());
+  return ws.path;
 }
 
 Plan GridEnvironment::plan(const Vector& theta) const {
-  auto path = shortest_path(*this, theta);
+  const std::vector<Cell>& path = shortest_path(*this, theta);
   Vector phi = path_features(path);
-  return {std::make_shared<GridPath>(std::move(path)), std::move(phi)};
+  return {std::make_shared<GridPath>(path), std::move(phi)};  // the one copy of the cells
 }
 
 Vector GridEnvironment::features(const Trajectory& t) const {

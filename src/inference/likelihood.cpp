@@ -2,8 +2,21 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
 
 namespace ird {
+
+namespace {
+// β·φ must be finite, or every evaluation is inf − inf = NaN; the message names beta, the
+// setting to change.
+void require_finite_scaled(bool finite, double beta, const std::string& what) {
+  if (finite) return;
+  std::ostringstream m;
+  m << "likelihood: beta: " << beta << " times the features of " << what
+    << " is not finite; expected a smaller beta";
+  throw InputError(m.str());
+}
+}  // namespace
 
 LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
                              const std::vector<Observation>& observations, double beta)
@@ -33,6 +46,7 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
     for (Eigen::Index d = 0; d < k; ++d) atoms_(static_cast<Eigen::Index>(i), d) = beta * rows[i][d];
     log_weights_[static_cast<Eigen::Index>(i)] = logw[i];
   }
+  require_finite_scaled(atoms_.allFinite(), beta, "a proxy table's trajectory");
   uses_.assign(tables.size(), 0.0);
   linear_ = Vector::Zero(k);
   for (std::size_t o = 0; o < observations.size(); ++o) {
@@ -44,8 +58,10 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
                        std::to_string(k) + " features");
     check_finite(obs.proxy_features, "likelihood: observation " + std::to_string(o));
     uses_[obs.table] += 1.0;
+    require_finite_scaled((beta * obs.proxy_features).allFinite(), beta, "observation " + std::to_string(o));
     linear_ += beta * obs.proxy_features;
   }
+  require_finite_scaled(linear_.allFinite(), beta, "the observations together");
 }
 
 double LogLikelihood::operator()(const Vector& theta, Workspace& ws) const {

@@ -10,6 +10,12 @@
 
 namespace ird {
 
+namespace {
+// Kept draws are stored, k doubles each: at most this many over all chains (chains × samples),
+// 2 GB at k = 5 weights. IsValid does not know k, so the limit is on draws, not bytes.
+constexpr double kMaxKeptDraws = 5e7;
+}  // namespace
+
 bool SamplerOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& m) {
     if (error) *error = m;
@@ -24,7 +30,15 @@ bool SamplerOptions::IsValid(std::string* error) const {
   if (!(min_acceptance >= 0 && min_acceptance < 1)) return fail("min_acceptance: expected in [0, 1)");
   if (!(max_rhat >= 1) || !std::isfinite(max_rhat)) return fail("max_rhat: expected >= 1");
   if (threads < 0) return fail("threads: expected >= 0");
-  if (static_cast<double>(samples) * thin * chains > 2e9) return fail("samples*thin*chains: too large");
+  if (static_cast<double>(samples) * chains > kMaxKeptDraws) {
+    std::ostringstream m;
+    m << "samples: chains x samples = " << static_cast<long long>(samples) * chains
+      << " kept draws, expected at most " << static_cast<long long>(kMaxKeptDraws)
+      << " (every draw is stored, 8 bytes per weight: 2 GB at 5 weights)";
+    return fail(m.str());
+  }
+  if (static_cast<double>(samples) * thin * chains > 2e9)
+    return fail("samples: chains x samples x thin: expected at most 2e9 steps after warm-up");
   return true;
 }
 

@@ -12,54 +12,73 @@ namespace ird {
 
 namespace {
 
-// JSON path of the value being parsed when the parser stopped, e.g. "weights.road" or
-// "environments[2].start[0]". Found by re-parsing with a callback that tracks the position.
-std::string path_of_parse_failure(const std::string& text) {
-  struct Frame {
-    bool array;
-    long index;
-    std::string key;
-  };
-  std::vector<Frame> stack;
-  auto callback = [&stack](int, json::parse_event_t event, json& parsed) {
+// Where the parser is in a document, kept up to date by a parser callback: one frame per open
+// object or array, for the JSON path in messages (e.g. "environments[2].start[0]") and for the
+// keys already seen in each open object.
+class JsonPosition {
+ public:
+  // Follows one parser event; throws InputError (naming `file` and the path) on a key that
+  // repeats within its object: nlohmann keeps the last silently, which hides typos and merges.
+  void follow(json::parse_event_t event, const json& parsed, const std::string& file) {
     switch (event) {
-      case json::parse_event_t::object_start: stack.push_back({false, 0, ""}); break;
-      case json::parse_event_t::array_start: stack.push_back({true, 0, ""}); break;
+      case json::parse_event_t::object_start: stack_.push_back({false, 0, "", {}}); break;
+      case json::parse_event_t::array_start: stack_.push_back({true, 0, "", {}}); break;
       case json::parse_event_t::key:
-        if (!stack.empty()) stack.back().key = parsed.get<std::string>();
+        if (!stack_.empty()) {
+          Frame& f = stack_.back();
+          f.key = parsed.get<std::string>();
+          if (!f.keys.insert(f.key).second)
+            throw InputError(file + ": " + path() + ": duplicate key \"" + f.key +
+                             "\" (a key may appear only once in an object)");
+        }
         break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
-        if (!stack.empty()) stack.pop_back();
-        [[fallthrough]];
+        if (!stack_.empty()) stack_.pop_back();
+        [[fallthrough]];  // a finished object or array is a value of its parent
       case json::parse_event_t::value:
-        if (!stack.empty() && stack.back().array) ++stack.back().index;
+        if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
         break;
     }
-    return true;
+  }
+  // JSON path of the value being parsed, "" at the top level.
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : stack_) {
+      if (f.array) p += "[" + std::to_string(f.index) + "]";
+      else p += (p.empty() ? "" : ".") + f.key;
+    }
+    return p;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    long index;                 ///< arrays: index of the value being parsed
+    std::string key;            ///< objects: key of the value being parsed
+    std::set<std::string> keys; ///< objects: every key so far
   };
-  try {
-    json ignored = json::parse(text, callback);
-  } catch (const json::exception&) {
-  }
-  std::string path;
-  for (const Frame& f : stack) {
-    if (f.array) path += "[" + std::to_string(f.index) + "]";
-    else path += (path.empty() ? "" : ".") + f.key;
-  }
-  return path;
-}
+  std::vector<Frame> stack_;
+};
 
 }  // namespace
 
 json read_json_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, expected a JSON file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
+  JsonPosition at;
+  auto follow = [&at, &path](int, json::parse_event_t event, json& parsed) {
+    at.follow(event, parsed, path);
+    return true;
+  };
   try {
-    return json::parse(text);
+    return json::parse(text, follow);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
                      e.what());
@@ -69,8 +88,8 @@ json read_json_file(const std::string& path) {
     auto open = what.find('\''), close = what.rfind('\'');
     std::string literal =
         open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
-    std::string at = path_of_parse_failure(text);
-    throw InputError(path + ": " + (at.empty() ? "" : at + ": ") +
+    std::string where = at.path();
+    throw InputError(path + ": " + (where.empty() ? "" : where + ": ") +
                      "expected a finite number, got " + literal);
   }
 }

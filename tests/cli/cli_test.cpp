@@ -319,6 +319,46 @@ TEST_F(Cli, OutOfRangeNumericFlags) {
   expect_input_error("generate -n 0", {"--count"});
 }
 
+TEST_F(Cli, NotANumberInDoubleFlags) {
+  // CLI::Range lets NaN through (every comparison with NaN is false); each double flag must not.
+  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-quantile nan",
+                     {"--risk-quantile", "nan"});
+  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-quantile inf",
+                     {"--risk-quantile", "inf"});
+  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-quantile 1.5",
+                     {"--risk-quantile", "[0, 1]"});
+  for (const char* flag : {"--min-feasible", "--max-feasible", "--min-intersection", "--max-intersection"})
+    expect_input_error(std::string("generate --training --truth weights.json ") + flag + " nan", {flag, "nan"});
+  expect_input_error("infer -w world.json -p p.json --beta nan", {"--beta", "nan"});
+  expect_input_error("design -w world.json --truth weights.json --beta -inf", {"--beta", "-inf"});
+  expect_input_error("design -w world.json --truth weights.json --joint-beta nan", {"--joint-beta", "nan"});
+}
+
+TEST_F(Cli, FlagErrorsReadLikeOtherErrors) {
+  for (const char* args : {"plan -w world.json --weights weights.json --bogus", "generate -n 2 --seed abc",
+                           "plan --weights weights.json"}) {
+    Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.err.rfind("ird: error: ", 0), 0u) << args << ": " << r.err;
+  }
+}
+
+TEST_F(Cli, SamplerDrawsThatWouldNotFitInMemory) {
+  // 1024 chains x 100000 kept draws x 5 weights x 8 bytes = 4 GB: refused before any work
+  // (p.json does not even exist), naming the flag.
+  expect_input_error("infer -w world.json -p p.json --chains 1024 --samples 100000",
+                     {"infer: --samples", "50000000"});
+  expect_input_error("infer -w world.json -p p.json --chains 500 --samples 100001", {"--samples"});
+}
+
+TEST_F(Cli, BetaSoLargeThatTheLikelihoodOverflows) {
+  write("p.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  expect_input_error("infer -w world.json -p p.json -m 20 --beta 1e308 --samples 8 --warmup 8 --chains 1 -o post.json",
+                     {"beta", "1e+308", "not finite"});
+  EXPECT_FALSE(fs::exists(path("post.json")));
+  EXPECT_EQ(run("infer -w world.json -p p.json -m 20 --beta 1e3 --samples 8 --warmup 8 --chains 1 -o post.json").code, 0);
+}
+
 TEST_F(Cli, MissingOrUnknownSubcommand) {
   expect_input_error("", {"subcommand"});
   expect_input_error("frobnicate -w world.json", {"frobnicate", "plan"});
@@ -454,7 +494,28 @@ TEST_F(Cli, PlotPathThatCannotBeWritten) {
 TEST_F(Cli, DemoWithBadConfig) {
   expect_input_error("demo --config missing.json --out-dir res", {"missing.json"});
   expect_input_error("demo --config weights.json --out-dir res", {"weights.json: format"});
+  fs::create_directories(path("folder"));
+  expect_input_error("demo --config folder --out-dir res", {"folder: is a directory, expected a JSON file"});
   EXPECT_FALSE(fs::exists(path("res/results.json")));
+}
+
+TEST_F(Cli, DemoOutDirThatIsAFileFailsBeforeTheStudy) {
+  write("file", "x");
+  for (const char* out : {"file", "file/sub"}) {
+    SCOPED_TRACE(out);
+    expect_input_error(std::string("demo -n 2 --designers 1 --out-dir ") + out, {"--out-dir", "file is a file, expected a directory"});
+    EXPECT_EQ(run(std::string("demo -n 2 --designers 1 --out-dir ") + out).out, "");  // the study never started
+  }
+  EXPECT_EQ(read("file"), "x");
+}
+
+TEST_F(Cli, DuplicateKeysAreRejected) {
+  // nlohmann would keep the last "start" silently; the file must be fixed instead.
+  write("w.json", world(environment("a", {"rrrr", "rrrr"}) + R"(, {"name": "b", "rows": ["rrrr", "rrrr"],
+                        "start": [0, 0], "goal": [1, 3], "start": [1, 0]})"));
+  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[1].start", "duplicate key \"start\""});
+  write("wd.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5, "road": -0.9}})");
+  expect_input_error("plan -w world.json --weights wd.json", {"wd.json: weights.road", "duplicate key"});
 }
 
 // --- happy paths -----------------------------------------------------------------------------

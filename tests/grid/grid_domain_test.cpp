@@ -129,6 +129,75 @@ TEST(GridPlanner, DeterministicTieBreaking) {
   for (int i = 0; i < 20; ++i) EXPECT_EQ(w.environments[0]->plan(theta).trajectory->key(), key);
 }
 
+std::vector<Cell> planned_cells(const Environment& env, const Vector& theta) {
+  return dynamic_cast<const GridPath&>(*env.plan(theta).trajectory).cells();
+}
+
+TEST(GridPlanner, TiesFollowTheDocumentedRuleWhateverTheScale) {
+  // All road, so a cell's optimal cost from the start (0, 0) is c·g(r, col) with
+  // g = √2·min(r, col) + |r − col| (diagonals, then straight steps) and c = −θ_road.
+  // Rule: walking back from the goal, take the first neighbour in the order N, NE, E, SE, S,
+  // SW, W, NW from which the cell is reached at its cost.
+  // Goal (2, 5), g = 2√2 + 3. N (1, 5): g + 1 = √2 + 5, no; NE, E, SE lie outside; S (3, 5):
+  // 3√2 + 3, no; SW (3, 4): 4√2 + 1, no; W (2, 4): 2√2 + 2 + 1, yes. Likewise (2, 4) and
+  // (2, 3) go W (via N they would cost 2 − √2 more; NE, E, SE, S, SW are farther from the
+  // start). At (2, 2), g = 2√2: N (1, 2) and W (2, 1) both give √2 + 2, too dear; NW (1, 1)
+  // gives √2 + √2, yes; then (1, 1) takes NW (0, 0). So: two diagonals, then three steps east.
+  World w = test::grid_world(R"([{"name": "flat", "rows": ["rrrrrr", "rrrrrr", "rrrrrr", "rrrrrr"],
+                                  "start": [0, 0], "goal": [2, 5]}])");
+  const std::vector<Cell> east{{0, 0}, {1, 1}, {2, 2}, {2, 3}, {2, 4}, {2, 5}};
+  // Transposed (goal (5, 2) on 6 rows × 4 columns): N comes first in the order, so (5, 2), (4, 2)
+  // and (3, 2) step back north, then the diagonals as before.
+  World t = test::grid_world(R"([{"name": "tall", "rows": ["rrrr", "rrrr", "rrrr", "rrrr", "rrrr", "rrrr"],
+                                  "start": [0, 0], "goal": [5, 2]}])");
+  const std::vector<Cell> south{{0, 0}, {1, 1}, {2, 2}, {3, 2}, {4, 2}, {5, 2}};
+  // Scalings change every sum's rounding (none is a power of two); the path must not change.
+  for (double c : {0.3, 0.1, 0.7, 0.55, 0.37, 0.123, 0.9}) {
+    SCOPED_TRACE("road cost " + std::to_string(c));
+    Vector theta = Vector::Constant(5, -c);
+    EXPECT_EQ(planned_cells(*w.environments[0], theta), east);
+    EXPECT_EQ(planned_cells(*t.environments[0], theta), south);
+    // Other terrains are absent, so their weights do not matter either.
+    theta.tail(4) = Vector::Constant(4, -0.05);
+    EXPECT_EQ(planned_cells(*w.environments[0], theta), east);
+  }
+}
+
+TEST(GridPlanner, ScalingTheWeightsNeverChangesThePath) {
+  // θ and s·θ (s > 0) rank every path alike; ties must be resolved alike too, on random
+  // environments with mixed terrains, where equal costs are summed in different orders.
+  GridDomain domain;
+  Rng rng(6);
+  int compared = 0;
+  for (int e = 0; e < 40; ++e) {
+    auto env = domain.random_environment(rng, "r");
+    for (int t = 0; t < 25; ++t) {
+      Vector theta = domain.proxy_space().sample(rng);
+      // Scalings that keep θ inside the box [−1, −0.05].
+      double lo = -0.05 / theta.maxCoeff(), hi = -1.0 / theta.minCoeff();
+      std::string key = env->plan(theta).trajectory->key();
+      for (double f : {0.37, 0.83}) {
+        EXPECT_EQ(env->plan(theta * (lo + f * (hi - lo))).trajectory->key(), key) << "environment " << e;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2000);
+}
+
+TEST(GridPlanner, ShortestPathReusesItsBuffer) {
+  // The path lives in the calling thread's workspace: a second call overwrites it in place.
+  World w = test::grid_world(R"([{"name": "row", "rows": ["rgsrr"], "start": [0, 0], "goal": [0, 4]}])");
+  const auto& env = as_grid(w);
+  const std::vector<Cell>& first = shortest_path(env, Vector::Constant(5, -0.5));
+  const Cell* data = first.data();
+  EXPECT_EQ(first.size(), 5u);
+  const std::vector<Cell>& second = shortest_path(env, Vector::Constant(5, -0.2));
+  EXPECT_EQ(&first, &second);
+  EXPECT_EQ(second.data(), data);  // no reallocation once warm
+  EXPECT_EQ(second.back(), env.goal());
+}
+
 TEST(GridPlanner, RejectsWeightsOutsideTheProxySpace) {
   World w = test::grid_world(R"([{"name": "row", "rows": ["rgs"], "start": [0, 0], "goal": [0, 2]}])");
   EXPECT_THROW(w.environments[0]->plan(Vector::Constant(5, 0.1)), InputError);   // loops would pay

@@ -63,5 +63,29 @@ TEST(JsonFiles, MalformedAndMissingFilesAreNamed) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out.json.tmp"));
 }
 
+TEST(JsonFiles, DuplicateKeysAreRejectedWithTheirPath) {
+  auto dir = std::filesystem::temp_directory_path() / "ird-json-test";
+  std::filesystem::create_directories(dir);
+  auto error_in = [&](const std::string& text) {
+    std::ofstream((dir / "dup.json").string()) << text;
+    return error_of([&] { read_json_file((dir / "dup.json").string()); });
+  };
+  const std::string file = (dir / "dup.json").string();
+  EXPECT_EQ(error_in(R"({"a": 1, "a": 2})"), file + ": a: duplicate key \"a\" (a key may appear only once in an object)");
+  EXPECT_EQ(error_in(R"({"x": {"b": [1, {"c": 1, "d": 2, "c": 3}]}})").rfind(file + ": x.b[1].c: duplicate key \"c\"", 0), 0u);
+  EXPECT_NE(error_in(R"({"e": [{"n": 1}, {"n": 1, "m": [1, 2], "m": 3}]})").find(": e[1].m: duplicate key \"m\""), std::string::npos);
+  // The same key in different objects, or the same value twice, is fine.
+  EXPECT_EQ(error_in(R"({"a": {"k": 1}, "b": {"k": 1}, "c": [{"k": 1}, {"k": 2}], "k": [1, 1]})"), "no error");
+  EXPECT_EQ(read_json_file(file)["c"][1]["k"], 2);
+  // Paths of too-large numbers are still found.
+  EXPECT_NE(error_in(R"({"e": [{"n": 1}, {"n": [0, 1e999]}]})").find(": e[1].n[1]: expected a finite number, got 1e999"), std::string::npos);
+}
+
+TEST(JsonFiles, ADirectoryIsNamedAsSuch) {
+  auto dir = std::filesystem::temp_directory_path() / "ird-json-test" / "folder.json";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(error_of([&] { read_json_file(dir.string()); }), dir.string() + ": is a directory, expected a JSON file");
+}
+
 }  // namespace
 }  // namespace ird

@@ -98,12 +98,17 @@ class GridPath final : public Trajectory {
 };
 
 /// Exact optimal planner: Dijkstra over the 8-connected grid with costs −θ·(step into cell).
-/// Ties between equal-cost paths are broken deterministically: cells are settled in order of
-/// (cost, cell index), neighbours scanned in the fixed order N, NE, E, SE, S, SW, W, NW, and a
-/// cell keeps the first predecessor that reached its final cost (only strict improvements
-/// replace it).
+/// Ties between equal-cost paths are broken by a rule that depends on the costs only, never on
+/// rounding: costs within a relative 1e-12 (of max(1, |cost|)) count as equal, cells are
+/// settled in order of (cost, cell index), and the path is traced back from the goal, each
+/// cell taking as predecessor the first neighbour, in the order N, NE, E, SE, S, SW, W, NW
+/// (seen from the cell), that reaches it at its cost. So θ and any positive multiple of θ give
+/// the same path.
+/// Returns the path, start to goal, in a buffer owned by the calling thread: it is overwritten
+/// by the thread's next call, so copy it to keep it. Allocates nothing once the thread's buffers
+/// have grown to the grid's size.
 /// Throws InputError if θ is outside the proxy space or the goal is unreachable.
-std::vector<Cell> shortest_path(const GridEnvironment& env, const Vector& theta);
+const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta);
 
 class GridDomain final : public Domain {
  public:

@@ -11,8 +11,9 @@
 
 namespace ird {
 
-
-/// Parses a file as JSON; throws InputError naming the file (and the byte of a syntax error).
+/// Parses a file as JSON. Throws InputError naming the file: when it is missing or a directory,
+/// at the byte of a syntax error, at the JSON path of a number too large for a double, or of a
+/// key repeated within one object (JSON parsers disagree on which copy wins, so none does).
 json read_json_file(const std::string& path);
 
 /// Writes JSON to a file (pretty-printed) atomically: a temporary file renamed into place, so
