@@ -28,7 +28,8 @@ class LogLikelihood {
   };
 
   /// Merges rows of identical features within each table (the likelihood depends only on φ).
-  /// Throws InputError on an observation whose table index or dimension is wrong, or β ≤ 0.
+  /// Throws InputError on an observation whose table index or dimension is wrong, β ≤ 0, or a
+  /// β so large that β·φ overflows.
   LogLikelihood(const std::vector<ProxyTable>& tables, const std::vector<Observation>& observations,
                 double beta);
 

@@ -13,7 +13,7 @@ namespace ird {
 struct SamplerOptions {
   int chains = 4;             ///< independent chains, run in parallel
   int warmup = 2000;          ///< steps per chain that adapt the proposal and are discarded
-  int samples = 5000;         ///< kept draws per chain (after thinning)
+  int samples = 5000;         ///< kept draws per chain (after thinning); chains × samples ≤ 5e7 (memory)
   int thin = 2;               ///< keep every thin-th step after warm-up
   double initial_scale = 0.1; ///< proposal sd as a fraction of each box side
   double target_acceptance = 0.3;  ///< warm-up adapts the scale towards this rate
