@@ -181,13 +181,14 @@ SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
   }
   s.rhat.resize(k);
   s.ess.resize(k);
-  for (int d = 0; d < k; ++d) {
+  // Diagnostics per dimension in parallel (each writes its own slot): ESS is O(draws × lags).
+  parallel_for(k, o.threads, [&](int d) {
     std::vector<std::vector<double>> per_chain(o.chains);
     for (int c = 0; c < o.chains; ++c)
       for (int i = 0; i < o.samples; ++i) per_chain[c].push_back(chains[c].draws(i, d));
     s.rhat[d] = split_rhat(per_chain);
     s.ess[d] = effective_sample_size(per_chain);
-  }
+  });
   if (s.mean_acceptance() < o.min_acceptance) {
     s.status = SamplerSummary::Status::kLowAcceptance;
     std::ostringstream m;
