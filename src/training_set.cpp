@@ -21,10 +21,12 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
     envs.clear();
     std::set<std::vector<bool>> shown;
     int guard = 0, alike_in_a_row = 0;
-    while (static_cast<int>(envs.size()) < o.count && guard++ < 100 * o.count) {
+    // The dead-end test below needs room: at least 1000 draws per attempt.
+    while (static_cast<int>(envs.size()) < o.count && guard++ < std::max(1100, 100 * o.count)) {
       auto env = domain.random_environment(rng, "train-" + std::to_string(envs.size() + 1));
-      if (o.distinct_terrain_sets && !env->features_present().empty() &&
-          !shown.insert(env->features_present()).second) {
+      const std::vector<bool> present = env->features_present();
+      // Only accepted environments claim their feature set: a rejected one must not block it.
+      if (o.distinct_terrain_sets && !present.empty() && shown.count(present)) {
         // Every draw repeats a feature set already shown: there are not enough distinct ones.
         if (++alike_in_a_row >= 1000) {
           summary.message = "could not find " + std::to_string(o.count) +
@@ -39,6 +41,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
       auto table = build_tables(one, proxies, {o.threads, false});
       double f = feasible_sets(one, table, truth, domain.feasible_epsilon()).fraction[0];
       if (f < o.min_feasible || f > o.max_feasible) continue;
+      shown.insert(present);
       envs.push_back(std::move(one[0]));
     }
     if (static_cast<int>(envs.size()) < o.count) continue;

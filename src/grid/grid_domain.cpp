@@ -91,8 +91,9 @@ void GridSpec::validate(const std::string& where) const {
   if (min_present < 1 || max_present < min_present || max_present > k)
     throw InputError(where + ": random: expected 1 <= min_present <= max_present <= " +
                      std::to_string(k));
-  if (patches < max_present || patches > rows * cols)
-    throw InputError(where + ": random.patches: expected max_present..rows*cols");
+  // Drawing costs cells × patches; 1000 keeps a 200×200 environment well under a second.
+  if (patches < max_present || patches > std::min(rows * cols, 1000))
+    throw InputError(where + ": random.patches: expected max_present..min(rows*cols, 1000)");
   if (!(wall_fraction >= 0 && wall_fraction < 0.5))
     throw InputError(where + ": random.wall_fraction: expected a number in [0, 0.5)");
   if (!(min_start_goal_distance >= 0 && min_start_goal_distance <= 1))
@@ -444,7 +445,7 @@ GridSpec GridDomain::parse_spec(const json& j, const std::string& where) {
     s.cols = static_cast<int>(rr.integer("cols", s.cols, 2, 200));
     s.min_present = static_cast<int>(rr.integer("min_present", s.min_present, 1, 127));
     s.max_present = static_cast<int>(rr.integer("max_present", s.max_present, 1, 127));
-    s.patches = static_cast<int>(rr.integer("patches", s.patches, 1, 40000));
+    s.patches = static_cast<int>(rr.integer("patches", s.patches, 1, 1000));
     s.wall_fraction = rr.number("wall_fraction", s.wall_fraction);
     s.min_start_goal_distance = rr.number("min_start_goal_distance", s.min_start_goal_distance);
     rr.finish();
