@@ -11,17 +11,23 @@
 namespace ird::bench {
 namespace {
 
-void BM_SamplePosterior(benchmark::State& state) {
-  const LogLikelihood& ll = loglik();
-  const Prior prior = Prior::uniform(train5().domain->proxy_space());
+// The measured run: 4 chains × 20,000 steps (no warm-up, 10,000 draws × thin 2), seed 7.
+SamplerOptions measured_options() {
   SamplerOptions o;
   o.chains = 4;
   o.warmup = 0;
   o.samples = 10000;
   o.thin = 2;
   o.seed = 7;
-  o.threads = static_cast<int>(state.range(0));
   o.progress = false;
+  return o;
+}
+
+void BM_SamplePosterior(benchmark::State& state) {
+  const LogLikelihood& ll = loglik();
+  const Prior prior = Prior::uniform(train5().domain->proxy_space());
+  SamplerOptions o = measured_options();
+  o.threads = static_cast<int>(state.range(0));
   double acceptance = 0;
   for (auto _ : state) {
     SamplerResult r = sample_posterior(ll, prior, o);
@@ -44,13 +50,7 @@ BENCHMARK(BM_SamplePosterior)
 
 void BM_SamplerDiagnostics(benchmark::State& state) {
   const Prior prior = Prior::uniform(train5().domain->proxy_space());
-  SamplerOptions o;
-  o.chains = 4;
-  o.warmup = 0;
-  o.samples = 10000;
-  o.thin = 2;
-  o.seed = 7;
-  o.progress = false;
+  const SamplerOptions o = measured_options();
   const SamplerResult r = sample_posterior(loglik(), prior, o);
   const FeatureMatrix& draws = r.posterior.draws;
   const int k = static_cast<int>(draws.cols());
