@@ -189,7 +189,10 @@ Command add_plan(CLI::App& app) {
     json plans = json::array();
     for (const auto& env : w.environments) {
       Plan p = env->plan(theta);
+      // The environment's own JSON travels with its plan, so a viewer needs nothing else
+      // (grid rows; the arm's scene primitives next to every frame's pose per waypoint).
       plans.push_back({{"environment", env->name()},
+                       {"layout", env->to_json()},
                        {"trajectory", p.trajectory->to_json()},
                        {"features", named_vector(p.features, w.domain->feature_names())},
                        {"reward", reward(theta, p.features)}});

@@ -663,3 +663,39 @@ TEST_F(Cli, FullPipeline) {
 }
 
 }  // namespace
+
+// --- the arm domain through the same commands ------------------------------------------------
+
+const std::string kArm3 = std::string(IRD_DATA_DIR) + "/examples/arm/train3.json";
+
+TEST_F(Cli, ArmPlanExportsEverythingAViewerNeeds) {
+  write("arm_weights.json", R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": -0.5, "table": -0.1}})");
+  Result r = run("plan -w '" + kArm3 + "' --weights arm_weights.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ird::json out = ird::json::parse(r.out);
+  ASSERT_EQ(out["plans"].size(), 3u);
+  for (const auto& p : out["plans"]) {
+    EXPECT_TRUE(p["layout"].contains("table") && p["layout"].contains("person") && p["layout"].contains("vase"));
+    EXPECT_EQ(p["trajectory"]["waypoints"].size(), 25u);
+    EXPECT_EQ(p["trajectory"]["frames"][0].size(), 9u);  // base, 7 links, end effector
+    EXPECT_EQ(p["trajectory"]["end_effector"].size(), 25u);
+    double r_check = 0;  // reward = θ·φ
+    const double w[] = {-0.8, -0.3, -0.5, -0.1};
+    const char* names[] = {"head", "torso", "vase", "table"};
+    for (int i = 0; i < 4; ++i) r_check += w[i] * p["features"][names[i]].get<double>();
+    EXPECT_NEAR(p["reward"].get<double>(), r_check, 1e-9);
+  }
+}
+
+TEST_F(Cli, ArmBadInputIsNamed) {
+  write("arm_weights.json", R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": 2.5, "table": -0.1}})");
+  expect_input_error("plan -w '" + kArm3 + "' --weights arm_weights.json", {"arm_weights.json", "weights", "outside the proxy space"});
+  ird::json w = ird::json::parse(slurp(kArm3));
+  w["environments"][0]["person"]["head"]["radius"] = -0.1;
+  write("bad_arm.json", w.dump());
+  expect_input_error("plan -w bad_arm.json --weights weights.json", {"bad_arm.json", "environments[0].person.head.radius"});
+  w = ird::json::parse(slurp(kArm3));
+  w["domain"]["planner"] = {{"waypoints", 1}};
+  write("bad_spec.json", w.dump());
+  expect_input_error("plan -w bad_spec.json --weights weights.json", {"bad_spec.json", "domain.planner.waypoints"});
+}
