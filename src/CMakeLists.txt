@@ -3,6 +3,7 @@ add_library(ird
   parallel.cpp
   progress.cpp
   proxy_table.cpp
+  table_cache.cpp
   posterior_planning.cpp
   evaluation.cpp
   designer.cpp

@@ -8,7 +8,9 @@ function(ird_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}"
                              IRD_CLI="$<TARGET_FILE:ird_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Table caches go to the build tree, never to the user's ~/.cache.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "IRD_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
 endfunction()
 
 ird_add_test(test_grid grid/grid_domain_test.cpp)
@@ -22,3 +24,4 @@ add_dependencies(test_cli ird_cli)
 
 # JSON Schemas of every file format: bundled examples and fresh CLI outputs (docs/schemas/).
 add_test(NAME schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schemas/validate.sh $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(schemas PROPERTIES ENVIRONMENT "IRD_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")

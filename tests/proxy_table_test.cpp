@@ -1,5 +1,10 @@
 #include "ird/proxy_table.hpp"
 
+#include <filesystem>
+#include <fstream>
+
+#include "ird/table_cache.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -201,6 +206,40 @@ TEST(ProxyTables, RoundTripAndFingerprintCheck) {
   bad = j;
   bad["proxies"][0][0] = 0.5;  // outside the proxy box
   EXPECT_THROW(parse_tables(bad, "tables.json", *w.domain, w.environments), InputError);
+}
+
+}  // namespace
+}  // namespace ird
+
+namespace ird {
+namespace {
+
+TEST(TableCache, SecondRequestPlansNothingAndKeysSeparateInputs) {
+  World w = read_world(std::string(IRD_DATA_DIR) + "/examples/grid/train5.json");
+  auto dir = (std::filesystem::temp_directory_path() / "ird-cache-test").string();
+  std::filesystem::remove_all(dir);
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 400, 5);
+  bool hit = true;
+  auto built = cached_tables(*w.domain, w.environments, proxies, {1, false}, dir, &hit);
+  EXPECT_FALSE(hit);
+  auto again = cached_tables(*w.domain, w.environments, proxies, {1, false}, dir, &hit);
+  EXPECT_TRUE(hit);
+  EXPECT_EQ(tables_json(proxies, again), tables_json(proxies, built));
+  // Other proxies or other environments: another key, planned afresh.
+  ProxySamples other = sample_proxies(w.domain->proxy_space(), 400, 6);
+  EXPECT_NE(table_cache_key(*w.domain, w.environments, other), table_cache_key(*w.domain, w.environments, proxies));
+  EnvironmentSet first;
+  first.push_back(w.domain->parse_environment(w.environments[0]->to_json(), "copy"));
+  EXPECT_NE(table_cache_key(*w.domain, first, proxies), table_cache_key(*w.domain, w.environments, proxies));
+  cached_tables(*w.domain, w.environments, other, {1, false}, dir, &hit);
+  EXPECT_FALSE(hit);
+  // A damaged cache file is rebuilt, not trusted.
+  std::string file = dir + "/tables-" + table_cache_key(*w.domain, w.environments, proxies) + ".json";
+  std::ofstream(file) << "{\"format\": \"ird.proxy_tables\"";
+  auto rebuilt = cached_tables(*w.domain, w.environments, proxies, {1, false}, dir, &hit);
+  EXPECT_FALSE(hit);
+  EXPECT_EQ(tables_json(proxies, rebuilt), tables_json(proxies, built));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

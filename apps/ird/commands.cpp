@@ -12,6 +12,7 @@
 #include "ird/io/world_file.hpp"
 #include "ird/plot.hpp"
 #include "ird/posterior_planning.hpp"
+#include "ird/table_cache.hpp"
 #include "ird/training_set.hpp"
 
 namespace ird::cli {
@@ -109,12 +110,29 @@ void check_sampler_flags(const SamplerOptions& so, const std::string& command) {
   throw InputError(command + ": " + error);
 }
 
-// Loads tables from a file, or builds them when none is given.
-std::vector<ProxyTable> load_or_build_tables(const std::string& path, const World& w, int count,
-                                             std::uint64_t seed, int threads) {
-  if (!path.empty()) return parse_tables(read_json_file(path), path, *w.domain, w.environments).second;
-  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), count, seed);
-  return build_tables(w.environments, proxies, {threads, true});
+// Where a command's proxy tables come from: a file, the on-disk cache, or planning now.
+struct TableFlags {
+  std::string file;
+  int size = 10000;
+  std::string cache_dir = default_table_cache_dir();
+  bool no_cache = false;
+};
+
+void add_table_flags(CLI::App& app, TableFlags& t) {
+  app.add_option("-t,--tables", t.file, "Proxy tables file (default: from the cache, or built now and cached)");
+  app.add_option("-m,--table-size", t.size, "Proxies per table when building them")->check(CLI::Range(1, 10000000))->capture_default_str();
+  app.add_option("--cache-dir", t.cache_dir, "Folder of cached proxy tables")->capture_default_str();
+  app.add_flag("--no-cache", t.no_cache, "Build the tables now and cache nothing");
+}
+
+std::vector<ProxyTable> load_or_build_tables(const TableFlags& t, const World& w, std::uint64_t seed, int threads) {
+  if (!t.file.empty()) return parse_tables(read_json_file(t.file), t.file, *w.domain, w.environments).second;
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), t.size, seed);
+  if (t.no_cache) return build_tables(w.environments, proxies, {threads, true});
+  bool hit = false;
+  auto tables = cached_tables(*w.domain, w.environments, proxies, {threads, true}, t.cache_dir, &hit);
+  std::cerr << "proxy tables: " << (hit ? "loaded from the cache in " : "built and cached in ") << t.cache_dir << "\n";
+  return tables;
 }
 
 }  // namespace
@@ -250,16 +268,15 @@ Command add_design(CLI::App& app) {
 
 Command add_infer(CLI::App& app) {
   struct State : Common {
-    std::string world, tables, proxies, prior, plot;
-    int table_size = 10000;
+    std::string world, proxies, prior, plot;
+    TableFlags tables;
     double beta = 20.0;
     SamplerOptions so;
   };
   auto s = std::make_shared<State>();
   app.add_option("-w,--world", s->world, "Training environments file")->required();
   app.add_option("-p,--proxies", s->proxies, "Designed proxies file (ird.proxies)")->required();
-  app.add_option("-t,--tables", s->tables, "Proxy tables file (default: build them now)");
-  app.add_option("-m,--table-size", s->table_size, "Proxies per table when building them")->check(CLI::Range(1, 10000000))->capture_default_str();
+  add_table_flags(app, s->tables);
   app.add_option("--beta", s->beta, "Observation model's rationality beta")->check(kPositiveNumber)->capture_default_str();
   app.add_option("--prior", s->prior, "Prior file ({\"kind\": \"uniform\"} or gaussian); default uniform");
   app.add_option("--chains", s->so.chains, "Chains")->check(CLI::Range(1, 1024))->capture_default_str();
@@ -277,7 +294,7 @@ Command add_infer(CLI::App& app) {
     World w = read_world(s->world);
     const Domain& d = *w.domain;
     ProxySet p = parse_proxies(read_json_file(s->proxies), s->proxies, env_names(w), d.feature_names(), d.proxy_space());
-    auto tables = load_or_build_tables(s->tables, w, s->table_size, s->seed, s->threads);
+    auto tables = load_or_build_tables(s->tables, w, s->seed, s->threads);
     Prior prior = s->prior.empty() ? Prior::uniform(d.proxy_space())
                                    : parse_prior(read_json_file(s->prior), s->prior, d.proxy_space(), d.feature_names());
     SamplerResult r = infer_posterior(d, w.environments, tables, p.proxies, p.mode, s->beta, prior, s->so);
@@ -366,20 +383,19 @@ Command add_evaluate(CLI::App& app) {
 
 Command add_feasible(CLI::App& app) {
   struct State : Common {
-    std::string world, truth, tables;
-    int table_size = 10000;
+    std::string world, truth;
+    TableFlags tables;
   };
   auto s = std::make_shared<State>();
   app.add_option("-w,--world", s->world, "Environments file")->required();
   app.add_option("--truth", s->truth, "True weights file")->required();
-  app.add_option("-t,--tables", s->tables, "Proxy tables file (default: build them now)");
-  app.add_option("-m,--table-size", s->table_size, "Proxies per table when building them")->check(CLI::Range(1, 10000000))->capture_default_str();
+  add_table_flags(app, s->tables);
   add_seed(app, *s);
   add_threads(app, *s);
   add_out(app, *s);
   return [s] {
     World w = read_world(s->world);
-    auto tables = load_or_build_tables(s->tables, w, s->table_size, s->seed, s->threads);
+    auto tables = load_or_build_tables(s->tables, w, s->seed, s->threads);
     FeasibleSets f = feasible_sets(w.environments, tables, read_weights(s->truth, *w.domain), w.domain->feasible_epsilon());
     json per = json::object();
     for (std::size_t e = 0; e < w.environments.size(); ++e) per[w.environments[e]->name()] = f.fraction[e];

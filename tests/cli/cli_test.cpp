@@ -699,3 +699,18 @@ TEST_F(Cli, ArmBadInputIsNamed) {
   write("bad_spec.json", w.dump());
   expect_input_error("plan -w bad_spec.json --weights weights.json", {"bad_spec.json", "domain.planner.waypoints"});
 }
+
+TEST_F(Cli, SecondInferenceLoadsTheCachedTables) {
+  ASSERT_EQ(run("design -w world.json --truth weights.json --candidates 200 -o p.json").code, 0);
+  const std::string infer = "infer -w world.json -p p.json -m 300 --samples 50 --warmup 50 --cache-dir cache ";
+  Result first = run(infer + "-o a.json");
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_NE(first.err.find("built and cached in cache"), std::string::npos) << first.err;
+  Result second = run(infer + "-o b.json");
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_NE(second.err.find("loaded from the cache in cache"), std::string::npos) << second.err;
+  EXPECT_EQ(ird::json::parse(read("a.json"))["draws"], ird::json::parse(read("b.json"))["draws"]);
+  Result none = run(infer + "--no-cache -o c.json");
+  ASSERT_EQ(none.code, 0) << none.err;
+  EXPECT_EQ(none.err.find("cache"), std::string::npos) << none.err;
+}
