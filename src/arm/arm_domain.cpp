@@ -138,6 +138,7 @@ json ArmDomain::to_json() const {
             {"waypoints", p.waypoints},
             {"smoothness_weight", p.smoothness_weight},
             {"margin", p.margin},
+            {"solver_tolerance", p.solver_tolerance},
             {"restarts", p.restarts},
             {"restart_noise", p.restart_noise},
             {"seed", p.seed},
@@ -164,6 +165,7 @@ ArmSpec ArmDomain::parse_spec(const json& j, const std::string& where) {
     p.waypoints = static_cast<int>(pr.integer("waypoints", p.waypoints, 2, 1000));
     p.smoothness_weight = pr.number("smoothness_weight", p.smoothness_weight);
     p.margin = pr.number("margin", p.margin);
+    p.solver_tolerance = pr.number("solver_tolerance", p.solver_tolerance);
     p.restarts = static_cast<int>(pr.integer("restarts", p.restarts, 0, 1000));
     p.restart_noise = pr.number("restart_noise", p.restart_noise);
     p.seed = static_cast<std::uint64_t>(pr.integer("seed", static_cast<long>(p.seed), 0, std::numeric_limits<long>::max()));

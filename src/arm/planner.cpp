@@ -23,6 +23,7 @@ bool PlannerOptions::IsValid(std::string* error) const {
   if (!(initial_trust > min_trust) || !(min_trust > 0)) return fail("initial_trust > min_trust > 0 expected");
   if (!(improve_ratio > 0 && improve_ratio < 1)) return fail("improve_ratio: expected in (0, 1)");
   if (!(tolerance > 0)) return fail("tolerance: expected > 0");
+  if (!(solver_tolerance > 0) || !std::isfinite(solver_tolerance)) return fail("solver_tolerance: expected > 0");
   if (restarts < 0 || restarts > 1000) return fail("restarts: expected 0..1000");
   if (!(restart_noise >= 0) || !std::isfinite(restart_noise)) return fail("restart_noise: expected >= 0");
   if (!(features.sigma_head > 0 && features.sigma_torso > 0 && features.sigma_vase > 0))
@@ -422,7 +423,7 @@ Attempt optimise_nlp(Problem& p, const JacoKinematics& kin, const VectorXd& x0) 
     // barrier and an exact smoothness-only Hessian, which stalled.
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
     app->Options()->SetStringValue("mu_strategy", "adaptive");
-    app->Options()->SetNumericValue("tol", 1e-6);
+    app->Options()->SetNumericValue("tol", o.solver_tolerance);
     app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance * 0.1);
     app->Options()->SetIntegerValue("max_iter", 50 * o.max_convexify_iterations);
     app->Initialize();

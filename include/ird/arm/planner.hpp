@@ -33,6 +33,9 @@ struct PlannerOptions {
   double initial_trust = 0.2;         ///< rad: trust-region half-width per joint
   double min_trust = 1e-4;            ///< rad: stop shrinking below this
   double improve_ratio = 0.25;        ///< accept a step when true/predicted improvement exceeds this
+  /// Ipopt's convergence tolerance for the whole-problem method: on 6 random scenes 1e-3 gave
+  /// objectives within 1e-4 of those at 1e-6 in about half the time (docs/arm.md).
+  double solver_tolerance = 1e-3;
   double tolerance = 1e-4;            ///< stop when the model promises less merit improvement than this (TrajOpt's min_approx_improve)
   int restarts = 0;                   ///< extra starts from perturbed straight lines; keep the best
   double restart_noise = 0.3;         ///< rad: sd of the perturbation of interior waypoints
