@@ -14,15 +14,13 @@ int resolve_threads(int requested) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-void parallel_for(int n, int threads, const std::function<void(int)>& body,
-                  const std::function<void(int)>& on_done) {
+void parallel_for(int n, int threads, const std::function<void(int)>& body) {
   threads = std::max(1, std::min(resolve_threads(threads), n));
   std::atomic<int> next{0};
-  std::atomic<int> done{0};
   std::exception_ptr error;
   std::mutex error_mutex;
 
-  auto worker = [&](bool reports) {
+  auto worker = [&] {
     for (int i = next++; i < n; i = next++) {
       try {
         body(i);
@@ -31,15 +29,13 @@ void parallel_for(int n, int threads, const std::function<void(int)>& body,
         if (!error) error = std::current_exception();
         next = n;  // stop handing out work
       }
-      int finished = ++done;
-      if (reports && on_done) on_done(finished);
     }
   };
 
-  // The calling thread works too and is the only one that reports progress.
+  // The calling thread works too.
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
-  worker(true);
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }

@@ -46,7 +46,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
     }
     if (static_cast<int>(envs.size()) < o.count) continue;
     // ... then the set as a whole, on its intersection.
-    auto tables = build_tables(envs, proxies, {o.threads, false});
+    auto tables = build_tables(envs, proxies, {o.threads, o.progress});
     FeasibleSets fs = feasible_sets(envs, tables, truth, domain.feasible_epsilon());
     summary.feasible = fs.fraction;
     summary.intersection = fs.intersection;

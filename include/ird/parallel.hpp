@@ -11,8 +11,6 @@ int resolve_threads(int requested);
 
 /// Calls body(i) for i in [0, n) on `threads` threads (work-stealing by atomic counter).
 /// The first exception thrown by a body is rethrown after all threads have joined.
-/// `on_done(done)` is called from the calling thread's worker as items finish (for progress).
-void parallel_for(int n, int threads, const std::function<void(int)>& body,
-                  const std::function<void(int)>& on_done = {});
+void parallel_for(int n, int threads, const std::function<void(int)>& body);
 
 }  // namespace ird
