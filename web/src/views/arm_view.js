@@ -1,0 +1,497 @@
+// An arm scene in 3-D (three.js, WebGL): the table (box), the vase (vertical capsule), the
+// person (head sphere, torso capsule), a floor grid, and per plan the Jaco arm drawn as capsules
+// between its link frames, animated along the trajectory, with the end effector's path as a line.
+// Layout: an arm scene as in `ird plan` / the API (docs/arm.md "Scenes"), metres, z up, the
+// robot's base at the origin. A plan's trajectory: {waypoints, end_effector: [[x,y,z]…],
+// frames: [[{position, quaternion}×9]…]} (base, links 1–7, end effector, per waypoint).
+// Controls under the canvas: Play/Pause, a waypoint slider (arrows, Home/End), Reset view.
+// Camera: drag to rotate, wheel to zoom, right-drag (or shift-drag) to pan (OrbitControls).
+// The container gets data-rendered="true" once a frame has been drawn (browser tests wait on it).
+
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+
+// How each plan style is drawn (the grid view's colours): arm and path colour, path dash,
+// arm opacity, legend text when the plan has no label.
+const PLAN_STYLES = {
+  run: { colour: 0x2b4c9b, dash: false, opacity: 1, label: 'your run' },
+  desired: { colour: 0xc2187a, dash: true, opacity: 0.35, label: 'desired' },
+  mean: { colour: 0x1d4ed8, dash: false, opacity: 1, label: 'posterior mean' },
+  risk_averse: { colour: 0xc2410c, dash: true, opacity: 0.6, label: 'risk-averse' },
+};
+const EXTRA_COLOURS = [0x6d28d9, 0x0f766e, 0xa16207];
+
+// Link capsule radii (docs/arm.md "Capsules"): segment k joins frame k's origin to frame k+1's
+// (k = 1..7; the last is the hand, frame 7 → end effector).
+const LINK_RADII = [0.06, 0.06, 0.05, 0.05, 0.04, 0.04, 0.05];
+const BASE_HEIGHT = 0.15675;
+const BASE_RADIUS = 0.075;
+
+// Jaco j2s7s300 joint origins (docs/arm.md "Kinematics"): xyz (m), rpy (rad); the last row is
+// the fixed end-effector origin. Used only to pose the arm at the scene's start before any plan.
+const JOINT_ORIGINS = [
+  [[0, 0, 0.15675], [0, Math.PI, 0]],
+  [[0, 0.0016, -0.11875], [-Math.PI / 2, 0, Math.PI]],
+  [[0, -0.205, 0], [-Math.PI / 2, 0, 0]],
+  [[0, 0, -0.205], [Math.PI / 2, 0, Math.PI]],
+  [[0, 0.2073, -0.0114], [-Math.PI / 2, 0, Math.PI]],
+  [[0, 0, -0.10375], [Math.PI / 2, 0, Math.PI]],
+  [[0, 0.10375, 0], [-Math.PI / 2, 0, Math.PI]],
+  [[0, 0, -0.16], [Math.PI, 0, Math.PI / 2]],
+];
+
+/**
+ * The 9 frame origins (base, links 1–7, end effector) of joint angles `q` (7, rad) in the base
+ * frame, as THREE.Vector3: frame i = frame i−1 · origin_i · Rz(q_i), R = Rz(yaw)·Ry(pitch)·Rx(roll).
+ */
+export function frameOrigins(q) {
+  const out = [new THREE.Vector3()];
+  const m = new THREE.Matrix4();
+  const step = new THREE.Matrix4();
+  const rot = new THREE.Matrix4();
+  JOINT_ORIGINS.forEach(([xyz, rpy], i) => {
+    const [roll, pitch, yaw] = rpy;
+    step.makeTranslation(xyz[0], xyz[1], xyz[2]);
+    step.multiply(rot.makeRotationZ(yaw));
+    step.multiply(rot.makeRotationY(pitch));
+    step.multiply(rot.makeRotationX(roll));
+    if (i < 7) step.multiply(rot.makeRotationZ(q[i]));
+    m.multiply(step);
+    out.push(new THREE.Vector3().setFromMatrixPosition(m));
+  });
+  return out;
+}
+
+const vec = (a) => new THREE.Vector3(a[0], a[1], a[2]);
+
+function planStyle(plan, index) {
+  const base = PLAN_STYLES[plan.style] ?? {
+    colour: EXTRA_COLOURS[index % EXTRA_COLOURS.length], dash: false, opacity: 1, label: `plan ${index + 1}`,
+  };
+  return { ...base, label: plan.label ?? base.label };
+}
+
+// Cylinders (height 1 along +y) and spheres per radius, cached: a capsule is a cylinder scaled
+// to its length plus a sphere at each end, so its caps stay round at any length.
+function geometryCache() {
+  const cylinders = new Map();
+  const spheres = new Map();
+  return {
+    cylinder(r) {
+      if (!cylinders.has(r)) cylinders.set(r, new THREE.CylinderGeometry(r, r, 1, 20, 1, true));
+      return cylinders.get(r);
+    },
+    sphere(r) {
+      if (!spheres.has(r)) spheres.set(r, new THREE.SphereGeometry(r, 20, 14));
+      return spheres.get(r);
+    },
+    dispose() {
+      for (const g of [...cylinders.values(), ...spheres.values()]) g.dispose();
+    },
+  };
+}
+
+// A capsule of radius r (material mat) as a group: cylinder, sphere at a, sphere at b.
+function makeCapsule(geometries, r, mat) {
+  const group = new THREE.Group();
+  group.add(new THREE.Mesh(geometries.cylinder(r), mat), new THREE.Mesh(geometries.sphere(r), mat),
+    new THREE.Mesh(geometries.sphere(r), mat));
+  return group;
+}
+
+// Places a capsule group between the points a and b.
+const Y = new THREE.Vector3(0, 1, 0);
+const scratch = new THREE.Vector3();
+function placeCapsule(group, a, b) {
+  const [cyl, sa, sb] = group.children;
+  scratch.subVectors(b, a);
+  const length = scratch.length();
+  cyl.visible = length > 1e-9;
+  cyl.position.copy(a).addScaledVector(scratch, 0.5);
+  if (cyl.visible) cyl.quaternion.setFromUnitVectors(Y, scratch.divideScalar(length));
+  cyl.scale.set(1, Math.max(length, 1e-9), 1);
+  sa.position.copy(a);
+  sb.position.copy(b);
+}
+
+/**
+ * Draws the arm scene `layout` into `container` (emptied first). Returns {show(plans),
+ * dispose(), setWaypoint(i), element}: `show` replaces the arms and paths by `plans`
+ * ([{trajectory, label, style}], style run / desired / mean / risk_averse); with no plans the
+ * arm stands at the scene's start. Throws an Error if WebGL is unavailable.
+ */
+export function createArmView(container, layout) {
+  container.replaceChildren();
+  const root = document.createElement('div');
+  root.className = 'arm-view';
+  const canvasBox = document.createElement('div');
+  canvasBox.className = 'arm-canvas';
+  canvasBox.style.position = 'relative';
+  canvasBox.style.width = '100%';
+  canvasBox.style.aspectRatio = '4 / 3';
+  canvasBox.style.touchAction = 'none';
+  root.appendChild(canvasBox);
+  container.appendChild(root);
+
+  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+  renderer.setClearColor(0xf4f5f7, 1);
+  const canvas = renderer.domElement;
+  canvas.style.display = 'block';
+  canvas.style.width = '100%';
+  canvas.style.height = '100%';
+  canvas.tabIndex = 0;
+  canvas.setAttribute('role', 'img');
+  canvasBox.appendChild(canvas);
+
+  // Scene, camera, lights. z is up, as in the layout.
+  const scene = new THREE.Scene();
+  const camera = new THREE.PerspectiveCamera(40, 4 / 3, 0.02, 50);
+  camera.up.set(0, 0, 1);
+  const target = new THREE.Vector3(0.4, 0, 0.2);
+  const home = new THREE.Vector3(-0.8, -1.6, 1.3);
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8f99, 1.6));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+  sun.position.set(-1.5, -2, 3);
+  scene.add(sun);
+
+  const disposables = [];
+  const geometries = geometryCache();
+  const material = (colour, opacity = 1) => {
+    const m = new THREE.MeshStandardMaterial({
+      color: colour, roughness: 0.7, metalness: 0.05, transparent: opacity < 1, opacity,
+      depthWrite: opacity >= 1,
+    });
+    disposables.push(m);
+    return m;
+  };
+  const capsule = (a, b, radius, mat) => {
+    const group = makeCapsule(geometries, radius, mat);
+    placeCapsule(group, a, b);
+    return group;
+  };
+
+  // The static scene: table, vase, person, floor grid under the table.
+  const world = new THREE.Group();
+  scene.add(world);
+  let floorZ = 0;
+  if (layout.table) {
+    const { center, half_extent: h } = layout.table;
+    const g = new THREE.BoxGeometry(2 * h[0], 2 * h[1], 2 * h[2]);
+    disposables.push(g);
+    const table = new THREE.Mesh(g, material(0xc8a77a));
+    table.position.copy(vec(center));
+    world.add(table);
+    floorZ = center[2] - h[2];
+  }
+  if (layout.vase) {
+    const { base, height, radius } = layout.vase;
+    const b = vec(base);
+    world.add(capsule(b.clone().setZ(b.z + radius), b.clone().setZ(b.z + height - radius), radius,
+      material(0x2f9e8f)));
+  }
+  if (layout.person) {
+    const skin = material(0xe0ac8a);
+    const { head, torso } = layout.person;
+    if (head) {
+      const g = new THREE.SphereGeometry(head.radius, 24, 16);
+      disposables.push(g);
+      const mesh = new THREE.Mesh(g, skin);
+      mesh.position.copy(vec(head.center));
+      world.add(mesh);
+    }
+    if (torso) world.add(capsule(vec(torso.base), vec(torso.top), torso.radius, material(0x6b7fa8)));
+  }
+  // The camera's home: looking at the scene above the table top (objects and the arm's reach),
+  // from behind the robot's left, far enough to see all of it.
+  {
+    const box = new THREE.Box3().setFromObject(world);
+    box.expandByPoint(new THREE.Vector3(0, 0, 0.9)); // the arm raised
+    box.min.z = Math.max(box.min.z, floorZ + 0.5 * (0 - floorZ));
+    const sphere = box.getBoundingSphere(new THREE.Sphere());
+    target.copy(sphere.center);
+    const distance = sphere.radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) * 0.85;
+    home.copy(target).addScaledVector(new THREE.Vector3(-0.55, -1, 0.7).normalize(), distance);
+  }
+  camera.position.copy(home);
+  camera.lookAt(target);
+  const grid = new THREE.GridHelper(4, 40, 0x9aa1ad, 0xd3d7de);
+  grid.rotation.x = Math.PI / 2;
+  grid.position.set(0.4, 0, floorZ - 1e-3);
+  world.add(grid);
+  disposables.push(grid.geometry, grid.material);
+  // The robot's fixed base.
+  {
+    const g = new THREE.CylinderGeometry(BASE_RADIUS, BASE_RADIUS * 1.15, BASE_HEIGHT, 24);
+    disposables.push(g);
+    const base = new THREE.Mesh(g, material(0x3b3f47));
+    base.rotation.x = Math.PI / 2;
+    base.position.set(0, 0, BASE_HEIGHT / 2);
+    world.add(base);
+  }
+
+  // Controls: the waypoint slider, Play/Pause, Reset view, a legend and a description.
+  const bar = document.createElement('div');
+  bar.className = 'arm-controls';
+  bar.style.cssText = 'display:flex;align-items:center;gap:0.5rem;margin-top:0.3rem';
+  const play = document.createElement('button');
+  play.type = 'button';
+  play.className = 'arm-play';
+  play.textContent = 'Play';
+  const slider = document.createElement('input');
+  slider.type = 'range';
+  slider.className = 'arm-waypoint';
+  slider.min = '0';
+  slider.max = '0';
+  slider.step = '1';
+  slider.value = '0';
+  slider.style.flex = '1';
+  slider.style.minWidth = '6rem';
+  slider.setAttribute('aria-label', `${layout.name ?? 'scene'}: waypoint`);
+  const readout = document.createElement('output');
+  readout.className = 'arm-waypoint-value';
+  const reset = document.createElement('button');
+  reset.type = 'button';
+  reset.className = 'arm-reset';
+  reset.textContent = 'Reset view';
+  bar.append(play, slider, readout, reset);
+  const legend = document.createElement('ul');
+  legend.className = 'legend paths-legend';
+  root.append(bar, legend);
+
+  // Per plan: an arm (capsules + base-to-shoulder) and its end-effector path.
+  const planGroup = new THREE.Group();
+  scene.add(planGroup);
+  let arms = []; // [{links, frames: [[Vector3×9]…], opacity}]
+  let waypointCount = 1;
+  let position = 0; // the current waypoint as a real number in [0, waypointCount − 1]
+
+  let planResources = []; // materials and line geometries of the shown plans
+  function clearPlans() {
+    planGroup.clear();
+    for (const r of planResources) r.dispose();
+    planResources = [];
+    arms = [];
+  }
+  const planMaterial = (colour, opacity) => {
+    const m = material(colour, opacity);
+    disposables.pop();
+    planResources.push(m);
+    return m;
+  };
+
+  function addArm(frames, style) {
+    const mat = planMaterial(style.colour, style.opacity);
+    const links = LINK_RADII.map((r) => {
+      const group = makeCapsule(geometries, r, mat);
+      planGroup.add(group);
+      return group;
+    });
+    arms.push({ links, frames, opacity: style.opacity });
+  }
+
+  function addPath(points, style) {
+    if (points.length < 2) return;
+    const g = new THREE.BufferGeometry().setFromPoints(points);
+    const m = style.dash
+      ? new THREE.LineDashedMaterial({ color: style.colour, dashSize: 0.03, gapSize: 0.02 })
+      : new THREE.LineBasicMaterial({ color: style.colour });
+    planResources.push(g, m);
+    const line = new THREE.Line(g, m);
+    if (style.dash) line.computeLineDistances();
+    planGroup.add(line);
+    // A dot at each waypoint of the path.
+    const dotMat = planMaterial(style.colour, 1);
+    for (const p of points) {
+      const dot = new THREE.Mesh(geometries.sphere(0.008), dotMat);
+      dot.position.copy(p);
+      planGroup.add(dot);
+    }
+  }
+
+  // Poses every arm at `position` (interpolated between waypoints; plans with other waypoint
+  // counts are mapped by fraction of their length).
+  function pose() {
+    const f = waypointCount > 1 ? position / (waypointCount - 1) : 0;
+    const a = new THREE.Vector3();
+    const b = new THREE.Vector3();
+    for (const arm of arms) {
+      const n = arm.frames.length;
+      const x = f * (n - 1);
+      const i = Math.min(Math.floor(x), n - 1);
+      const j = Math.min(i + 1, n - 1);
+      const t = x - i;
+      arm.links.forEach((group, k) => {
+        a.lerpVectors(arm.frames[i][k + 1], arm.frames[j][k + 1], t);
+        b.lerpVectors(arm.frames[i][k + 2], arm.frames[j][k + 2], t);
+        placeCapsule(group, a, b);
+      });
+    }
+    const shown = Math.round(position);
+    if (Number(slider.value) !== shown) slider.value = String(shown);
+    readout.textContent = `${shown + 1} / ${waypointCount}`;
+    slider.setAttribute('aria-valuetext', `waypoint ${shown + 1} of ${waypointCount}`);
+  }
+
+  // Rendering on demand: one frame per request, coalesced.
+  let frameRequested = false;
+  let disposed = false;
+  let rafId = 0;
+  function draw() {
+    frameRequested = false;
+    if (disposed) return;
+    renderer.render(scene, camera);
+    container.dataset.rendered = 'true';
+    canvasBox.dataset.rendered = 'true';
+  }
+  function requestDraw() {
+    if (frameRequested || disposed) return;
+    frameRequested = true;
+    rafId = requestAnimationFrame(draw);
+  }
+
+  // Sizing: the canvas follows its box.
+  function resize() {
+    const w = Math.max(1, canvasBox.clientWidth);
+    const h = Math.max(1, canvasBox.clientHeight || Math.round(w * 0.75));
+    renderer.setSize(w, h, false);
+    camera.aspect = w / h;
+    camera.updateProjectionMatrix();
+    requestDraw();
+  }
+  const observer = new ResizeObserver(resize);
+  observer.observe(canvasBox);
+
+  const controls = new OrbitControls(camera, canvas);
+  controls.target.copy(target);
+  controls.enableDamping = false;
+  controls.minDistance = 0.4;
+  controls.maxDistance = 8;
+  controls.listenToKeyEvents?.(canvas); // arrow keys pan when the canvas has focus
+  controls.addEventListener('change', requestDraw);
+  controls.update();
+
+  // Playback: about 2.5 s for the whole trajectory, looping back to the start when replayed.
+  let playing = false;
+  let lastTime = 0;
+  function tick(time) {
+    if (!playing || disposed) return;
+    const dt = lastTime ? (time - lastTime) / 1000 : 0;
+    lastTime = time;
+    position += dt * Math.max(1, waypointCount - 1) / 2.5;
+    if (position >= waypointCount - 1) {
+      position = waypointCount - 1;
+      setPlaying(false);
+    }
+    pose();
+    draw();
+    if (playing) rafId = requestAnimationFrame(tick);
+  }
+  function setPlaying(on) {
+    playing = on && waypointCount > 1;
+    play.textContent = playing ? 'Pause' : 'Play';
+    play.setAttribute('aria-pressed', String(playing));
+    if (playing) {
+      if (position >= waypointCount - 1) position = 0;
+      lastTime = 0;
+      rafId = requestAnimationFrame(tick);
+    }
+  }
+  play.addEventListener('click', () => setPlaying(!playing));
+  slider.addEventListener('input', () => {
+    setPlaying(false);
+    position = Number(slider.value);
+    pose();
+    requestDraw();
+  });
+  reset.addEventListener('click', () => {
+    camera.position.copy(home);
+    controls.target.copy(target);
+    controls.update();
+    requestDraw();
+  });
+  canvas.addEventListener('keydown', (e) => {
+    if (e.key === ' ' || e.key === 'k') {
+      e.preventDefault();
+      setPlaying(!playing);
+    }
+  });
+
+  function describe(shown) {
+    const parts = [`${layout.name ?? 'Arm scene'}: 3-D view of the table, vase and person`];
+    for (const s of shown) parts.push(`${s.label}: ${s.waypoints} waypoints`);
+    canvas.setAttribute('aria-label', parts.join('; '));
+  }
+
+  const view = {
+    element: root,
+    show(plans) {
+      setPlaying(false);
+      clearPlans();
+      legend.replaceChildren();
+      const shown = [];
+      const list = (plans ?? []).filter((p) => p && p.trajectory);
+      list.forEach((plan, index) => {
+        const style = planStyle(plan, index);
+        const t = plan.trajectory;
+        const frames = Array.isArray(t.frames)
+          ? t.frames.map((fs) => fs.map((f) => vec(f.position)))
+          : (t.waypoints ?? []).map(frameOrigins);
+        const ee = Array.isArray(t.end_effector) ? t.end_effector.map(vec) : frames.map((fs) => fs[8]);
+        if (frames.length === 0) return;
+        addArm(frames, style);
+        addPath(ee, style);
+        shown.push({ label: style.label, waypoints: frames.length, colour: style.colour, dash: style.dash });
+      });
+      // Translucent arms (the desired one) are drawn after the solid ones.
+      for (const arm of arms) for (const g of arm.links) g.renderOrder = arm.opacity < 1 ? 1 : 0;
+      if (arms.length === 0 && Array.isArray(layout.start) && layout.start.length === 7) {
+        addArm([frameOrigins(layout.start)], { colour: 0x6b7280, opacity: 1 });
+        shown.push({ label: 'start', waypoints: 1, colour: 0x6b7280, dash: false });
+      }
+      waypointCount = Math.max(1, ...arms.map((a) => a.frames.length));
+      slider.max = String(waypointCount - 1);
+      slider.disabled = waypointCount < 2;
+      play.disabled = waypointCount < 2;
+      position = 0;
+      for (const s of shown) {
+        const li = document.createElement('li');
+        const swatch = document.createElement('span');
+        swatch.className = 'swatch line';
+        swatch.style.borderTopColor = `#${s.colour.toString(16).padStart(6, '0')}`;
+        swatch.style.borderTopStyle = s.dash ? 'dashed' : 'solid';
+        li.append(swatch, document.createTextNode(s.label));
+        legend.appendChild(li);
+      }
+      describe(shown);
+      pose();
+      requestDraw();
+    },
+    /** Shows waypoint `i` (0-based) of the longest plan. */
+    setWaypoint(i) {
+      setPlaying(false);
+      position = Math.max(0, Math.min(waypointCount - 1, Math.round(i)));
+      pose();
+      requestDraw();
+    },
+    dispose() {
+      disposed = true;
+      playing = false;
+      cancelAnimationFrame(rafId);
+      observer.disconnect();
+      controls.dispose();
+      clearPlans();
+      geometries.dispose();
+      for (const d of disposables) d.dispose();
+      renderer.dispose();
+      renderer.forceContextLoss();
+      container.replaceChildren();
+      delete container.dataset.rendered;
+    },
+  };
+  view.show([]);
+  resize();
+  return view;
+}
+
+export default createArmView;
