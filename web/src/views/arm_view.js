@@ -6,7 +6,8 @@
 // frames: [[{position, quaternion}×9]…]} (base, links 1–7, end effector, per waypoint).
 // Controls under the canvas: Play/Pause, a waypoint slider (arrows, Home/End), Reset view.
 // Camera: drag to rotate, wheel to zoom, right-drag (or shift-drag) to pan (OrbitControls).
-// The container gets data-rendered="true" once a frame has been drawn (browser tests wait on it).
+// The container gets data-rendered="true" once a frame has been drawn, and data-shown-plans="N"
+// (the plans of the last show() drawn so far), which browser tests wait on.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
@@ -233,7 +234,7 @@ export function createArmView(container, layout) {
   // Controls: the waypoint slider, Play/Pause, Reset view, a legend and a description.
   const bar = document.createElement('div');
   bar.className = 'arm-controls';
-  bar.style.cssText = 'display:flex;align-items:center;gap:0.5rem;margin-top:0.3rem';
+  bar.style.cssText = 'display:flex;flex-wrap:wrap;align-items:center;gap:0.4rem;margin-top:0.3rem;white-space:nowrap';
   const play = document.createElement('button');
   play.type = 'button';
   play.className = 'arm-play';
@@ -254,6 +255,7 @@ export function createArmView(container, layout) {
   reset.type = 'button';
   reset.className = 'arm-reset';
   reset.textContent = 'Reset view';
+  reset.title = 'Back to the first camera position (drag rotates, wheel zooms, right-drag pans)';
   bar.append(play, slider, readout, reset);
   const legend = document.createElement('ul');
   legend.className = 'legend paths-legend';
@@ -265,6 +267,7 @@ export function createArmView(container, layout) {
   let arms = []; // [{links, frames: [[Vector3×9]…], opacity}]
   let waypointCount = 1;
   let position = 0; // the current waypoint as a real number in [0, waypointCount − 1]
+  let shownPlans = 0; // plans with a trajectory in the last show() (data-shown-plans once drawn)
 
   let planResources = []; // materials and line geometries of the shown plans
   function clearPlans() {
@@ -342,7 +345,7 @@ export function createArmView(container, layout) {
     if (disposed) return;
     renderer.render(scene, camera);
     container.dataset.rendered = 'true';
-    canvasBox.dataset.rendered = 'true';
+    container.dataset.shownPlans = String(shownPlans);
   }
   function requestDraw() {
     if (frameRequested || disposed) return;
@@ -464,6 +467,7 @@ export function createArmView(container, layout) {
         legend.appendChild(li);
       }
       describe(shown);
+      shownPlans = list.length;
       pose();
       requestDraw();
     },
@@ -487,6 +491,7 @@ export function createArmView(container, layout) {
       renderer.forceContextLoss();
       container.replaceChildren();
       delete container.dataset.rendered;
+      delete container.dataset.shownPlans;
     },
   };
   view.show([]);
