@@ -4,6 +4,7 @@
 // API: docs/studio.md "Admin"; every call carries `Authorization: Bearer <token>`.
 
 import { ApiError, request } from '../api.js';
+import { formatNumber } from '../designer/format.js';
 import { createWeightRows } from '../study/weights.js';
 
 const $ = (sel) => document.querySelector(sel);
@@ -100,8 +101,9 @@ $('#study-project').addEventListener('change', showTruthRows);
 
 $('#create-form').addEventListener('submit', async (e) => {
   e.preventDefault();
-  const status = $('#create-status');
+  const status = $('#create-error');
   status.textContent = '';
+  $('#create-status').textContent = '';
   const title = $('#study-title').value.trim();
   const participants = Number($('#study-participants').value);
   if (!title) {
@@ -133,7 +135,7 @@ $('#create-form').addEventListener('submit', async (e) => {
   try {
     const created = await admin('POST', '/api/admin/studies', body);
     clearError();
-    status.textContent = `Study ${created.study} created with ${created.participants?.length ?? 0} participant links.`;
+    $('#create-status').textContent = `Study ${created.study} created with ${created.participants?.length ?? 0} participant links.`;
     await loadStudies();
     await openStudy(created.study);
   } catch (err) {
@@ -200,7 +202,7 @@ async function openStudy(id, { focus = true } = {}) {
   const info = [
     ['Project', s.project],
     ['Order', s.order],
-    ['Truth', s.truth ? Object.entries(s.truth).map(([k, v]) => `${k} ${v}`).join(', ') : ''],
+    ['Truth', s.truth ? Object.entries(s.truth).map(([k, v]) => `${k} ${formatNumber(v)}`).join(', ') : ''],
     ['Progress', `${done} of ${participants.length} done`],
   ];
   $('#detail-info').replaceChildren(...info.flatMap(([k, v]) => {

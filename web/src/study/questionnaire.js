@@ -87,6 +87,8 @@ export function renderQuestionnaire({ conditions, title, onSubmit }) {
     for (const g of form.querySelectorAll('fieldset.likert[aria-invalid="true"]')) {
       if (g.querySelector('input:checked')) g.removeAttribute('aria-invalid');
     }
+    const left = form.querySelectorAll('fieldset.likert[aria-invalid="true"]').length;
+    if (missing.textContent) missing.textContent = left ? `Please answer every question (${left} left).` : '';
   });
   form.addEventListener('submit', (e) => {
     e.preventDefault();
