@@ -1,0 +1,211 @@
+// Combine: starts inference on the session's proxies (independent, or augmented joint), shows
+// the job's progress, then the posterior (per feature a marginal histogram, mean ± sd) and the
+// posterior-mean and risk-averse plans in the project's held-out environments.
+
+import { createView } from '../views/index.js';
+import { displayNumber, featureBounds } from './format.js';
+
+const SVG = 'http://www.w3.org/2000/svg';
+
+function svgEl(name, attrs, parent) {
+  const node = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, String(v));
+  if (parent) parent.appendChild(node);
+  return node;
+}
+
+/** A marginal's histogram as SVG: bars over the bin edges, the mean marked, the axis labelled. */
+export function histogramSvg({ feature, mean, sd, histogram }) {
+  const { edges, counts } = histogram;
+  const W = 220;
+  const H = 90;
+  const pad = { l: 6, r: 6, t: 6, b: 18 };
+  const lo = edges[0];
+  const hi = edges[edges.length - 1];
+  const x = (v) => pad.l + ((v - lo) / (hi - lo || 1)) * (W - pad.l - pad.r);
+  const maxCount = Math.max(1, ...counts);
+  const y = (c) => H - pad.b - (c / maxCount) * (H - pad.t - pad.b);
+  const svg = svgEl('svg', { viewBox: `0 0 ${W} ${H}`, role: 'img', class: 'histogram', 'data-bins': counts.length });
+  const title = svgEl('title', {}, svg);
+  title.textContent = `${feature}: posterior marginal, mean ${displayNumber(mean)}, sd ${displayNumber(sd)}, ${counts.length} bins from ${displayNumber(lo)} to ${displayNumber(hi)}`;
+  svg.setAttribute('aria-label', title.textContent);
+  const bars = svgEl('g', { class: 'bars' }, svg);
+  counts.forEach((c, i) => {
+    const x0 = x(edges[i]);
+    const x1 = x(edges[i + 1]);
+    svgEl('rect', { x: x0 + 0.5, y: y(c), width: Math.max(0.5, x1 - x0 - 1), height: H - pad.b - y(c), class: 'bar', 'data-count': c }, bars);
+  });
+  // The mean ± sd as a band and a line.
+  svgEl('rect', { x: x(Math.max(lo, mean - sd)), y: pad.t, width: Math.max(0, x(Math.min(hi, mean + sd)) - x(Math.max(lo, mean - sd))), height: H - pad.t - pad.b, class: 'sd-band' }, svg);
+  svgEl('line', { x1: x(mean), x2: x(mean), y1: pad.t, y2: H - pad.b, class: 'mean-line' }, svg);
+  svgEl('line', { x1: pad.l, x2: W - pad.r, y1: H - pad.b, y2: H - pad.b, class: 'axis' }, svg);
+  const label = (v, anchor) => {
+    const t = svgEl('text', { x: x(v), y: H - 4, 'text-anchor': anchor, class: 'tick' }, svg);
+    t.textContent = displayNumber(v, 2);
+  };
+  label(lo, 'start');
+  label(hi, 'end');
+  return svg;
+}
+
+/** Marginals computed from an ird.posterior document's draws (for an imported posterior). */
+export function marginalsFromPosterior(doc, space, bins = 20) {
+  return doc.features.map((feature, j) => {
+    const values = doc.draws.map((d) => d[j]);
+    const n = values.length || 1;
+    const mean = doc.mean?.[feature] ?? values.reduce((a, b) => a + b, 0) / n;
+    const sd = doc.sd?.[feature] ?? Math.sqrt(values.reduce((a, b) => a + (b - mean) ** 2, 0) / Math.max(1, n - 1));
+    const { lo, hi } = featureBounds(space, feature);
+    const edges = Array.from({ length: bins + 1 }, (_, i) => lo + ((hi - lo) * i) / bins);
+    const counts = new Array(bins).fill(0);
+    for (const v of values) {
+      const i = Math.min(bins - 1, Math.max(0, Math.floor(((v - lo) / (hi - lo)) * bins)));
+      counts[i]++;
+    }
+    return { feature, mean, sd, histogram: { edges, counts } };
+  });
+}
+
+/** Shows `marginals` in `root` (emptied): one figure per feature. */
+export function renderPosterior(root, marginals, { heading, status } = {}) {
+  root.replaceChildren();
+  const h = document.createElement('h3');
+  h.textContent = heading ?? 'Posterior';
+  root.appendChild(h);
+  if (status) {
+    const p = document.createElement('p');
+    p.className = 'posterior-status';
+    p.textContent = status;
+    root.appendChild(p);
+  }
+  const list = document.createElement('div');
+  list.className = 'marginals';
+  for (const m of marginals) {
+    const fig = document.createElement('figure');
+    fig.className = 'marginal';
+    fig.dataset.feature = m.feature;
+    const cap = document.createElement('figcaption');
+    const name = document.createElement('strong');
+    name.textContent = m.feature;
+    const stats = document.createElement('span');
+    stats.className = 'mean-sd';
+    stats.textContent = `${displayNumber(m.mean)} ± ${displayNumber(m.sd)}`;
+    cap.append(name, ' ', stats);
+    fig.append(cap, histogramSvg(m));
+    list.appendChild(fig);
+  }
+  root.appendChild(list);
+}
+
+/** Shows the previews of a Combine result in `root` (emptied); returns the views made. */
+export function renderPreviews(root, previews, viewOptions) {
+  root.replaceChildren();
+  const views = [];
+  if (!previews?.length) return views;
+  const h = document.createElement('h3');
+  h.textContent = 'Plans in held-out environments';
+  const note = document.createElement('p');
+  note.className = 'hint';
+  note.textContent = 'Planned with the posterior mean and with the risk-averse reward (worst case over the posterior draws).';
+  const row = document.createElement('div');
+  row.className = 'previews';
+  for (const p of previews) {
+    const fig = document.createElement('figure');
+    fig.className = 'env-view preview';
+    fig.dataset.environment = p.environment;
+    const cap = document.createElement('figcaption');
+    cap.textContent = p.environment;
+    const holder = document.createElement('div');
+    holder.className = 'view';
+    fig.append(cap, holder);
+    row.appendChild(fig);
+    const view = createView(holder, p.layout, viewOptions);
+    view.show([
+      { trajectory: p.mean.trajectory, label: 'posterior mean', style: 'mean' },
+      { trajectory: p.risk_averse.trajectory, label: 'risk-averse', style: 'risk_averse' },
+    ]);
+    views.push(view);
+  }
+  root.append(h, note, row);
+  return views;
+}
+
+function summaryText(posterior) {
+  const s = posterior?.summary;
+  if (!s) return '';
+  const status = s.status === 'ok' ? 'converged' : `${s.status.replace('_', ' ')}${s.message ? `: ${s.message}` : ''}`;
+  const draws = posterior.draws?.length;
+  return `${posterior.mode === 'joint' ? 'Augmented joint' : 'Independent'} posterior${draws ? `, ${draws} draws` : ''} (${status}).`;
+}
+
+/**
+ * Wires the Combine controls. `els`: {button, methodInputs, progress, progressText,
+ * progressBox, posterior, previews}; `ctx`: {session, project, api, onError, viewOptions,
+ * onDone(result)}. Returns {dispose()}.
+ */
+export function createCombine(els, ctx) {
+  let views = [];
+  let timer = null;
+  let disposed = false;
+  const method = () => els.methodInputs.find((i) => i.checked)?.value ?? 'independent';
+
+  const setProgress = (p) => {
+    els.progress.value = p;
+    els.progressText.textContent = `${Math.round(p * 100)} %`;
+  };
+
+  async function poll(job) {
+    const wait = (ms) => new Promise((r) => { timer = setTimeout(r, ms); });
+    for (;;) {
+      if (disposed) return null;
+      const s = await ctx.api.job(job);
+      if (s.state === 'done') return s.result;
+      if (s.state === 'failed') throw new Error(s.error ?? 'the job failed');
+      setProgress(Number(s.progress) || 0);
+      await wait(200);
+    }
+  }
+
+  async function combine() {
+    els.button.disabled = true;
+    els.progressBox.hidden = false;
+    els.progressBox.dataset.state = 'running';
+    setProgress(0);
+    try {
+      const { job } = await ctx.api.combine(ctx.session, method());
+      const result = await poll(job);
+      if (!result) return;
+      setProgress(1);
+      els.progressBox.dataset.state = 'done';
+      for (const v of views) v.dispose();
+      renderPosterior(els.posterior, result.marginals, { status: summaryText(result.posterior) });
+      views = renderPreviews(els.previews, result.previews, ctx.viewOptions);
+      ctx.onDone?.(result);
+    } catch (e) {
+      els.progressBox.dataset.state = 'failed';
+      ctx.onError('Combine', e);
+    } finally {
+      els.button.disabled = false;
+    }
+  }
+
+  const onClick = () => combine();
+  els.button.addEventListener('click', onClick);
+  return {
+    showImported(doc) {
+      for (const v of views) v.dispose();
+      views = [];
+      els.previews.replaceChildren();
+      renderPosterior(els.posterior, marginalsFromPosterior(doc, ctx.project.proxy_space), {
+        heading: 'Posterior (imported)',
+        status: summaryText(doc),
+      });
+    },
+    dispose() {
+      disposed = true;
+      clearTimeout(timer);
+      els.button.removeEventListener('click', onClick);
+      for (const v of views) v.dispose();
+    },
+  };
+}

@@ -1,0 +1,188 @@
+// A grid environment as SVG: one coloured square per cell (its terrain), walls, start and goal,
+// and the plans' paths drawn over it, with a legend naming each terrain and each path.
+// Layout: {name, rows: ["rgs#…", …], start: [row, col], goal: [row, col]} (docs/formats.md;
+// row 0 at the top). A plan's trajectory: {path: [[row, col], …]}.
+
+const SVG = 'http://www.w3.org/2000/svg';
+const CELL = 24;
+
+// The default domain's terrains (docs/defaults.md), used when no mapping is given.
+export const DEFAULT_TERRAINS = [
+  { name: 'road', letter: 'r' },
+  { name: 'grass', letter: 'g' },
+  { name: 'sand', letter: 's' },
+  { name: 'water', letter: 'w' },
+  { name: 'lava', letter: 'l' },
+];
+
+const NAMED_COLOURS = {
+  road: '#a8a29e',
+  grass: '#7bbf5a',
+  sand: '#ead9a0',
+  water: '#5b9fe3',
+  lava: '#e0533b',
+};
+const PALETTE = ['#b197fc', '#f0a64b', '#3fbfb0', '#f27eb3', '#9fb83a', '#7d8ee8', '#d9a47a', '#5fc4e8'];
+const WALL_COLOUR = '#34343c';
+
+// How each plan style is drawn: stroke colour, dash pattern, legend text when unlabelled.
+const PATH_STYLES = {
+  run: { colour: '#14213d', dash: '', label: 'your run' },
+  desired: { colour: '#c2187a', dash: '5 3', label: 'desired' },
+  mean: { colour: '#1d4ed8', dash: '', label: 'posterior mean' },
+  risk_averse: { colour: '#c2410c', dash: '6 3', label: 'risk-averse' },
+};
+const EXTRA_COLOURS = ['#6d28d9', '#0f766e', '#a16207'];
+
+function el(name, attrs = {}, parent = null) {
+  const node = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, String(v));
+  if (parent) parent.appendChild(node);
+  return node;
+}
+
+/** A colour per terrain letter, from the terrain list's order (named terrains keep theirs). */
+export function terrainColours(terrains) {
+  const colours = new Map();
+  let next = 0;
+  for (const t of terrains) colours.set(t.letter, NAMED_COLOURS[t.name] ?? PALETTE[next++ % PALETTE.length]);
+  return colours;
+}
+
+function pathStyle(plan, index) {
+  const base = PATH_STYLES[plan.style] ?? {
+    colour: EXTRA_COLOURS[index % EXTRA_COLOURS.length], dash: '', label: `plan ${index + 1}`,
+  };
+  return { ...base, label: plan.label ?? base.label };
+}
+
+/**
+ * Draws `layout` into `container` (emptied first). `options.terrains` ([{name, letter}]) names
+ * the letters; without it the default domain's terrains are assumed.
+ * Returns {show(plans), dispose()}: `show` replaces the drawn paths by `plans`
+ * ([{trajectory: {path}, label, style}], style one of run, desired, mean, risk_averse).
+ */
+export function createGridView(container, layout, options = {}) {
+  const rows = layout.rows;
+  if (!Array.isArray(rows) || rows.length === 0) throw new Error('grid view: layout.rows is missing');
+  const nrows = rows.length;
+  const ncols = rows[0].length;
+  const terrains = options.terrains ?? DEFAULT_TERRAINS;
+  const colours = terrainColours(terrains);
+  const names = new Map(terrains.map((t) => [t.letter, t.name]));
+  const title = layout.name ?? 'grid';
+
+  container.replaceChildren();
+  const root = document.createElement('div');
+  root.className = 'grid-view';
+  container.appendChild(root);
+
+  const width = ncols * CELL;
+  const height = nrows * CELL;
+  const svg = el('svg', {
+    viewBox: `-2 -2 ${width + 4} ${height + 4}`,
+    role: 'img',
+    class: 'grid-svg',
+    'data-rows': nrows,
+    'data-cols': ncols,
+  });
+  const desc = el('title', {}, svg);
+  root.appendChild(svg);
+
+  // Cells: one rectangle per cell, walls dark, unknown letters grey.
+  const present = new Set();
+  let walls = 0;
+  const cells = el('g', { class: 'cells' }, svg);
+  rows.forEach((row, r) => {
+    [...row].forEach((letter, c) => {
+      const wall = letter === '#';
+      if (wall) walls++;
+      else present.add(letter);
+      el('rect', {
+        x: c * CELL, y: r * CELL, width: CELL, height: CELL,
+        fill: wall ? WALL_COLOUR : (colours.get(letter) ?? '#cccccc'),
+        class: wall ? 'cell wall' : 'cell',
+        'data-terrain': wall ? 'wall' : (names.get(letter) ?? letter),
+      }, cells);
+    });
+  });
+  el('rect', { x: 0, y: 0, width, height, fill: 'none', class: 'grid-border' }, svg);
+
+  const paths = el('g', { class: 'paths' }, svg);
+
+  // Start (hollow circle, S) and goal (filled circle, G) sit above the paths.
+  const marker = (cell, kind, text) => {
+    const [r, c] = cell;
+    const g = el('g', { class: `marker ${kind}`, 'data-cell': `${r},${c}` }, svg);
+    el('circle', { cx: (c + 0.5) * CELL, cy: (r + 0.5) * CELL, r: CELL * 0.38 }, g);
+    const t = el('text', { x: (c + 0.5) * CELL, y: (r + 0.5) * CELL, 'dominant-baseline': 'central', 'text-anchor': 'middle' }, g);
+    t.textContent = text;
+  };
+  marker(layout.start, 'start', 'S');
+  marker(layout.goal, 'goal', 'G');
+
+  // Legend: the terrains present, walls, start, goal; the paths are added by show().
+  const legend = document.createElement('ul');
+  legend.className = 'legend';
+  const swatch = (cls, colour, text) => {
+    const li = document.createElement('li');
+    const sw = document.createElement('span');
+    sw.className = `swatch ${cls}`;
+    if (colour) sw.style.background = colour;
+    sw.setAttribute('aria-hidden', 'true');
+    li.append(sw, document.createTextNode(text));
+    legend.appendChild(li);
+    return li;
+  };
+  for (const t of terrains) if (present.has(t.letter)) swatch('terrain', colours.get(t.letter), t.name);
+  for (const letter of present) if (!names.has(letter)) swatch('terrain', '#cccccc', `“${letter}”`);
+  if (walls > 0) swatch('terrain', WALL_COLOUR, 'wall');
+  swatch('start', null, 'start');
+  swatch('goal', null, 'goal');
+  const pathLegend = document.createElement('ul');
+  pathLegend.className = 'legend paths-legend';
+  root.append(legend, pathLegend);
+
+  const describe = (shown) => {
+    const parts = [`${title}: ${nrows} × ${ncols} grid, start at row ${layout.start[0]} column ${layout.start[1]}, goal at row ${layout.goal[0]} column ${layout.goal[1]}`];
+    for (const s of shown) parts.push(`${s.label}: ${s.cells} cells`);
+    desc.textContent = parts.join('; ');
+    svg.setAttribute('aria-label', desc.textContent);
+  };
+  describe([]);
+
+  return {
+    show(plans) {
+      paths.replaceChildren();
+      pathLegend.replaceChildren();
+      const shown = [];
+      (plans ?? []).forEach((plan, i) => {
+        const path = plan?.trajectory?.path;
+        if (!Array.isArray(path) || path.length === 0) return;
+        const style = pathStyle(plan, i);
+        // Overlapping paths are shifted a little so each stays visible.
+        const shift = (i - (plans.length - 1) / 2) * 3;
+        const points = path.map(([r, c]) => `${(c + 0.5) * CELL + shift},${(r + 0.5) * CELL + shift}`).join(' ');
+        const g = el('g', { class: `path ${plan.style ?? ''}`.trim(), 'data-cells': path.length }, paths);
+        el('polyline', { points, class: 'halo' }, g);
+        el('polyline', { points, class: 'line', stroke: style.colour, 'stroke-dasharray': style.dash }, g);
+        for (const [r, c] of path) {
+          el('circle', { cx: (c + 0.5) * CELL + shift, cy: (r + 0.5) * CELL + shift, r: 2.2, fill: style.colour, class: 'dot' }, g);
+        }
+        const li = document.createElement('li');
+        const sw = document.createElement('span');
+        sw.className = 'swatch line';
+        sw.style.borderTopColor = style.colour;
+        sw.style.borderTopStyle = style.dash ? 'dashed' : 'solid';
+        sw.setAttribute('aria-hidden', 'true');
+        li.append(sw, document.createTextNode(`${style.label} (${path.length} cells)`));
+        pathLegend.appendChild(li);
+        shown.push({ label: style.label, cells: path.length });
+      });
+      describe(shown);
+    },
+    dispose() {
+      container.replaceChildren();
+    },
+  };
+}
