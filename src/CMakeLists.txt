@@ -23,6 +23,8 @@ add_library(ird
   arm/scene.cpp
   arm/scene_io.cpp
   arm/features.cpp
+  arm/block_qp.cpp
+  arm/block_qp_ipopt.cpp
   arm/planner.cpp
   arm/arm_domain.cpp
 )
@@ -31,3 +33,4 @@ target_include_directories(ird PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/in
 target_compile_features(ird PUBLIC cxx_std_20)
 target_link_libraries(ird PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE ird_warnings PkgConfig::IPOPT)
+add_subdirectory(studio)

@@ -1,0 +1,45 @@
+#include "studio_command.hpp"
+
+#include <charconv>
+#include <iostream>
+
+#include "ird/studio/server.hpp"
+
+namespace ird::cli {
+
+namespace {
+
+// As in commands.cpp: whole-string integers, so "8080x" or "-1" are refused with a message.
+const CLI::Validator kPort(
+    [](std::string& s) -> std::string {
+      int x = -1;
+      auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+      return ec == std::errc() && end == s.data() + s.size() && x >= 0 && x <= 65535
+                 ? ""
+                 : "expected an integer in [0, 65535] (0: any free port), got " + s;
+    },
+    "PORT");
+const CLI::Validator kNonEmpty(
+    [](std::string& s) -> std::string { return s.empty() ? "expected a non-empty value" : ""; }, "TEXT");
+
+}  // namespace
+
+Command add_studio(CLI::App& app) {
+  auto o = std::make_shared<studio::StudioOptions>();
+  app.add_option("--port", o->port, "TCP port (0: any free port, printed)")->check(kPort)->capture_default_str();
+  app.add_option("--host", o->host, "Address to listen on (default loopback: the studio has no TLS or accounts)")
+      ->check(kNonEmpty)->capture_default_str();
+  app.add_option("--db", o->db, "SQLite database of sessions and studies (created if missing)")
+      ->check(kNonEmpty)->capture_default_str();
+  app.add_option("--project", o->projects, "Project file (ird.project; repeatable; default: the bundled grid and arm)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--web", o->web_dir, "Folder of the built front end (default: web/dist of the source tree)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--cache-dir", o->cache_dir, "Folder of cached proxy tables (default: as the other commands)");
+  return [o] {
+    const int code = studio::run_studio(*o);
+    if (code != 0) std::exit(code);
+  };
+}
+
+}  // namespace ird::cli

@@ -1,0 +1,145 @@
+// The studio server: projects, the store, proxy tables per project, jobs, and the HTTP routes
+// (designer, admin auth, static front end). Study routes are added by add_study_routes
+// (ird/studio/study.hpp) on the same Studio.
+#pragma once
+
+// Eigen (through ird's headers) before httplib.h: httplib pulls in <resolv.h>, whose `_res`
+// macro breaks Eigen's headers if they come after it.
+#include "ird/proxy_table.hpp"
+#include "ird/studio/jobs.hpp"
+#include "ird/studio/project.hpp"
+#include "ird/studio/store.hpp"
+
+#include <httplib.h>
+
+#include <atomic>
+#include <cstdint>
+#include <future>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ird::studio {
+
+/// Settings of `ird studio` (each flag's default and reason: docs/studio.md, "Server").
+struct StudioOptions {
+  std::string host = "127.0.0.1";  ///< loopback: the studio has no TLS and no user accounts
+  int port = 8080;                 ///< 0: any free port (tests)
+  std::string db = "studio.db";    ///< SQLite file (":memory:" for tests without durability)
+  std::vector<std::string> projects;  ///< project files; empty: the bundled ones
+  std::string web_dir;             ///< front end (web/dist); empty: IRD_DATA_DIR/web/dist
+  std::string admin_token;         ///< empty: $IRD_STUDIO_ADMIN_TOKEN, else a random one
+  std::string cache_dir;           ///< proxy tables; empty: default_table_cache_dir()
+  int http_threads = 64;           ///< httplib workers (one per open keep-alive connection)
+  std::size_t max_body = 1 << 20;  ///< request bodies larger than this get 413
+  bool build_tables_at_start = true;  ///< start building every project's tables in the background
+  bool quiet = false;              ///< no notes on stderr (tests)
+};
+
+/// An error with an HTTP status; the reply is {"error": message}.
+class HttpError : public std::runtime_error {
+ public:
+  HttpError(int status, const std::string& message) : std::runtime_error(message), status_(status) {}
+  int status() const { return status_; }
+
+ private:
+  int status_;
+};
+
+/// The request body as a JSON object: 400 if it is not JSON (byte of the syntax error), has a
+/// key repeated within an object, or is not an object; numbers too large for a double are
+/// rejected as not finite by the readers. (Bodies over the bound never reach a handler: 413.)
+json read_body(const httplib::Request& req);
+/// The request body as JSON of any type (same checks except "is an object").
+json read_body_value(const httplib::Request& req);
+/// Sends `j` with status `status` as application/json.
+void send_json(httplib::Response& res, const json& j, int status = 200);
+/// A random token of 128 bits, as 32 hex digits (session, job, participant ids).
+std::string new_token();
+/// Seconds since the Unix epoch (event timestamps).
+double now_seconds();
+
+/// The proxy tables of one project, built once (disk cache) in the background and shared.
+class ProjectTables {
+ public:
+  enum class State { kNotStarted, kBuilding, kReady, kFailed };
+  /// Starts the build on its own thread unless started already.
+  void start(const Project& project, const std::string& cache_dir, bool quiet);
+  /// Waits for the tables (starting the build if needed); throws InputError if it failed.
+  std::shared_ptr<const std::vector<ProxyTable>> get(const Project& project, const std::string& cache_dir,
+                                                     bool quiet);
+  State state() const;
+  /// Seconds the build took (0 until ready).
+  double seconds() const { return seconds_.load(); }
+  ~ProjectTables();
+
+ private:
+  mutable std::mutex mutex_;
+  State state_ = State::kNotStarted;
+  std::shared_future<std::shared_ptr<const std::vector<ProxyTable>>> future_;
+  std::thread thread_;
+  std::atomic<double> seconds_{0};
+};
+
+class Studio {
+ public:
+  /// Loads the projects, opens the store with every module's schema, registers all routes
+  /// (designer, admin auth, study via add_study_routes, static files). Throws InputError on a
+  /// bad project file, a duplicate project id or an unopenable database.
+  explicit Studio(StudioOptions options);
+  ~Studio();
+
+  const StudioOptions& options() const { return options_; }
+  Store& store() { return *store_; }
+  Jobs& jobs() { return *jobs_; }
+  httplib::Server& http() { return http_; }
+
+  const std::vector<std::unique_ptr<Project>>& projects() const { return projects_; }
+  /// The project with this id; HttpError 404 if none.
+  const Project& project(const std::string& id) const;
+  /// The project's proxy tables (waits for their build); InputError if the build failed.
+  std::shared_ptr<const std::vector<ProxyTable>> tables(const Project& p);
+  ProjectTables& table_state(const Project& p);
+
+  /// The admin token (from the options, $IRD_STUDIO_ADMIN_TOKEN, or generated).
+  const std::string& admin_token() const { return admin_token_; }
+  /// True when the token was generated (so the command prints it).
+  bool admin_token_generated() const { return admin_token_generated_; }
+  /// Throws HttpError 401 unless `req` carries "Authorization: Bearer <admin token>". Every
+  /// /api/admin/ route is checked before routing already; study code may call it elsewhere.
+  void require_admin(const httplib::Request& req) const;
+
+  /// Binds the listening socket (options().port; 0 picks one) and returns the port.
+  int bind();
+  /// Serves until stop() (blocks). bind() first.
+  void listen();
+  /// Stops listening; listen() returns once open requests are answered.
+  void stop();
+  int port() const { return port_; }
+  const std::string& web_dir() const { return web_dir_; }
+
+ private:
+  void add_designer_routes();
+  void add_static_routes();
+  StudioOptions options_;
+  std::vector<std::unique_ptr<Project>> projects_;
+  std::map<std::string, std::unique_ptr<ProjectTables>> tables_;
+  std::unique_ptr<Store> store_;
+  std::unique_ptr<Jobs> jobs_;
+  httplib::Server http_;
+  std::string admin_token_, web_dir_;
+  bool admin_token_generated_ = false;
+  int port_ = -1;
+};
+
+/// The schema statements of the designer's tables (sessions, proxies, events).
+std::vector<std::string> designer_schema();
+
+/// `ird studio`: builds the Studio, binds, prints "ird studio: http://HOST:PORT/" as the first
+/// line on stdout (flushed) and the admin token on stderr when generated, serves until SIGINT
+/// or SIGTERM, then stops gracefully. Returns the exit code. Throws InputError on bad options.
+int run_studio(const StudioOptions& options);
+
+}  // namespace ird::studio

@@ -1,0 +1,130 @@
+#include "ird/studio/project.hpp"
+
+#include <filesystem>
+
+#include "ird/io/json_reader.hpp"
+
+namespace ird::studio {
+
+int Project::environment_index(const std::string& name) const {
+  for (std::size_t i = 0; i < world.environments.size(); ++i)
+    if (world.environments[i]->name() == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<std::string> Project::environment_names() const {
+  std::vector<std::string> names;
+  for (const auto& e : world.environments) names.push_back(e->name());
+  return names;
+}
+
+Vector Project::weights(const json& j, const std::string& where) const {
+  if (!j.is_object()) throw InputError(where + ": expected an object of weights keyed by feature name");
+  Vector w = require_named_vector(j, where, features());
+  const Box& box = domain().proxy_space();
+  for (int i = 0; i < w.size(); ++i)
+    if (w[i] < box.lower[i] || w[i] > box.upper[i])
+      throw InputError(where + "." + features()[static_cast<std::size_t>(i)] + ": expected a number in [" +
+                       std::to_string(box.lower[i]) + ", " + std::to_string(box.upper[i]) +
+                       "] (the proxy space), got " + std::to_string(w[i]));
+  return w;
+}
+
+json Project::weights_json(const Vector& w) const { return named_vector(w, features()); }
+
+Vector Project::default_weights() const {
+  const Box& box = domain().proxy_space();
+  return (box.lower + box.upper) / 2;
+}
+
+json Project::summary_json() const {
+  const Box& box = domain().proxy_space();
+  return {{"id", id},
+          {"title", title},
+          {"kind", domain().kind()},
+          {"features", features()},
+          {"proxy_space", {{"lo", weights_json(box.lower)}, {"hi", weights_json(box.upper)}}},
+          {"environments", environment_names()}};
+}
+
+json Project::detail_json() const {
+  json j = summary_json();
+  json envs = json::array(), previewed = json::array();
+  for (const auto& e : world.environments) envs.push_back({{"name", e->name()}, {"layout", e->to_json()}});
+  for (const auto& e : previews) previewed.push_back({{"name", e->name()}, {"layout", e->to_json()}});
+  j["environments"] = envs;
+  j["previews"] = previewed;
+  return j;
+}
+
+std::unique_ptr<Project> read_project(const std::string& path) {
+  json j = read_json_file(path);
+  ObjectReader r(j, path);
+  if (r.string("format") != "ird.project") throw InputError(path + ": format: expected \"ird.project\"");
+  auto p = std::make_unique<Project>();
+  p->path = path;
+  p->file = j;
+  p->id = r.string("id");
+  if (p->id.empty() || p->id.size() > 64 ||
+      p->id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+    throw InputError(path + ": id: expected 1 to 64 characters of [a-z0-9_-], got \"" + p->id + "\"");
+  p->title = r.string("title", p->id);
+  // The world is relative to the project file.
+  std::filesystem::path world = r.string("world");
+  if (world.is_relative()) world = std::filesystem::path(path).parent_path() / world;
+  p->world = read_world(world.lexically_normal().string());
+  if (p->world.environments.empty()) throw InputError(path + ": world: has no environments");
+
+  int preview_count = 3;
+  std::uint64_t preview_seed = 11;
+  if (const json* pv = r.optional("preview")) {
+    ObjectReader pr(*pv, r.path("preview"));
+    preview_count = static_cast<int>(pr.integer("count", 3, 0, 20));
+    preview_seed = static_cast<std::uint64_t>(pr.integer("seed", 11, 0, 1L << 53));
+    pr.finish();
+  }
+  InferenceSettings& inf = p->inference;
+  inf.sampler.progress = false;
+  if (const json* in = r.optional("inference")) {
+    ObjectReader ir(*in, r.path("inference"));
+    inf.beta = ir.number("beta", inf.beta);
+    if (!(inf.beta > 0)) throw InputError(ir.path("beta") + ": expected a number > 0");
+    inf.proxies = static_cast<int>(ir.integer("proxies", inf.proxies, 1, 1000000));
+    inf.proxy_seed = static_cast<std::uint64_t>(ir.integer("proxy_seed", 1, 0, 1L << 53));
+    inf.sampler.chains = static_cast<int>(ir.integer("chains", 4, 1, 64));
+    inf.sampler.warmup = static_cast<int>(ir.integer("warmup", 1000, 0, 10000000));
+    inf.sampler.samples = static_cast<int>(ir.integer("samples", 2000, 4, 10000000));
+    inf.sampler.thin = static_cast<int>(ir.integer("thin", inf.sampler.thin, 1, 100000));
+    inf.sampler.seed = static_cast<std::uint64_t>(ir.integer("seed", 1, 0, 1L << 53));
+    inf.risk.samples = static_cast<int>(ir.integer("risk_samples", inf.risk.samples, 1, 10000));
+    inf.risk.quantile = ir.number("risk_quantile", inf.risk.quantile);
+    if (!(inf.risk.quantile >= 0 && inf.risk.quantile <= 1))
+      throw InputError(ir.path("risk_quantile") + ": expected a number in [0, 1]");
+    ir.finish();
+  } else {
+    inf.sampler.warmup = 1000;
+    inf.sampler.samples = 2000;
+  }
+  std::string error;
+  if (!inf.sampler.IsValid(&error)) throw InputError(r.path("inference") + ": " + error);
+  if (const json* st = r.optional("study")) {
+    ObjectReader sr(*st, r.path("study"));
+    p->study_test_count = static_cast<int>(sr.integer("test_count", 30, 1, 100000));
+    p->study_seed = static_cast<std::uint64_t>(sr.integer("seed", 5, 0, 1L << 53));
+    sr.finish();
+  }
+  r.finish();
+
+  // Held-out previews: random environments of the domain, named so they cannot clash.
+  Rng rng(preview_seed);
+  for (int i = 0; i < preview_count; ++i)
+    p->previews.push_back(p->domain().random_environment(rng, "preview-" + std::to_string(i + 1)));
+  return p;
+}
+
+std::vector<std::string> bundled_projects() {
+  const std::string dir = std::string(IRD_DATA_DIR) + "/examples/studio/";
+  return {dir + "grid.json", dir + "arm.json"};
+}
+
+}  // namespace ird::studio

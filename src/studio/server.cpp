@@ -1,0 +1,389 @@
+#include "ird/studio/server.hpp"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "ird/studio/study.hpp"
+#include "ird/table_cache.hpp"
+
+namespace ird::studio {
+
+namespace {
+
+// Follows the parser to reject a key repeated within one object (nlohmann keeps the last
+// silently; parsers disagree on which copy wins, so none does).
+class DuplicateKeys {
+ public:
+  bool follow(json::parse_event_t event, const json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: keys_.emplace_back(); break;
+      case json::parse_event_t::object_end:
+        if (!keys_.empty()) keys_.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!keys_.empty() && !keys_.back().insert(parsed.get<std::string>()).second)
+          throw HttpError(400, "body: duplicate key \"" + parsed.get<std::string>() +
+                                   "\" (a key may appear only once in an object)");
+        break;
+      default: break;
+    }
+    return true;
+  }
+
+ private:
+  std::vector<std::set<std::string>> keys_;
+};
+
+const char* status_text(int status) {
+  switch (status) {
+    case 400: return "bad request";
+    case 401: return "admin token missing or wrong (header Authorization: Bearer <token>)";
+    case 404: return "not found";
+    case 405: return "method not allowed";
+    case 409: return "wrong stage";
+    case 413: return "request body too large (at most 1 MiB)";
+    case 414: return "request URI too long";
+    case 500: return "internal error";
+    case 503: return "server stopping";
+    default: return "error";
+  }
+}
+
+std::string mime_type(const std::filesystem::path& p) {
+  static const std::map<std::string, std::string> types = {
+      {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
+      {".mjs", "text/javascript; charset=utf-8"}, {".css", "text/css; charset=utf-8"},
+      {".json", "application/json"}, {".svg", "image/svg+xml"}, {".png", "image/png"},
+      {".jpg", "image/jpeg"}, {".jpeg", "image/jpeg"}, {".ico", "image/x-icon"},
+      {".wasm", "application/wasm"}, {".map", "application/json"}, {".txt", "text/plain; charset=utf-8"},
+      {".woff2", "font/woff2"}, {".woff", "font/woff"}, {".glb", "model/gltf-binary"}};
+  auto it = types.find(p.extension().string());
+  return it == types.end() ? "application/octet-stream" : it->second;
+}
+
+// Constant-time comparison, so the token cannot be guessed byte by byte from timing.
+bool same_secret(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+}  // namespace
+
+json read_body_value(const httplib::Request& req) {
+  if (req.body.empty()) throw HttpError(400, "body: expected a JSON document, got an empty body");
+  DuplicateKeys dup;
+  try {
+    return json::parse(req.body, [&dup](int, json::parse_event_t e, json& parsed) { return dup.follow(e, parsed); });
+  } catch (const json::parse_error& e) {
+    throw HttpError(400, "body: malformed JSON at byte " + std::to_string(e.byte));
+  }
+}
+
+json read_body(const httplib::Request& req) {
+  json j = read_body_value(req);
+  if (!j.is_object()) throw HttpError(400, "body: expected a JSON object");
+  return j;
+}
+
+void send_json(httplib::Response& res, const json& j, int status) {
+  res.status = status;
+  // Replace invalid UTF-8 rather than throw while replying.
+  res.set_content(j.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+}
+
+std::string new_token() {
+  static std::mutex mutex;
+  static std::random_device device;
+  std::lock_guard<std::mutex> lock(mutex);
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  for (int i = 0; i < 4; ++i) {
+    std::uint32_t x = device();
+    for (int b = 0; b < 8; ++b, x >>= 4) s += hex[x & 15];
+  }
+  return s;
+}
+
+double now_seconds() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+// ---------------------------------------------------------------------------------------------
+void ProjectTables::start(const Project& project, const std::string& cache_dir, bool quiet) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (state_ != State::kNotStarted) return;
+  state_ = State::kBuilding;
+  auto promise = std::make_shared<std::promise<std::shared_ptr<const std::vector<ProxyTable>>>>();
+  future_ = promise->get_future().share();
+  thread_ = std::thread([this, &project, cache_dir, quiet, promise] {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      const ProxySamples proxies =
+          sample_proxies(project.domain().proxy_space(), project.inference.proxies, project.inference.proxy_seed);
+      // A domain whose planner is not thread-safe builds its tables in forked worker
+      // processes; forking a multi-threaded server could copy a lock held by another thread
+      // (the arm's Ipopt lock during a Run) into the child, so such tables are planned on this
+      // thread only. Thread-safe planners use every core.
+      bool concurrent = true;
+      for (const auto& e : project.world.environments) concurrent = concurrent && e->concurrent_planning();
+      bool hit = false;
+      auto tables = std::make_shared<const std::vector<ProxyTable>>(cached_tables(
+          project.domain(), project.world.environments, proxies, {concurrent ? 0 : 1, false}, cache_dir, &hit));
+      seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!quiet)
+        std::cerr << "ird studio: project " << project.id << ": proxy tables (" << project.inference.proxies
+                  << " proxies) " << (hit ? "loaded from the cache" : "built and cached") << " in " << seconds_.load()
+                  << " s\n";
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        state_ = State::kReady;
+      }
+      promise->set_value(std::move(tables));
+    } catch (const std::exception& e) {
+      if (!quiet) std::cerr << "ird studio: project " << project.id << ": proxy tables failed: " << e.what() << "\n";
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        state_ = State::kFailed;
+      }
+      promise->set_exception(std::make_exception_ptr(InputError(std::string("proxy tables: ") + e.what())));
+    }
+  });
+}
+
+std::shared_ptr<const std::vector<ProxyTable>> ProjectTables::get(const Project& project, const std::string& cache_dir,
+                                                                  bool quiet) {
+  start(project, cache_dir, quiet);
+  std::shared_future<std::shared_ptr<const std::vector<ProxyTable>>> f;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    f = future_;
+  }
+  return f.get();
+}
+
+ProjectTables::State ProjectTables::state() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return state_;
+}
+
+ProjectTables::~ProjectTables() {
+  if (thread_.joinable()) thread_.join();
+}
+
+// ---------------------------------------------------------------------------------------------
+Studio::Studio(StudioOptions options) : options_(std::move(options)) {
+  if (options_.projects.empty()) options_.projects = bundled_projects();
+  if (options_.cache_dir.empty()) options_.cache_dir = default_table_cache_dir();
+  web_dir_ = options_.web_dir.empty() ? std::string(IRD_DATA_DIR) + "/web/dist" : options_.web_dir;
+  for (const auto& path : options_.projects) {
+    auto p = read_project(path);
+    for (const auto& q : projects_)
+      if (q->id == p->id) throw InputError(path + ": id: \"" + p->id + "\" is also the id of " + q->path);
+    tables_[p->id] = std::make_unique<ProjectTables>();
+    projects_.push_back(std::move(p));
+  }
+  // The admin token: given, from the environment, or generated (and printed by the command).
+  admin_token_ = options_.admin_token;
+  if (admin_token_.empty())
+    if (const char* env = std::getenv("IRD_STUDIO_ADMIN_TOKEN")) admin_token_ = env;
+  if (admin_token_.empty()) {
+    admin_token_ = new_token();
+    admin_token_generated_ = true;
+  }
+  // One schema list per module; each statement is idempotent.
+  std::vector<std::string> schema = designer_schema();
+  for (auto& s : study_schema()) schema.push_back(std::move(s));
+  store_ = std::make_unique<Store>(options_.db, schema);
+  jobs_ = std::make_unique<Jobs>();
+
+  // httplib keeps one worker per open keep-alive connection; size the pool for 50+ clients.
+  const int threads = std::max(4, options_.http_threads);
+  http_.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  http_.set_payload_max_length(options_.max_body);
+  http_.set_keep_alive_timeout(2);
+  http_.set_read_timeout(10);
+  http_.set_write_timeout(10);
+  // Every error is JSON: handlers that set a body keep it; httplib's own errors (404 of an
+  // unknown route, 413 of a too-large body, 400 of a bad request line) get a message here.
+  http_.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    send_json(res, {{"error", status_text(res.status)}}, res.status);
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  http_.set_exception_handler([quiet = options_.quiet](const httplib::Request& req, httplib::Response& res,
+                                                       std::exception_ptr ep) {
+    try {
+      std::rethrow_exception(ep);
+    } catch (const HttpError& e) {
+      send_json(res, {{"error", e.what()}}, e.status());
+    } catch (const InputError& e) {
+      send_json(res, {{"error", e.what()}}, 400);
+    } catch (const std::exception& e) {
+      // Never a stack trace or internals in the reply; the note goes to the server's stderr.
+      if (!quiet) std::cerr << "ird studio: internal error on " << req.method << " " << req.path << ": " << e.what() << "\n";
+      send_json(res, {{"error", "internal error"}}, 500);
+    } catch (...) {
+      send_json(res, {{"error", "internal error"}}, 500);
+    }
+  });
+  // Admin routes: the token is checked before routing, so no /api/admin/ route can forget it.
+  http_.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (req.path == "/api/admin" || req.path.rfind("/api/admin/", 0) == 0) {
+      try {
+        require_admin(req);
+      } catch (const HttpError& e) {
+        send_json(res, {{"error", e.what()}}, e.status());
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+
+  add_designer_routes();
+  add_study_routes(http_, *this);
+  add_static_routes();
+
+  if (options_.build_tables_at_start)
+    for (const auto& p : projects_) tables_.at(p->id)->start(*p, options_.cache_dir, options_.quiet);
+}
+
+Studio::~Studio() {
+  stop();
+  jobs_.reset();  // finishes the running job before the projects go
+  tables_.clear();  // joins table builds
+}
+
+const Project& Studio::project(const std::string& id) const {
+  for (const auto& p : projects_)
+    if (p->id == id) return *p;
+  throw HttpError(404, "project: no project \"" + id + "\"");
+}
+
+ProjectTables& Studio::table_state(const Project& p) { return *tables_.at(p.id); }
+
+std::shared_ptr<const std::vector<ProxyTable>> Studio::tables(const Project& p) {
+  return table_state(p).get(p, options_.cache_dir, options_.quiet);
+}
+
+void Studio::require_admin(const httplib::Request& req) const {
+  const std::string header = req.get_header_value("Authorization");
+  const std::string prefix = "Bearer ";
+  if (header.rfind(prefix, 0) != 0 || !same_secret(header.substr(prefix.size()), admin_token_))
+    throw HttpError(401, "admin token missing or wrong (header Authorization: Bearer <token>)");
+}
+
+int Studio::bind() {
+  if (options_.port < 0 || options_.port > 65535) throw InputError("--port: expected an integer in [0, 65535]");
+  if (options_.port == 0) {
+    port_ = http_.bind_to_any_port(options_.host);
+  } else {
+    port_ = http_.bind_to_port(options_.host, options_.port) ? options_.port : -1;
+  }
+  if (port_ < 0)
+    throw InputError("--host/--port: cannot listen on " + options_.host + ":" + std::to_string(options_.port) +
+                     " (in use, or not an address of this machine)");
+  return port_;
+}
+
+void Studio::listen() { http_.listen_after_bind(); }
+
+void Studio::stop() {
+  if (http_.is_running()) http_.stop();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Static front end: "/" index.html, "/admin" admin.html, "/study/<token>" study.html, other
+// paths files under web_dir. httplib hands over the path URL-decoded, so "%2e%2e" arrives as
+// "..": any "." or ".." segment is refused, and the resolved file must lie inside web_dir.
+void Studio::add_static_routes() {
+  http_.Get(R"(/.*)", [this](const httplib::Request& req, httplib::Response& res) {
+    const std::string& path = req.path;
+    if (path.rfind("/api/", 0) == 0 || path == "/api") throw HttpError(404, "no route GET " + path);
+    std::string rel;
+    static const std::regex study(R"(/study/[A-Za-z0-9_-]{1,128}/?)");
+    if (path == "/" || path == "/index.html") rel = "index.html";
+    else if (path == "/admin" || path == "/admin/") rel = "admin.html";
+    else if (std::regex_match(path, study)) rel = "study.html";
+    else {
+      std::stringstream parts(path);
+      std::string segment;
+      while (std::getline(parts, segment, '/')) {
+        if (segment.empty()) continue;
+        if (segment == "." || segment == ".." || segment.find('\\') != std::string::npos ||
+            segment.find('\0') != std::string::npos)
+          throw HttpError(404, "no file " + path);
+        rel += (rel.empty() ? "" : "/") + segment;
+      }
+    }
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path root = fs::weakly_canonical(web_dir_, ec);
+    const fs::path file = fs::weakly_canonical(root / rel, ec);
+    const auto [end, _] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
+    if (ec || rel.empty() || end != root.end() || !fs::is_regular_file(file, ec)) {
+      if (rel == "index.html" && !fs::is_directory(root, ec)) {
+        res.set_content("<!doctype html><title>ird studio</title><p>The front end is not built: run "
+                        "<code>cd web &amp;&amp; npm ci &amp;&amp; npm run build</code> (or <code>make build</code>), "
+                        "or pass <code>--web DIR</code>. The JSON API is at <code>/api/projects</code>.",
+                        "text/html; charset=utf-8");
+        return;
+      }
+      throw HttpError(404, "no file " + path);
+    }
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    res.set_content(buffer.str(), mime_type(file).c_str());
+    if (file.extension() == ".html") res.set_header("Cache-Control", "no-cache");
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+int run_studio(const StudioOptions& options) {
+  // SIGINT/SIGTERM are taken by one thread with sigwait; every other thread (httplib's
+  // workers, jobs, table builds) inherits the blocked mask. A closed client socket must not
+  // kill the server (SIGPIPE).
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  auto studio = std::make_unique<Studio>(options);
+  const int port = studio->bind();
+  std::cout << "ird studio: http://" << options.host << ":" << port << "/" << std::endl;
+  if (studio->admin_token_generated())
+    std::cerr << "ird studio: admin token " << studio->admin_token() << " (set IRD_STUDIO_ADMIN_TOKEN to choose one)"
+              << std::endl;
+  std::thread waiter([s = studio.get(), stop_signals] {
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    std::cerr << "ird studio: stopping (" << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ")" << std::endl;
+    s->stop();
+  });
+  waiter.detach();
+  studio->listen();
+  // Requests in flight are answered (httplib's stop joins its workers). Every acknowledged
+  // write is committed already, so nothing needs flushing; a background Combine or table build
+  // still running is abandoned rather than waited for (its table cache file is written
+  // atomically, so a half-built one never exists). Hence exit without running destructors.
+  std::cerr << "ird studio: stopped" << std::endl;
+  std::cout << std::flush;
+  std::_Exit(0);
+}
+
+}  // namespace ird::studio
