@@ -35,3 +35,5 @@ endif()
 if(IRD_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
+# The studio's front end (npm run build -> web/dist) and its browser tests.
+add_subdirectory(web)

@@ -172,6 +172,7 @@ export function createCombine(els, ctx) {
     els.progressBox.dataset.state = 'running';
     setProgress(0);
     try {
+      await ctx.flush?.(); // the proxies as last set, not as the server had them a moment ago
       const { job } = await ctx.api.combine(ctx.session, method());
       const result = await poll(job);
       if (!result) return;

@@ -33,6 +33,9 @@ function queue(fn, context, rethrow = false) {
   });
 }
 
+// Resolves once every write queued so far is acknowledged (before Combine and export).
+const flush = () => chain;
+
 let projects = [];
 let current = null; // {project, session, panels, combine}
 
@@ -70,7 +73,7 @@ async function openSession(projectId, session) {
   $('#transfer-status').textContent = '';
 
   const viewOptions = terrainsOf(project);
-  const ctx = { session, project, state, api, queue, onError: showError, viewOptions };
+  const ctx = { session, project, state, api, queue, flush, onError: showError, viewOptions };
   const panels = createDesignPanels($('#independent'), $('#joint'), ctx);
   const combine = createCombine(
     {
@@ -88,7 +91,7 @@ async function openSession(projectId, session) {
 
   $('#project').value = project.id;
   $('#project-info').textContent =
-    `${project.title}: ${project.environments.length} training environments, features ${project.features.join(', ')}, ` +
+    `${project.title}. ${project.environments.length} training environments; features ${project.features.join(', ')}; ` +
     `${spaceText(project)}. Session ${session.slice(0, 8)}…`;
   $('#new-session').hidden = false;
   for (const id of ['#design', '#combine', '#transfer']) $(id).hidden = false;
@@ -121,7 +124,9 @@ createTransfer(
   },
   {
     api,
+    flush,
     onError: showError,
+    mode: () => document.querySelector('input[name=mode]:checked').value,
     get session() { return current?.session; },
     get project() { return current?.project; },
     onImported(state, doc) {

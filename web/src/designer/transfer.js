@@ -18,19 +18,23 @@ const KINDS = {
   posterior: { field: 'posterior', suffix: 'posterior', what: 'posterior' },
   weights: { field: 'weights', suffix: 'mean-weights', what: 'posterior mean weights' },
   proxies: { field: 'proxies', suffix: 'proxies', what: 'proxies' },
+  joint: { field: 'joint', suffix: 'joint-proxy', what: 'joint proxy' },
 };
 
 /**
  * Wires the export buttons and the import picker. `els`: {buttons: {posterior, weights,
- * proxies}, file, status}; `ctx`: {session, project, api, onError, onImported(state, doc)}.
+ * proxies}, file, status}; `ctx`: {session, project, api, flush(), mode(), onError,
+ * onImported(state, doc)}. The proxies button exports the joint proxy in joint mode.
  */
 export function createTransfer(els, ctx) {
   const say = (text) => { els.status.textContent = text; };
 
   for (const [kind, button] of Object.entries(els.buttons)) {
     button.addEventListener('click', async () => {
-      const { field, suffix, what } = KINDS[kind];
+      // The proxies button gives the mode on screen: every panel's proxy, or the joint one.
+      const { field, suffix, what } = KINDS[kind === 'proxies' && ctx.mode?.() === 'joint' ? 'joint' : kind];
       try {
+        await ctx.flush?.();
         const reply = await ctx.api.exportSession(ctx.session);
         const doc = reply[field];
         if (!doc) {
