@@ -25,3 +25,10 @@ add_dependencies(test_cli ird_cli)
 # JSON Schemas of every file format: bundled examples and fresh CLI outputs (docs/schemas/).
 add_test(NAME schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schemas/validate.sh $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(schemas PROPERTIES ENVIRONMENT "IRD_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
+
+# The studio (ird studio): API tests in process, and the kill -9 durability test.
+ird_add_test(test_studio studio/api_designer_test.cpp)
+target_link_libraries(test_studio PRIVATE ird_studio)
+add_dependencies(test_studio ird_cli)
+add_test(NAME studio_kill9 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/studio/kill9_test.sh $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(studio_kill9 PROPERTIES ENVIRONMENT "IRD_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 120)

@@ -31,7 +31,8 @@ class DuplicateKeys {
         if (!keys_.empty()) keys_.pop_back();
         break;
       case json::parse_event_t::key:
-        if (!keys_.empty() && !keys_.back().insert(parsed.get<std::string>()).second)
+        last_key_ = parsed.get<std::string>();
+        if (!keys_.empty() && !keys_.back().insert(last_key_).second)
           throw HttpError(400, "body: duplicate key \"" + parsed.get<std::string>() +
                                    "\" (a key may appear only once in an object)");
         break;
@@ -39,9 +40,12 @@ class DuplicateKeys {
     }
     return true;
   }
+  /// The key read last (the field a number that overflows belongs to).
+  const std::string& last_key() const { return last_key_; }
 
  private:
   std::vector<std::set<std::string>> keys_;
+  std::string last_key_;
 };
 
 const char* status_text(int status) {
@@ -88,6 +92,9 @@ json read_body_value(const httplib::Request& req) {
     return json::parse(req.body, [&dup](int, json::parse_event_t e, json& parsed) { return dup.follow(e, parsed); });
   } catch (const json::parse_error& e) {
     throw HttpError(400, "body: malformed JSON at byte " + std::to_string(e.byte));
+  } catch (const json::out_of_range&) {  // a number beyond a double's range, e.g. 1e999
+    throw HttpError(400, "body" + (dup.last_key().empty() ? std::string() : "." + dup.last_key()) +
+                             ": expected a finite number, got one too large for a double");
   }
 }
 
