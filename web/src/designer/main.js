@@ -91,7 +91,7 @@ async function openSession(projectId, session) {
 
   $('#project').value = project.id;
   $('#project-info').textContent =
-    `${project.title}. ${project.environments.length} training environments; features ${project.features.join(', ')}; ` +
+    `${project.title}. Features ${project.features.join(', ')}; ` +
     `${spaceText(project)}. Session ${session.slice(0, 8)}…`;
   $('#new-session').hidden = false;
   for (const id of ['#design', '#combine', '#transfer']) $(id).hidden = false;
