@@ -129,6 +129,17 @@ test('independent design of the grid set: keyboard, typing, runs, Combine, expor
     await assertPathFromStartToGoal(first);
     assert.match(await first.locator('.plan-info').innerText(), /Path: \d+ cells, reward −?\d/);
 
+    // A typed number outside the proxy space is refused in the page: marked, explained, no run.
+    await numberIn(first, 'sand').fill('3');
+    await numberIn(first, 'sand').press('Enter');
+    assert.equal(await numberIn(first, 'sand').getAttribute('aria-invalid'), 'true');
+    assert.match(await first.locator('.field-error').innerText(), /^sand: enter a number from -1 to -0\.05\.$/);
+    assert.equal(await runCount(first), 1);
+    await numberIn(first, 'sand').fill('-0.5');
+    await numberIn(first, 'sand').press('Tab');
+    assert.equal(await numberIn(first, 'sand').getAttribute('aria-invalid'), null);
+    assert.equal(await first.locator('.field-error').innerText(), '');
+
     // Every other environment: move a slider by keyboard, press Enter on it.
     for (const env of envs.slice(1)) {
       const p = panel(page, env);

@@ -149,9 +149,9 @@ export function createCombine(els, ctx) {
   let disposed = false;
   const method = () => els.methodInputs.find((i) => i.checked)?.value ?? 'independent';
 
-  const setProgress = (p) => {
+  const setProgress = (p, stage) => {
     els.progress.value = p;
-    els.progressText.textContent = `${Math.round(p * 100)} %`;
+    els.progressText.textContent = `${Math.round(p * 100)} %${stage ? ` (${stage})` : ''}`;
   };
 
   async function poll(job) {
@@ -161,7 +161,7 @@ export function createCombine(els, ctx) {
       const s = await ctx.api.job(job);
       if (s.state === 'done') return s.result;
       if (s.state === 'failed') throw new Error(s.error ?? 'the job failed');
-      setProgress(Number(s.progress) || 0);
+      setProgress(Number(s.progress) || 0, typeof s.stage === 'string' ? s.stage : '');
       await wait(200);
     }
   }
