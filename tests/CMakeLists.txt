@@ -18,7 +18,8 @@ ird_add_test(test_inference inference/likelihood_test.cpp inference/metropolis_t
              inference/diagnostics_test.cpp)
 ird_add_test(test_core proxy_table_test.cpp evaluation_test.cpp experiment_test.cpp)
 ird_add_test(test_io io/json_reader_test.cpp io/formats_test.cpp)
-ird_add_test(test_arm arm/kinematics_test.cpp arm/scene_test.cpp arm/features_test.cpp arm/planner_test.cpp)
+ird_add_test(test_arm arm/kinematics_test.cpp arm/scene_test.cpp arm/features_test.cpp arm/planner_test.cpp
+             arm/block_qp_test.cpp)
 ird_add_test(test_cli cli/cli_test.cpp)
 add_dependencies(test_cli ird_cli)
 

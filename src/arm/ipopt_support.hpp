@@ -1,0 +1,16 @@
+// Internal: what every Ipopt call of the arm planner shares.
+#pragma once
+
+#include <IpIpoptApplication.hpp>
+#include <mutex>
+
+namespace ird::arm::detail {
+
+/// MUMPS, Ipopt's linear solver in Debian, is not thread-safe (coin-or/Ipopt#733): one solve
+/// at a time per process, under this mutex (also for creating and initialising applications).
+std::mutex& ipopt_mutex();
+
+/// An Ipopt application that prints nothing; callers add options and Initialize() it.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> quiet_ipopt();
+
+}  // namespace ird::arm::detail
