@@ -66,6 +66,11 @@ Plan ArmEnvironment::plan(const Vector& theta) const {
   return {std::make_shared<ArmTrajectory>(std::move(p.waypoints), *kin_, p.summary), phi};
 }
 
+bool ArmEnvironment::concurrent_planning() const {
+  const PlannerOptions& p = spec_->planner;
+  return p.method == PlannerOptions::Method::kSco && p.qp_solver == PlannerOptions::QpSolver::kInteriorPoint;
+}
+
 Vector ArmEnvironment::features(const Trajectory& t) const {
   return trajectory_features(*kin_, scene_, spec_->planner.features, dynamic_cast<const ArmTrajectory&>(t).waypoints());
 }
@@ -159,7 +164,7 @@ ArmSpec ArmDomain::parse_spec(const json& j, const std::string& where) {
   if (const json* pj = r.optional("planner")) {
     ObjectReader pr(*pj, r.path("planner"));
     PlannerOptions& p = s.planner;
-    std::string method = pr.string("method", "nlp");
+    std::string method = pr.string("method", "sco");
     if (method != "nlp" && method != "sco") throw InputError(pr.path("method") + ": expected \"nlp\" or \"sco\"");
     p.method = method == "nlp" ? PlannerOptions::Method::kNlp : PlannerOptions::Method::kSco;
     p.waypoints = static_cast<int>(pr.integer("waypoints", p.waypoints, 2, 1000));

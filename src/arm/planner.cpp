@@ -1,11 +1,13 @@
 #include "ird/arm/planner.hpp"
 
-#include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <mutex>
+
+#include "ipopt_support.hpp"
+#include "ird/arm/block_qp.hpp"
 
 namespace ird::arm {
 
@@ -18,6 +20,7 @@ bool PlannerOptions::IsValid(std::string* error) const {
   if (!(smoothness_weight > 0) || !std::isfinite(smoothness_weight)) return fail("smoothness_weight: expected > 0");
   if (!(margin >= 0) || !std::isfinite(margin)) return fail("margin: expected >= 0");
   if (!(constraint_tolerance > 0)) return fail("constraint_tolerance: expected > 0");
+  if (!(check_distance >= 0) || !std::isfinite(check_distance)) return fail("check_distance: expected >= 0");
   if (!(initial_penalty > 0) || !(penalty_growth > 1)) return fail("initial_penalty > 0 and penalty_growth > 1 expected");
   if (max_penalty_iterations < 1 || max_convexify_iterations < 1) return fail("iteration limits: expected >= 1");
   if (!(initial_trust > min_trust) || !(min_trust > 0)) return fail("initial_trust > min_trust > 0 expected");
@@ -25,6 +28,7 @@ bool PlannerOptions::IsValid(std::string* error) const {
   if (!(tolerance > 0)) return fail("tolerance: expected > 0");
   if (!(solver_tolerance > 0) || !std::isfinite(solver_tolerance)) return fail("solver_tolerance: expected > 0");
   if (restarts < 0 || restarts > 1000) return fail("restarts: expected 0..1000");
+  if (exploration_starts < 0 || exploration_starts > 10) return fail("exploration_starts: expected 0..10");
   if (!(restart_noise >= 0) || !std::isfinite(restart_noise)) return fail("restart_noise: expected >= 0");
   if (!(features.sigma_head > 0 && features.sigma_torso > 0 && features.sigma_vase > 0))
     return fail("features.sigma_*: expected > 0");
@@ -137,184 +141,204 @@ class Problem {
   PointJacobian jac_;
 };
 
-// The convex subproblem at x_k, in variables (x, s):
-//   min c_s S(x) − ∇(θ·φ)·(x − x_k) + μ Σ s_i
-//   s.t. s_i + ∇c_i·(x_t − x_k,t) ≥ margin − c_i,  s ≥ 0,  |x − x_k|∞ ≤ Δ,  joint limits.
-class Subproblem : public Ipopt::TNLP {
+// Sequential convex optimisation (TrajOpt) with a second-order convex model. Constraint rows
+// are (interior waypoint, capsule, object) pairs; only pairs closer than margin +
+// check_distance enter a subproblem (TrajOpt's d_check), while the merit counts every pair.
+struct PairEvaluation {
+  double smooth = 0;                // Σ |q_{t+1} − q_t|²
+  FeatureVec phi;                   // Σ_t φ(q_t)
+  double reward = 0;                // θ·φ
+  VectorXd reward_grad;             // d(θ·φ)/dx
+  std::vector<Block> reward_curv;   // per interior waypoint: PSD part of the Lagrangian's curvature
+  std::vector<double> clearance;    // per pair: (t − 1)·kPairs + capsule·kNumObjects + object
+  std::vector<Config> clearance_grad;  // per pair, filled for pairs within the check distance
+  double violation_sum = 0;         // Σ over pairs of max(0, margin − clearance)
+  double max_violation = 0;
+};
+
+constexpr int kPairs = kNumCapsules * kNumObjects;
+
+class ScoModel {
  public:
-  Subproblem(const Problem& p, const JacoKinematics& kin, const VectorXd& xk, const Evaluation& e, double mu,
-             double trust)
-      : p_(p), kin_(kin), xk_(xk), e_(e), mu_(mu), trust_(trust), n_(p.num_vars()), m_(p.num_rows()) {}
+  ScoModel(const Problem& p, const JacoKinematics& kin, const Scene& scene, const Vector& theta)
+      : p_(p), kin_(kin), scene_(scene), theta_(theta), o_(p.options()), interior_(p.options().waypoints - 2) {}
 
-  VectorXd solution;
-  double predicted_merit = 0;  // model merit at the solution
-  bool ok = false;
-
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
-                    IndexStyleEnum& style) override {
-    n = n_ + m_;
-    m = m_;
-    nnz_jac = m_ * (kDof + 1);
-    const int interior = n_ / kDof;
-    nnz_h = n_ + std::max(0, interior - 1) * kDof;  // tridiagonal per joint (lower part)
-    style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
-                       Ipopt::Number* gu) override {
-    const JointLimits& lim = kin_.limits();
-    for (int i = 0; i < n_; ++i) {
-      xl[i] = std::max(lim.lower[i % kDof], xk_[i] - trust_);
-      xu[i] = std::min(lim.upper[i % kDof], xk_[i] + trust_);
+  // Values at x; with `model`, also the gradients of the reward and of the pairs within the
+  // check distance, and the reward's convexified curvature.
+  void evaluate(const VectorXd& x, bool model, const std::vector<double>* multipliers, PairEvaluation& e) {
+    const int T = o_.waypoints;
+    e.smooth = 0;
+    for (int t = 0; t + 1 < T; ++t) e.smooth += (p_.waypoint(x, t + 1) - p_.waypoint(x, t)).squaredNorm();
+    e.phi.setZero();
+    e.clearance.resize(static_cast<std::size_t>(interior_) * kPairs);
+    if (model) {
+      e.reward_grad.setZero(interior_ * kDof);
+      e.reward_curv.resize(interior_);
+      e.clearance_grad.resize(e.clearance.size());
     }
-    for (int i = 0; i < m_; ++i) xl[n_ + i] = 0, xu[n_ + i] = 2e19;
-    for (int r = 0; r < m_; ++r) {
-      const int t = r / kNumObjects;
-      gl[r] = p_.options().margin - e_.clearance[r] + e_.clearance_grad.row(r).dot(xk_.segment<kDof>(t * kDof));
-      gu[r] = 2e19;
-    }
-    return true;
-  }
-  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
-                          bool, Ipopt::Number*) override {
-    const JointLimits& lim = kin_.limits();
-    for (int i = 0; i < n_; ++i) x[i] = std::clamp(xk_[i], lim.lower[i % kDof], lim.upper[i % kDof]);
-    for (int r = 0; r < m_; ++r) x[n_ + r] = std::max(0.0, p_.options().margin - e_.clearance[r]) + 1e-3;
-    return true;
-  }
-  bool eval_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number& f) override {
-    f = model(z);
-    return true;
-  }
-  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number* g) override {
-    const double cs = p_.options().smoothness_weight;
-    for (int i = 0; i < n_; ++i) g[i] = -e_.reward_grad[i];
-    // d S / d q_t = 2(q_t − q_{t−1}) − 2(q_{t+1} − q_t), endpoints fixed.
-    const int interior = n_ / kDof;
-    for (int a = 0; a < interior; ++a)
-      for (int j = 0; j < kDof; ++j) {
-        double q = z[a * kDof + j];
-        double prev = a == 0 ? p_.waypoint(xk_, 0)[j] : z[(a - 1) * kDof + j];
-        double next = a == interior - 1 ? p_.waypoint(xk_, interior + 1)[j] : z[(a + 1) * kDof + j];
-        g[a * kDof + j] += cs * (2 * (q - prev) - 2 * (next - q));
-      }
-    for (int r = 0; r < m_; ++r) g[n_ + r] = mu_;
-    return true;
-  }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Index, Ipopt::Number* g) override {
-    for (int r = 0; r < m_; ++r) {
-      const int t = r / kNumObjects;
-      double lin = 0;
-      for (int j = 0; j < kDof; ++j) lin += e_.clearance_grad(r, j) * z[t * kDof + j];
-      g[r] = z[n_ + r] + lin;
-    }
-    return true;
-  }
-  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index* row,
-                  Ipopt::Index* col, Ipopt::Number* v) override {
-    int k = 0;
-    for (int r = 0; r < m_; ++r) {
-      const int t = r / kNumObjects;
-      for (int j = 0; j < kDof; ++j, ++k) {
-        if (row) row[k] = r, col[k] = t * kDof + j;
-        else v[k] = e_.clearance_grad(r, j);
-      }
-      if (row) row[k] = r, col[k] = n_ + r;
-      else v[k] = 1.0;
-      ++k;
-    }
-    return true;
-  }
-  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number factor, Ipopt::Index, const Ipopt::Number*, bool,
-              Ipopt::Index, Ipopt::Index* row, Ipopt::Index* col, Ipopt::Number* v) override {
-    const double cs = p_.options().smoothness_weight;
-    const int interior = n_ / kDof;
-    int k = 0;
-    for (int a = 0; a < interior; ++a)
-      for (int j = 0; j < kDof; ++j) {
-        if (row) row[k] = col[k] = a * kDof + j;
-        else v[k] = factor * 4 * cs;
-        ++k;
-        if (a + 1 < interior) {
-          if (row) row[k] = (a + 1) * kDof + j, col[k] = a * kDof + j;
-          else v[k] = factor * -2 * cs;
-          ++k;
+    e.violation_sum = e.max_violation = 0;
+    FeatureVec phi;
+    FeatureJacobian dphi;
+    for (int t = 0; t < T; ++t) {
+      const Config q = p_.waypoint(x, t);
+      kin_.forward(q, data_);
+      const bool interior = t > 0 && t < T - 1;
+      waypoint_features(kin_, scene_, o_.features, data_, phi, model && interior ? &dphi : nullptr);
+      e.phi += phi;
+      if (!interior) continue;
+      const int a = t - 1;
+      // Clearance of every capsule from every object, with gradients for the near pairs.
+      for (int c = 0; c < kNumCapsules; ++c) {
+        const LinkCapsule& cap = kin_.capsules()[c];
+        const Eigen::Isometry3d& f = data_.frame[cap.frame];
+        for (int obj = 0; obj < kNumObjects; ++obj) {
+          Vec3 on_link, on_object;
+          const double d = pair_clearance(f * cap.a, f * cap.b, cap.radius, static_cast<Object>(obj), on_link, on_object);
+          const std::size_t k = static_cast<std::size_t>(a) * kPairs + c * kNumObjects + obj;
+          e.clearance[k] = d;
+          const double v = std::max(0.0, o_.margin - d);
+          e.violation_sum += v;
+          e.max_violation = std::max(e.max_violation, v);
+          if (model && d < o_.margin + o_.check_distance) {
+            Vec3 dir = on_link - on_object;
+            double len = dir.norm();
+            // Degenerate witness (core contact): push up out of the table, else away from the object.
+            if (len < 1e-12) dir = Vec3::UnitZ(), len = 1;
+            kin_.point_jacobian(data_, cap.frame, on_link, jac_);
+            e.clearance_grad[k] = ((dir / len).transpose() * jac_).transpose();
+          }
         }
       }
-    return true;
-  }
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, const Ipopt::Number* z, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    ok = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT || status == Ipopt::MAXITER_EXCEEDED;
-    solution = Eigen::Map<const VectorXd>(z, n_);
-    // Model merit with exact hinge terms (the slacks may be loose).
-    double f = 0;
-    VectorXd zz(n_ + m_);
-    zz.head(n_) = solution;
-    for (int r = 0; r < m_; ++r) {
-      const int t = r / kNumObjects;
-      double lin = e_.clearance[r] + e_.clearance_grad.row(r).dot(solution.segment<kDof>(t * kDof) - xk_.segment<kDof>(t * kDof));
-      zz[n_ + r] = std::max(0.0, p_.options().margin - lin);
+      if (!model) continue;
+      // Curvature of the Lagrangian −θ·φ_t − Σ λ_k clearance_k at this waypoint (λ the last
+      // subproblem's multipliers of its pairs) by forward differences of the analytic
+      // gradients, symmetrised and projected on the positive semidefinite cone.
+      const Config grad = dphi.transpose() * theta_;
+      e.reward_grad.segment<kDof>(a * kDof) = grad;
+      const std::size_t first = static_cast<std::size_t>(a) * kPairs;
+      Config lagrangian_grad = -grad;
+      active_.clear();
+      if (multipliers)
+        for (int k = 0; k < kPairs; ++k)
+          if ((*multipliers)[first + k] > 0 && e.clearance[first + k] < o_.margin + o_.check_distance) {
+            active_.push_back(k);
+            lagrangian_grad -= (*multipliers)[first + k] * e.clearance_grad[first + k];
+          }
+      Block hess;
+      for (int j = 0; j < kDof; ++j) {
+        Config qh = q;
+        qh[j] += kCurvatureStep;
+        kin_.forward(qh, data_);
+        FeatureVec phi_h;
+        waypoint_features(kin_, scene_, o_.features, data_, phi_h, &dphi);
+        Config gh = -(dphi.transpose() * theta_);
+        for (int k : active_) gh -= (*multipliers)[first + k] * pair_gradient(k);
+        hess.col(j) = (gh - lagrangian_grad) / kCurvatureStep;
+      }
+      hess = 0.5 * (hess + hess.transpose()).eval();
+      eig_.computeDirect(hess);
+      e.reward_curv[a] = eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(0.0).asDiagonal() * eig_.eigenvectors().transpose();
     }
-    f = model(zz.data());
-    predicted_merit = f;
+    e.reward = theta_.dot(e.phi);
+  }
+
+  double merit(const PairEvaluation& e, double mu) const {
+    return o_.smoothness_weight * e.smooth - e.reward + mu * e.violation_sum;
+  }
+
+  // clearance() for a capsule (world segment a–b) and an object, with a shortcut for the
+  // common case of a segment wholly above the table top and inside its footprint, where the
+  // signed distance to the box is the height above the top, smallest at the lower end (the
+  // end clearance() picks too: its search ends with both ends, the start winning ties).
+  double pair_clearance(const Vec3& a, const Vec3& b, double r, Object obj, Vec3& on_link, Vec3& on_object) const {
+    if (obj == kTable) {
+      const AlignedBox& box = scene_.table;
+      const double top = box.top();
+      auto above = [&](const Vec3& p) {
+        return p.z() >= top && std::abs(p.x() - box.center.x()) <= box.half_extent.x() &&
+               std::abs(p.y() - box.center.y()) <= box.half_extent.y();
+      };
+      if (above(a) && above(b)) {
+        on_link = a.z() <= b.z() ? a : b;
+        on_object = Vec3(on_link.x(), on_link.y(), top);
+        return (on_link.z() - top) - r;
+      }
+    }
+    return arm::clearance(a, b, r, scene_, obj, &on_link, &on_object);
+  }
+
+  // Gradient of pair k's clearance (k = capsule·kNumObjects + object) at the configuration in data_.
+  Config pair_gradient(int k) {
+    const LinkCapsule& cap = kin_.capsules()[k / kNumObjects];
+    const Eigen::Isometry3d& f = data_.frame[cap.frame];
+    Vec3 on_link, on_object;
+    pair_clearance(f * cap.a, f * cap.b, cap.radius, static_cast<Object>(k % kNumObjects), on_link, on_object);
+    Vec3 dir = on_link - on_object;
+    double len = dir.norm();
+    if (len < 1e-12) dir = Vec3::UnitZ(), len = 1;
+    kin_.point_jacobian(data_, cap.frame, on_link, jac_);
+    return ((dir / len).transpose() * jac_).transpose();
+  }
+
+  // The convex subproblem in the step d = x' − x: smoothness exactly, −θ·φ to second order
+  // (convexified), the near pairs linearised as ℓ1 hinges μ·max(0, margin − c − ∇c·d), and the
+  // box |d|∞ ≤ trust within the joint limits.
+  void build(const VectorXd& x, const PairEvaluation& e, double mu, double trust, BlockQp& qp) const {
+    const int N = interior_, n = N * kDof;
+    const double cs = o_.smoothness_weight;
+    qp.diagonal.resize(N);
+    qp.below.assign(std::max(0, N - 1), Block(-2 * cs * Block::Identity()));
+    for (int a = 0; a < N; ++a) qp.diagonal[a] = 4 * cs * Block::Identity() + e.reward_curv[a];
+    qp.g.resize(n);
+    for (int a = 0; a < N; ++a) {
+      const Config q = x.segment<kDof>(a * kDof);
+      const Config prev = p_.waypoint(x, a), next = p_.waypoint(x, a + 2);
+      qp.g.segment<kDof>(a * kDof) = cs * (2 * (q - prev) - 2 * (next - q)) - e.reward_grad.segment<kDof>(a * kDof);
+    }
+    qp.lower.resize(n);
+    qp.upper.resize(n);
+    for (int i = 0; i < n; ++i) {
+      qp.lower[i] = std::max(kin_.limits().lower[i % kDof] - x[i], -trust);
+      qp.upper[i] = std::min(kin_.limits().upper[i % kDof] - x[i], trust);
+    }
+    qp.rows.clear();
+    rows_pair_.clear();
+    for (std::size_t k = 0; k < e.clearance.size(); ++k)
+      if (e.clearance[k] < o_.margin + o_.check_distance) {
+        BlockQp::Row r;
+        r.block = static_cast<int>(k / kPairs);
+        r.a = e.clearance_grad[k];
+        r.b = o_.margin - e.clearance[k];
+        r.penalty = mu;
+        qp.rows.push_back(r);
+        rows_pair_.push_back(k);
+      }
+  }
+
+  std::size_t row_pair(std::size_t r) const { return rows_pair_[r]; }
+
+  // The rows' multipliers of the subproblem last built, spread over all pairs (0 elsewhere).
+  void multipliers(const BlockQp& qp, const VectorXd& row_y, const PairEvaluation& e, std::vector<double>& pair_y) const {
+    pair_y.assign(e.clearance.size(), 0.0);
+    for (std::size_t r = 0; r < qp.rows.size() && static_cast<Eigen::Index>(r) < row_y.size(); ++r)
+      pair_y[rows_pair_[r]] = row_y[static_cast<Eigen::Index>(r)];
   }
 
  private:
-  // c_s S(x) − θ·φ(x_k) − ∇(θ·φ)·(x − x_k) + μ Σ s.
-  double model(const Ipopt::Number* z) const {
-    const int T = p_.options().waypoints;
-    Eigen::Map<const VectorXd> x(z, n_);
-    double s = 0;
-    for (int t = 0; t + 1 < T; ++t) {
-      Config a = t == 0 ? p_.waypoint(xk_, 0) : Config(x.segment<kDof>((t - 1) * kDof));
-      Config b = t + 1 == T - 1 ? p_.waypoint(xk_, T - 1) : Config(x.segment<kDof>(t * kDof));
-      s += (b - a).squaredNorm();
-    }
-    double slack = 0;
-    for (int r = 0; r < m_; ++r) slack += z[n_ + r];
-    return p_.options().smoothness_weight * s - e_.reward - e_.reward_grad.dot(x - xk_) + mu_ * slack;
-  }
-
+  static constexpr double kCurvatureStep = 1e-6;  // rad
   const Problem& p_;
   const JacoKinematics& kin_;
-  const VectorXd& xk_;
-  const Evaluation& e_;
-  const double mu_, trust_;
-  const int n_, m_;
+  const Scene& scene_;
+  const Vector& theta_;
+  const PlannerOptions& o_;
+  const int interior_;
+  KinematicsData data_;
+  PointJacobian jac_;
+  Eigen::SelfAdjointEigenSolver<Block> eig_;
+  std::vector<int> active_;
+  mutable std::vector<std::size_t> rows_pair_;  // pair of each row of the last build
 };
 
-// MUMPS, Ipopt's linear solver in Debian, is not thread-safe (coin-or/Ipopt#733): one solve at
-// a time per process. Parallel proxy tables for the arm therefore use worker processes.
-std::mutex& ipopt_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-// An Ipopt application that prints nothing; callers add options and Initialize() it.
-Ipopt::SmartPtr<Ipopt::IpoptApplication> quiet_ipopt() {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");
-  return app;
-}
-
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_qp_solver() {
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = quiet_ipopt();
-  app->Options()->SetStringValue("hessian_constant", "yes");
-  app->Options()->SetStringValue("jac_c_constant", "yes");
-  app->Options()->SetStringValue("jac_d_constant", "yes");
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
-  // The subproblem is a convex QP re-solved every step: moderate accuracy is enough, since the
-  // trust-region test compares against the exact merit anyway.
-  app->Options()->SetNumericValue("tol", 1e-6);
-  app->Options()->SetIntegerValue("max_iter", 100);
-  app->Options()->SetStringValue("linear_solver", "mumps");
-  app->Initialize();
-  return app;
-}
 
 // The whole problem for Ipopt: min c_s S(x) − θ·φ(x) s.t. clearance rows ≥ margin, limits.
 class WholeProblem : public Ipopt::TNLP {
@@ -417,8 +441,8 @@ Attempt optimise_nlp(Problem& p, const JacoKinematics& kin, const VectorXd& x0) 
   const PlannerOptions& o = p.options();
   Ipopt::SmartPtr<WholeProblem> nlp = new WholeProblem(p, kin, x0);
   {
-    std::lock_guard<std::mutex> lock(ipopt_mutex());
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = quiet_ipopt();
+    std::lock_guard<std::mutex> lock(detail::ipopt_mutex());
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = detail::quiet_ipopt();
     // Measured (docs/arm.md, "Planner"): L-BFGS with the adaptive barrier beat both the monotone
     // barrier and an exact smoothness-only Hessian, which stalled.
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
@@ -437,39 +461,73 @@ Attempt optimise_nlp(Problem& p, const JacoKinematics& kin, const VectorXd& x0) 
   return a;
 }
 
-// TrajOpt's Algorithm 1 from one initial trajectory.
-Attempt optimise(Problem& p, const JacoKinematics& kin, VectorXd x, Ipopt::IpoptApplication& qp) {
+// TrajOpt's Algorithm 1 from one initial trajectory, with the second-order convex model of
+// ScoModel and each subproblem solved by our block-tridiagonal interior point (or Ipopt).
+Attempt optimise_sco(Problem& p, ScoModel& model, VectorXd x, BlockQpSolver& solver) {
   const PlannerOptions& o = p.options();
   Attempt a;
-  Evaluation e, trial;
-  p.evaluate(x, true, e);
+  PairEvaluation e, trial, trial2;
+  BlockQp qp;
+  VectorXd d, zero, row_y;
+  std::vector<double> pair_y;  // the last subproblem's multipliers, per pair
+  model.evaluate(x, true, nullptr, e);
   double mu = o.initial_penalty, trust = o.initial_trust;
   for (int pen = 0; pen < o.max_penalty_iterations; ++pen) {
     bool inner_converged = false;
     for (int it = 0; it < o.max_convexify_iterations && !inner_converged; ++it) {
-      const double current = p.merit(e, mu);
+      const double current = model.merit(e, mu);
       // Trust-region loop: shrink until the model's promise is kept.
       while (true) {
-        Ipopt::SmartPtr<Subproblem> sub = new Subproblem(p, kin, x, e, mu, trust);
-        {
-          std::lock_guard<std::mutex> lock(ipopt_mutex());
-          qp.OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(sub)));
-        }
+        model.build(x, e, mu, trust, qp);
+        zero.setZero(x.size());
+        d = zero;
+        const BlockQpSummary s = o.qp_solver == PlannerOptions::QpSolver::kInteriorPoint
+                                     ? solver.solve(qp, d, &row_y)
+                                     : solve_block_qp_ipopt(qp, d, 1e-9, &row_y);
         ++a.iterations;
-        const double predicted = current - sub->predicted_merit;
-        if (!sub->ok || predicted <= o.tolerance) {
+        const double predicted = qp.objective(zero) - s.objective;
+        if (s.status == BlockQpSummary::Status::kSolved && predicted <= o.tolerance) {
           inner_converged = true;  // the convex model cannot improve: a local optimum of the merit
           break;
         }
-        p.evaluate(sub->solution, false, trial);
-        const double actual = current - p.merit(trial, mu);
-        if (actual / predicted > o.improve_ratio) {
-          x = sub->solution;
-          p.evaluate(x, true, e);
-          trust = std::min(trust * 1.5, 1.0);
-          break;
+        if (s.status == BlockQpSummary::Status::kSolved) {
+          model.evaluate(x + d, false, nullptr, trial);
+          double actual = current - model.merit(trial, mu);
+          if (actual / predicted < 0.75) {
+            // Second-order correction (against the Maratos effect of the ℓ1 merit): shift
+            // every row by the curvature its linearisation missed at x + d, and solve again.
+            const BlockQp first = qp;
+            const VectorXd first_y = row_y;
+            for (std::size_t r = 0; r < qp.rows.size(); ++r) {
+              const std::size_t k = model.row_pair(r);
+              const int blk = qp.rows[r].block;
+              qp.rows[r].b -= trial.clearance[k] - e.clearance[k] - qp.rows[r].a.dot(d.segment<kDof>(blk * kDof));
+            }
+            VectorXd d2 = d;
+            const BlockQpSummary s2 = o.qp_solver == PlannerOptions::QpSolver::kInteriorPoint
+                                          ? solver.solve(qp, d2, &row_y)
+                                          : solve_block_qp_ipopt(qp, d2, 1e-9, &row_y);
+            ++a.iterations;
+            bool better = false;
+            if (s2.status == BlockQpSummary::Status::kSolved) {
+              model.evaluate(x + d2, false, nullptr, trial2);
+              const double actual2 = current - model.merit(trial2, mu);
+              if (actual2 > actual) better = true, actual = actual2, d = d2;
+            }
+            qp = first;
+            if (!better) row_y = first_y;
+          }
+          if (actual / predicted > o.improve_ratio) {
+            // Expand only when the model was good and the step used the trust region.
+            const bool at_edge = d.lpNorm<Eigen::Infinity>() > 0.9 * trust;
+            if (actual / predicted > 0.75 && at_edge) trust = std::min(trust * 2, 1.0);
+            x += d;
+            model.multipliers(qp, row_y, e, pair_y);
+            model.evaluate(x, true, &pair_y, e);
+            break;
+          }
         }
-        trust *= 0.1;  // TrajOpt's trust_shrink_ratio
+        trust = std::min(trust, d.lpNorm<Eigen::Infinity>()) * 0.25;  // shrink below the rejected step
         if (trust < o.min_trust) {
           inner_converged = true;
           break;
@@ -484,7 +542,7 @@ Attempt optimise(Problem& p, const JacoKinematics& kin, VectorXd x, Ipopt::Ipopt
     trust = std::max(trust, o.initial_trust);
   }
   a.x = std::move(x);
-  a.eval = std::move(e);
+  p.evaluate(a.x, false, a.eval);  // the summary's figures, as for the other method
   return a;
 }
 
@@ -514,18 +572,41 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   VectorXd line(n);
   for (int t = 1; t < T - 1; ++t)
     line.segment<kDof>((t - 1) * kDof) = scene.start + (scene.goal - scene.start) * (double(t) / (T - 1));
-  auto qp = make_qp_solver();
+  ScoModel model(problem, kin, scene, theta);
+  BlockQpSolver solver;
   Rng rng(options.seed);
   std::normal_distribution<double> noise(0.0, options.restart_noise);
   Attempt best;
   bool have = false;
-  for (int r = 0; r <= options.restarts; ++r) {
+  // Exploration start (SCO only): the line plus the step that would be optimal if the reward's
+  // gradient at the line held everywhere, i.e. the gradient preconditioned by the smoothness
+  // Hessian (a smooth bump towards where the reward grows), clamped to the limits.
+  const int explore = options.method == PlannerOptions::Method::kSco ? options.exploration_starts : 0;
+  VectorXd flung;
+  if (explore > 0) {
+    Evaluation e0;
+    problem.evaluate(line, true, e0);
+    const int N = T - 2;
+    Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(N, N);
+    for (int i = 0; i < N; ++i) { Hs(i, i) = 4 * options.smoothness_weight; if (i + 1 < N) Hs(i, i + 1) = Hs(i + 1, i) = -2 * options.smoothness_weight; }
+    Eigen::MatrixXd G(N, kDof);
+    for (int i = 0; i < N; ++i) G.row(i) = e0.reward_grad.segment<kDof>(i * kDof).transpose();
+    Eigen::MatrixXd D = Hs.llt().solve(G);
+    flung.resize(n);
+    for (int i = 0; i < N; ++i) flung.segment<kDof>(i * kDof) = D.row(i).transpose();
+  }
+  const int total_starts = options.restarts + 1 + explore;
+  for (int r = 0; r < total_starts; ++r) {
     VectorXd x0 = line;
-    if (r > 0)
+    if (r > options.restarts) {
+      x0 = line + double(r - options.restarts) * flung;
+      for (int i = 0; i < n; ++i) x0[i] = std::clamp(x0[i], kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
+    }
+    if (r > 0 && r <= options.restarts)
       for (int i = 0; i < n; ++i)
         x0[i] = std::clamp(x0[i] + noise(rng), kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
     Attempt a = options.method == PlannerOptions::Method::kNlp ? optimise_nlp(problem, kin, x0)
-                                                                 : optimise(problem, kin, x0, *qp);
+                                                                 : optimise_sco(problem, model, x0, solver);
     out.summary.iterations += a.iterations;
     // Keep the best: feasible before infeasible, then the lower objective.
     auto key = [&](const Attempt& t) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "ird/arm/arm_domain.hpp"
 #include "ird/arm/scene_io.hpp"
 #include "ird/io/world_file.hpp"
@@ -103,6 +105,95 @@ TEST(ArmPlanner, SequentialConvexMethodAlsoReachesFeasiblePlans) {
   }
 }
 
+TEST(ArmPlanner, SequentialConvexMatchesTheWholeProblemMethodOnRandomScenes) {
+  // The default (SCO, own QP) against Ipopt on the whole problem, same scenes and weights.
+  // Both are local: the optima may differ, but SCO must be feasible wherever it converges and
+  // not worse on the whole (measured on 50 scenes: docs/arm.md, "Planner").
+  JacoKinematics kin;
+  PlannerOptions sco, nlp;
+  nlp.method = PlannerOptions::Method::kNlp;
+  Rng rng(31);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int n = 8;
+  int sco_converged = 0, nlp_converged = 0, not_worse = 0;
+  double diff_sum = 0;
+  for (int i = 0; i < n; ++i) {
+    Scene s = random_scene(rng, "r", kin);
+    Vector theta(4);
+    for (int d = 0; d < 4; ++d) theta[d] = u(rng);
+    ArmPlan a = plan_trajectory(kin, s, theta, sco), b = plan_trajectory(kin, s, theta, nlp);
+    if (a.summary.status == PlannerSummary::Status::kConverged) {
+      ++sco_converged;
+      EXPECT_LE(a.summary.max_violation, sco.constraint_tolerance);
+      EXPECT_GE(min_clearance(kin, s, a.waypoints), sco.margin - sco.constraint_tolerance);
+    }
+    nlp_converged += b.summary.status == PlannerSummary::Status::kConverged;
+    not_worse += a.summary.objective <= b.summary.objective + 1e-3;
+    diff_sum += a.summary.objective - b.summary.objective;
+  }
+  EXPECT_GE(sco_converged, nlp_converged - 1);
+  EXPECT_GE(not_worse, n / 2) << not_worse << " of " << n;
+  EXPECT_LE(diff_sum / n, 0.5);
+}
+
+TEST(ArmPlanner, ExplorationStartsNeverMakeThePlanWorse) {
+  // Extra starts keep the best feasible attempt, so the objective can only go down.
+  JacoKinematics kin;
+  World w = bundled();
+  PlannerOptions one, two;
+  two.exploration_starts = 1;
+  Vector theta(4);
+  theta << 0.8, -0.2, 0.5, 0.9;
+  for (const auto& env : w.environments) {
+    const Scene& s = dynamic_cast<const ArmEnvironment&>(*env).scene();
+    ArmPlan a = plan_trajectory(kin, s, theta, one), b = plan_trajectory(kin, s, theta, two);
+    if (a.summary.max_violation <= one.constraint_tolerance) {
+      EXPECT_LE(b.summary.objective, a.summary.objective + 1e-12);
+    }
+  }
+}
+
+TEST(ArmPlanner, IpoptAndOwnQpSolverGiveTheSamePlanObjective) {
+  // The same SCO with every subproblem solved by Ipopt instead (identical QPs).
+  JacoKinematics kin;
+  World w = bundled();
+  const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[0]).scene();
+  PlannerOptions own, ipopt;
+  ipopt.qp_solver = PlannerOptions::QpSolver::kIpopt;
+  Vector theta(4);
+  theta << -0.5, -0.3, -0.6, -0.2;
+  ArmPlan a = plan_trajectory(kin, s, theta, own), b = plan_trajectory(kin, s, theta, ipopt);
+  EXPECT_EQ(a.summary.status, PlannerSummary::Status::kConverged);
+  EXPECT_EQ(b.summary.status, PlannerSummary::Status::kConverged);
+  EXPECT_NEAR(a.summary.objective, b.summary.objective, 1e-3);
+}
+
+TEST(ArmPlanner, SamePlansFromTwoThreads) {
+  JacoKinematics kin;
+  World w = bundled();
+  PlannerOptions o;
+  Rng rng(41);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vector> thetas;
+  for (int i = 0; i < 6; ++i) {
+    Vector t(4);
+    for (int d = 0; d < 4; ++d) t[d] = u(rng);
+    thetas.push_back(t);
+  }
+  auto plan_some = [&](int from, int step, std::vector<std::vector<Config>>& out) {
+    for (int i = from; i < 6; i += step) {
+      const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[i % 3]).scene();
+      out[i] = plan_trajectory(kin, s, thetas[i], o).waypoints;
+    }
+  };
+  std::vector<std::vector<Config>> seq(6), par(6);
+  plan_some(0, 1, seq);
+  std::thread t1([&] { plan_some(0, 2, par); }), t2([&] { plan_some(1, 2, par); });
+  t1.join();
+  t2.join();
+  for (int i = 0; i < 6; ++i) EXPECT_TRUE(seq[i] == par[i]) << i;
+}
+
 TEST(ArmPlanner, DeterministicForTheSameInput) {
   JacoKinematics kin;
   World w = bundled();
@@ -135,7 +226,9 @@ TEST(ArmPlanner, BadInputIsAnError) {
 }
 
 TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
+  // The default planner is thread-safe: 2 threads; the Ipopt method: 2 worker processes.
   World w = bundled();
+  EXPECT_TRUE(w.environments[0]->concurrent_planning());
   ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 6, 3);
   EnvironmentSet one;
   one.push_back(w.domain->parse_environment(w.environments[0]->to_json(), "copy"));
@@ -145,6 +238,19 @@ TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
   // Loaded back, the trajectories' features are recomputed and match.
   auto [p2, t2] = parse_tables(tables_json(proxies, b), "tables.json", *w.domain, one);
   EXPECT_EQ(tables_json(p2, t2), tables_json(proxies, a));
+}
+
+TEST(ArmDomain, IpoptMethodPlansInProcessesWithIdenticalTables) {
+  World w = bundled();
+  ArmSpec spec;
+  spec.planner.method = PlannerOptions::Method::kNlp;
+  ArmDomain nlp(spec);
+  EnvironmentSet one;
+  one.push_back(nlp.parse_environment(w.environments[0]->to_json(), "copy"));
+  EXPECT_FALSE(one[0]->concurrent_planning());
+  ProxySamples proxies = sample_proxies(nlp.proxy_space(), 4, 3);
+  EXPECT_EQ(tables_json(proxies, build_tables(one, proxies, {1, false})),
+            tables_json(proxies, build_tables(one, proxies, {2, false})));
 }
 
 }  // namespace

@@ -46,8 +46,9 @@ class ArmEnvironment final : public Environment {
   double distance(const Trajectory& a, const Trajectory& b) const override;
   std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override;
   json to_json() const override;
-  /// Ipopt's MUMPS is not thread-safe: plan in processes, not threads.
-  bool concurrent_planning() const override { return false; }
+  /// True for the default SCO planner with its own QP solver (pure Eigen, thread-safe); false
+  /// when Ipopt is involved (MUMPS is not thread-safe: plan in processes, not threads).
+  bool concurrent_planning() const override;
   const Scene& scene() const { return scene_; }
 
  private:

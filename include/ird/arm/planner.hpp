@@ -1,11 +1,13 @@
 // TrajOpt-style trajectory optimisation (Schulman et al. 2014) for the Jaco arm:
 //   minimise  c_s Σ_t |q_{t+1} − q_t|² − θ·φ(ξ)
 //   subject to joint limits, fixed endpoints, and clearance(link, object) ≥ margin.
-// Sequential convex optimisation: each step convexifies (smoothness exact, −θ·φ and the
-// clearances linearised), adds ℓ1 penalties μ·max(0, margin − clearance) for the constraints,
-// and solves the convex subproblem inside a trust region with Ipopt; the trust region grows or
-// shrinks with the ratio of true to predicted improvement; μ grows while constraints are
-// violated.
+// Sequential convex optimisation (the default): each step convexifies (smoothness exact,
+// −θ·φ to second order with the constraints' curvature, projected to be convex; the clearances
+// of near (waypoint, capsule, object) pairs linearised), adds ℓ1 penalties
+// μ·max(0, margin − clearance), and solves the convex QP inside a trust region with our
+// block-tridiagonal interior point (block_qp.hpp); a second-order correction counters the ℓ1
+// merit's Maratos effect; the trust region grows or shrinks with the ratio of true to predicted
+// improvement; μ grows while constraints are violated. Thread-safe with the default QP solver.
 #pragma once
 
 #include <cstdint>
@@ -17,17 +19,24 @@
 namespace ird::arm {
 
 struct PlannerOptions {
-  /// kSco: TrajOpt's sequential convex optimisation, Ipopt solving each convex subproblem.
+  /// kSco: TrajOpt's sequential convex optimisation with a second-order model (above).
   /// kNlp: the whole non-convex problem handed to Ipopt at once (exact gradients,
   /// limited-memory Hessian); same objective and constraints. docs/arm.md compares them.
   enum class Method { kSco, kNlp };
-  Method method = Method::kNlp;  ///< measured faster at equal or better objective (docs/arm.md)
+  Method method = Method::kSco;  ///< measured 15–40× faster than kNlp at similar objectives (docs/arm.md)
   int waypoints = 25;                 ///< T, including both fixed endpoints
   double smoothness_weight = 1.0;     ///< c_s
   double margin = 0.03;               ///< m: required clearance of every link from every object
   double constraint_tolerance = 1e-3; ///< m: a violation below this counts as satisfied
   double initial_penalty = 10.0;      ///< μ at the start
   double penalty_growth = 10.0;       ///< μ ← μ·growth while constraints are violated
+  /// Solver of SCO's convex subproblems: our block-tridiagonal interior point (thread-safe), or
+  /// Ipopt on the identical QP (for comparisons; serialised by a process-wide mutex).
+  enum class QpSolver { kInteriorPoint, kIpopt };
+  QpSolver qp_solver = QpSolver::kInteriorPoint;
+  /// m: SCO linearises a (waypoint, capsule, object) pair only while its clearance is below
+  /// margin + check_distance (TrajOpt's d_check); the merit still counts every pair.
+  double check_distance = 0.1;
   int max_penalty_iterations = 5;
   int max_convexify_iterations = 40;
   double initial_trust = 0.2;         ///< rad: trust-region half-width per joint
@@ -38,6 +47,10 @@ struct PlannerOptions {
   double solver_tolerance = 1e-3;
   double tolerance = 1e-4;            ///< stop when the model promises less merit improvement than this (TrajOpt's min_approx_improve)
   int restarts = 0;                   ///< extra starts from perturbed straight lines; keep the best
+  /// SCO only: extra starts from the straight line plus k (k = 1, 2, ...) times the
+  /// smoothness-preconditioned reward gradient there; they find better local optima where the
+  /// reward pulls far from the line, at about 2–3× the time each (docs/arm.md).
+  int exploration_starts = 0;
   double restart_noise = 0.3;         ///< rad: sd of the perturbation of interior waypoints
   std::uint64_t seed = 1;             ///< of the restarts' perturbations
   FeatureParams features;
