@@ -33,3 +33,12 @@ target_link_libraries(test_studio PRIVATE ird_studio)
 add_dependencies(test_studio ird_cli)
 add_test(NAME studio_kill9 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/studio/kill9_test.sh $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(studio_kill9 PROPERTIES ENVIRONMENT "IRD_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 120)
+
+# Study mode: measures and the study routes (in process), and the load test's smoke run.
+ird_add_test(test_study studio/study_measures_test.cpp studio/study_api_test.cpp)
+target_link_libraries(test_study PRIVATE ird_studio)
+add_executable(test_study_load_smoke studio/study_load_smoke_test.cpp support/main.cpp)
+target_link_libraries(test_study_load_smoke PRIVATE ird_studio GTest::gtest ird_warnings)
+target_compile_definitions(test_study_load_smoke PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME studio_load_smoke COMMAND test_study_load_smoke)
+set_tests_properties(studio_load_smoke PROPERTIES ENVIRONMENT "IRD_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 120)

@@ -1,13 +1,20 @@
-// Study mode (owned by S2): measures, the study and participant routes. This is the skeleton's
-// stub of the extension point; S2 replaces it.
+// Study mode's server side: the study tables, the admin routes (/api/admin/studies...) and the
+// participant routes (/api/study/{token}...). A participant's token is the capability; the
+// stage machine is instructions → condition 1 → condition 2 → questionnaire → done, and an
+// action in the wrong stage is 409. Measures come from the event log (study_measures.hpp);
+// regret is scored in a background job after each submit. Protocol, measures and export
+// columns: docs/studio.md, "Study mode".
 #pragma once
 
 // ird's headers (Eigen) before httplib.h, whose <resolv.h> defines a `_res` macro that breaks
-// Eigen headers included after it.
+// Eigen included after it.
 #include "ird/studio/server.hpp"
 
+#include <mutex>
 #include <string>
 #include <vector>
+
+#include "ird/studio/study_measures.hpp"
 
 namespace ird::studio {
 
@@ -17,9 +24,29 @@ class Studio;
 /// the Store when the Studio opens it, after the designer's.
 std::vector<std::string> study_schema();
 
-/// Registers the study routes (/api/admin/studies..., /api/study/...) on `http`. Admin routes
-/// need no token check of their own: the Studio rejects /api/admin/* without the admin token
-/// before routing.
+/// Registers the study routes (/api/admin/studies..., /api/study/...) on `http`, and queues
+/// the scoring of every submission the database still has unscored (a restarted server
+/// finishes them). Admin routes check the token themselves as well as in the Studio's
+/// pre-routing check.
 void add_study_routes(httplib::Server& http, Studio& studio);
+
+/// Server-side durations of participant Run requests, seconds from the handler's entry to its
+/// reply being ready (parse, plan, the event's commit), per project id. For the load test;
+/// process-wide, thread-safe.
+class RunLatencies {
+ public:
+  void add(const std::string& project, double seconds);
+  /// The durations recorded since the last take() for `project`, in arrival order.
+  std::vector<double> take(const std::string& project);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::vector<double>> seconds_;
+};
+RunLatencies& participant_run_latencies();
+
+/// The Likert questions Q1–Q6 (the paper's table); "[process]" is replaced by the condition's
+/// name in the front end.
+const std::vector<std::string>& likert_questions();
 
 }  // namespace ird::studio

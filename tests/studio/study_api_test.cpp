@@ -1,0 +1,462 @@
+// Study routes over HTTP on loopback (a Studio in this process): the admin's studies, a whole
+// participant flow, the stage machine (409), bad input (400), the access rules (401, 404),
+// and a scan of every reply a participant receives for the hidden truth, its rewards and
+// other participants' ids and tokens.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <thread>
+
+#include "ird/io/world_file.hpp"
+#include "ird/studio/server.hpp"
+#include "ird/studio/study.hpp"
+
+namespace ird::studio {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kAdmin = "study-test-admin-token";
+
+// A grid project with small inference settings, so scoring takes well under a second.
+std::string write_project(const fs::path& dir) {
+  const fs::path p = dir / "grid-small.json";
+  std::ofstream(p) << json{{"format", "ird.project"},
+                           {"id", "grid"},
+                           {"title", "grid (small)"},
+                           {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
+                           {"preview", {{"count", 1}, {"seed", 3}}},
+                           {"inference", {{"beta", 20}, {"proxies", 150}, {"chains", 2}, {"warmup", 200},
+                                          {"samples", 200}, {"seed", 1}, {"risk_samples", 4}}},
+                           {"study", {{"test_count", 4}, {"seed", 5}}}}
+                          .dump();
+  return p.string();
+}
+
+// Truth values that no slider, feature count or layout number of the flow below can equal.
+json truth_json() {
+  return {{"road", -0.1234567}, {"grass", -0.3456789}, {"sand", -0.5678912}, {"water", -0.7891234},
+          {"lava", -0.9123456}};
+}
+
+struct Reply {
+  int status = 0;
+  std::string body;
+  json j;
+};
+
+class StudyApi : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ird-study-api-" + new_token().substr(0, 8));
+    fs::create_directories(dir_);
+    start();
+    // The truth's rewards of the desired trajectories: never to be sent either.
+    World w = read_world(std::string(IRD_DATA_DIR) + "/examples/grid/train5.json");
+    const Vector t = require_named_vector(truth_json(), "truth", w.domain->feature_names());
+    for (double x : t) secrets_.push_back(x);
+    for (const auto& e : w.environments) secrets_.push_back(reward(t, e->plan(t).features));
+  }
+  void TearDown() override {
+    stop();
+    fs::remove_all(dir_);
+  }
+  void start() {
+    StudioOptions o;
+    o.port = 0;
+    o.db = (dir_ / "studio.db").string();
+    o.projects = {write_project(dir_)};
+    o.web_dir = dir_.string();
+    o.admin_token = kAdmin;
+    o.http_threads = 8;
+    o.quiet = true;
+    if (const char* c = std::getenv("IRD_CACHE_DIR")) o.cache_dir = c;
+    studio_ = std::make_unique<Studio>(o);
+    port_ = studio_->bind();
+    server_ = std::thread([this] { studio_->listen(); });
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+    client_->set_read_timeout(60);
+  }
+  void stop() {
+    client_.reset();
+    studio_->stop();
+    server_.join();
+    studio_.reset();
+  }
+
+  Reply call(const std::string& method, const std::string& path, const std::string& body, const std::string& token) {
+    httplib::Headers h;
+    if (!token.empty()) h.emplace("Authorization", "Bearer " + token);
+    httplib::Result r = method == "GET"      ? client_->Get(path.c_str(), h)
+                        : method == "DELETE" ? client_->Delete(path.c_str(), h)
+                                             : client_->Post(path.c_str(), h, body, "application/json");
+    EXPECT_TRUE(r) << method << " " << path;
+    if (!r) return {};
+    Reply out{r->status, r->body, nullptr};
+    if (r->get_header_value("Content-Type").rfind("application/json", 0) == 0) out.j = json::parse(r->body);
+    if (r->status >= 400) {
+      EXPECT_TRUE(out.j.is_object() && out.j.contains("error") && out.j["error"].is_string())
+          << method << " " << path << " → " << r->status << " " << r->body;
+    }
+    return out;
+  }
+  Reply admin(const std::string& method, const std::string& path, const json& body = nullptr) {
+    return call(method, path, body.is_null() ? "" : body.dump(), kAdmin);
+  }
+  // A participant's request: its reply is kept for the leak scan.
+  Reply participant(const std::string& method, const std::string& path, const std::string& body = "") {
+    Reply r = call(method, path, body, "");
+    participant_replies_.push_back(r.body);
+    return r;
+  }
+  Reply participant(const std::string& method, const std::string& path, const json& body) {
+    return participant(method, path, body.dump());
+  }
+
+  // Creates a study with n participants; returns (study id, [(id, token)]).
+  std::pair<std::string, std::vector<std::pair<std::string, std::string>>> create(int n, const std::string& order) {
+    Reply r = admin("POST", "/api/admin/studies",
+                    {{"title", "t"}, {"project", "grid"}, {"truth", truth_json()}, {"order", order}, {"participants", n}});
+    EXPECT_EQ(r.status, 201) << r.body;
+    std::vector<std::pair<std::string, std::string>> people;
+    for (const auto& p : r.j["participants"]) {
+      const std::string link = p["link"];
+      EXPECT_EQ(link.rfind("/study/", 0), 0u);
+      people.emplace_back(p["id"], link.substr(7));
+    }
+    return {r.j["study"], people};
+  }
+
+  // Every number in every participant reply must differ from every secret; no key "truth" or
+  // "reward"; no other participant's token or id in the text.
+  void scan(const std::vector<std::string>& foreign) {
+    std::function<void(const json&)> walk = [&](const json& j) {
+      if (j.is_number()) {
+        for (double s : secrets_)
+          EXPECT_GT(std::abs(j.get<double>() - s), 1e-9) << "a participant reply carries a secret value " << s;
+      } else if (j.is_object()) {
+        for (const auto& [k, v] : j.items()) {
+          EXPECT_NE(k, "truth");
+          EXPECT_NE(k, "reward");
+          EXPECT_NE(k, "regret");
+          walk(v);
+        }
+      } else if (j.is_array()) {
+        for (const auto& v : j) walk(v);
+      }
+    };
+    ASSERT_FALSE(participant_replies_.empty());
+    for (const auto& body : participant_replies_) {
+      if (!body.empty()) walk(json::parse(body));
+      for (const auto& f : foreign) EXPECT_EQ(body.find(f), std::string::npos) << "foreign id or token in " << body;
+    }
+  }
+
+  // Waits (bounded) until every submission of the study is scored.
+  json wait_scored(const std::string& study, int submissions) {
+    for (int i = 0; i < 600; ++i) {
+      Reply d = admin("GET", "/api/admin/studies/" + study);
+      int done = 0;
+      for (const auto& p : d.j["participants"])
+        for (const auto& [c, r] : p["regret"].items()) done += r["state"] == "done" || r["state"] == "failed";
+      if (done >= submissions) return d.j;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ADD_FAILURE() << "scoring did not finish in 60 s";
+    return nullptr;
+  }
+
+  fs::path dir_;
+  std::unique_ptr<Studio> studio_;
+  std::thread server_;
+  int port_ = 0;
+  std::unique_ptr<httplib::Client> client_;
+  std::vector<double> secrets_;
+  std::vector<std::string> participant_replies_;
+};
+
+json slider(const json& env, const std::string& feature, double value) {
+  return {{"type", "slider"}, {"environment", env}, {"feature", feature}, {"value", value}};
+}
+
+json all_weights(double v) {
+  return {{"road", v}, {"grass", v}, {"sand", v}, {"water", v}, {"lava", v}};
+}
+
+TEST_F(StudyApi, EveryAdminRouteRejectsAMissingOrWrongToken) {
+  auto [study, people] = create(1, "independent_first");
+  const std::string participant_token = people[0].second;
+  const std::vector<std::pair<std::string, std::string>> routes{
+      {"POST", "/api/admin/studies"},
+      {"GET", "/api/admin/studies"},
+      {"GET", "/api/admin/studies/" + study},
+      {"POST", "/api/admin/studies/" + study + "/participants"},
+      {"GET", "/api/admin/studies/" + study + "/export?format=csv"},
+      {"GET", "/api/admin/studies/" + study + "/export?format=json"},
+      {"GET", "/api/admin/studies/no-such-study"}};
+  for (const auto& [method, path] : routes)
+    for (const std::string& token : {std::string(), std::string("wrong"), participant_token, kAdmin + "x",
+                                     kAdmin.substr(0, kAdmin.size() - 1)}) {
+      Reply r = call(method, path, json{{"count", 1}}.dump(), token);
+      EXPECT_EQ(r.status, 401) << method << " " << path << " with \"" << token << "\"";
+      EXPECT_EQ(r.body.find("-0.1234567"), std::string::npos);
+    }
+  // The study is unchanged: still one participant.
+  EXPECT_EQ(admin("GET", "/api/admin/studies").j["studies"][0]["participants"], 1);
+}
+
+TEST_F(StudyApi, CreateValidatesItsInput) {
+  const json good = {{"title", "t"}, {"project", "grid"}, {"truth", truth_json()}, {"order", "counterbalanced"},
+                     {"participants", 2}};
+  auto with = [&](const std::string& key, const json& value) {
+    json b = good;
+    if (value.is_discarded()) b.erase(key);
+    else b[key] = value;
+    return b;
+  };
+  const json gone = json::value_t::discarded;
+  json truth_out = truth_json();
+  truth_out["road"] = 0.5;  // outside the proxy space [-1, -0.05]
+  json truth_missing = truth_json();
+  truth_missing.erase("lava");
+  json truth_extra = truth_json();
+  truth_extra["mud"] = -0.5;
+  json truth_string = truth_json();
+  truth_string["road"] = "-0.5";
+  for (const json& bad : {with("order", "random"), with("order", gone), with("project", "nope"), with("truth", gone),
+                          with("truth", truth_out), with("truth", truth_missing), with("truth", truth_extra),
+                          with("truth", truth_string), with("participants", 501), with("participants", -1),
+                          with("participants", 2.5), with("title", ""), with("title", std::string(201, 'x')),
+                          with("extra", 1)}) {
+    Reply r = admin("POST", "/api/admin/studies", bad);
+    EXPECT_EQ(r.status, 400) << bad.dump() << " → " << r.body;
+  }
+  // Not JSON, an array, a number too large for a double, a duplicate key.
+  for (const std::string& raw : {std::string("{"), std::string("[]"), std::string("nope"),
+                                 good.dump().replace(good.dump().find("-0.1234567"), 10, "1e999"),
+                                 std::string(R"({"title": "a", "title": "b"})")}) {
+    Reply r = call("POST", "/api/admin/studies", raw, kAdmin);
+    EXPECT_EQ(r.status, 400) << raw << " → " << r.body;
+  }
+  EXPECT_EQ(admin("GET", "/api/admin/studies").j["studies"].size(), 0u);
+  Reply ok = admin("POST", "/api/admin/studies", good);
+  ASSERT_EQ(ok.status, 201) << ok.body;
+  EXPECT_EQ(ok.j["participants"].size(), 2u);
+  // Counterbalanced: the first participant does independent first, the second joint first.
+  EXPECT_EQ(ok.j["participants"][0]["conditions"][0], "independent");
+  EXPECT_EQ(ok.j["participants"][1]["conditions"][0], "joint");
+  const std::string id = ok.j["study"];
+  for (const json& bad : {json{{"count", 0}}, json{{"count", 501}}, json{{"n", 2}}, json::object()})
+    EXPECT_EQ(admin("POST", "/api/admin/studies/" + id + "/participants", bad).status, 400) << bad.dump();
+  Reply more = admin("POST", "/api/admin/studies/" + id + "/participants", {{"count", 3}});
+  EXPECT_EQ(more.status, 201);
+  EXPECT_EQ(more.j["participants"].size(), 3u);
+  EXPECT_EQ(more.j["participants"][0]["index"], 2);
+  EXPECT_EQ(admin("POST", "/api/admin/studies/nope/participants", {{"count", 1}}).status, 404);
+  EXPECT_EQ(admin("GET", "/api/admin/studies/" + id + "/export?format=xml").status, 400);
+  EXPECT_EQ(admin("GET", "/api/admin/studies/" + id + "/export?format=csv&x=1").status, 400);
+  EXPECT_EQ(admin("GET", "/api/admin/studies/nope/export?format=csv").status, 404);
+  // Links are distinct 32-hex-digit tokens.
+  std::set<std::string> tokens;
+  for (const auto* list : {&ok.j["participants"], &more.j["participants"]})
+    for (const auto& p : *list) {
+      const std::string t = p["link"].get<std::string>().substr(7);
+      EXPECT_EQ(t.size(), 32u);
+      EXPECT_EQ(t.find_first_not_of("0123456789abcdef"), std::string::npos);
+      tokens.insert(t);
+    }
+  EXPECT_EQ(tokens.size(), 5u);
+}
+
+// One participant through the whole protocol, every wrong-stage action on the way, bad input
+// at each stage, another participant's state untouched, and the export at the end.
+TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
+  auto [study, people] = create(2, "independent_first");
+  const std::string me = "/api/study/" + people[0].second;
+  const std::string other = "/api/study/" + people[1].second;
+
+  // Instructions: only GET and start.
+  Reply s = participant("GET", me);
+  ASSERT_EQ(s.status, 200) << s.body;
+  EXPECT_EQ(s.j["stage"], "instructions");
+  EXPECT_EQ(s.j["conditions"], json({"independent", "joint"}));
+  EXPECT_EQ(s.j["desired"].size(), 5u);
+  EXPECT_TRUE(s.j["desired"][0].contains("trajectory"));
+  EXPECT_EQ(s.j["project"]["environments"].size(), 5u);
+  EXPECT_EQ(s.j["questions"].size(), 6u);
+  EXPECT_EQ(participant("POST", me + "/events", slider("train-1", "road", -0.5)).status, 409);
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-1"}}).status, 409);
+  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "independent"}}).status, 409);
+  EXPECT_EQ(participant("POST", me + "/questionnaire", json{{"answers", json::object()}}).status, 409);
+  EXPECT_EQ(participant("POST", me + "/start", json{{"x", 1}}).status, 400);
+  s = participant("POST", me + "/start");
+  ASSERT_EQ(s.status, 200) << s.body;
+  EXPECT_EQ(s.j["stage"], "condition");
+  EXPECT_EQ(s.j["current"], "independent");
+  EXPECT_EQ(s.j["proxies"].size(), 5u);
+  EXPECT_EQ(participant("POST", me + "/start").status, 409);
+
+  // Independent condition: bad events, then good ones.
+  for (const json& bad : {slider(nullptr, "road", -0.5), slider("train-9", "road", -0.5), slider("train-1", "mud", -0.5),
+                          slider("train-1", "road", 0.0), slider("train-1", "road", -1.5),
+                          [] { json j = slider("train-1", "road", -0.5); j["value"] = "x"; return j; }(), json{{"type", "click"}, {"environment", "train-1"}},
+                          [] { json j = slider("train-1", "road", -0.5); j["extra"] = 1; return j; }(),
+                          json::array()})
+    EXPECT_EQ(participant("POST", me + "/events", bad).status, 400) << bad.dump();
+  EXPECT_EQ(participant("POST", me + "/events", std::string("{\"type\":\"slider\",\"environment\":\"train-1\","
+                                                            "\"feature\":\"road\",\"value\":NaN}")).status, 400);
+  EXPECT_EQ(participant("POST", me + "/events", std::string("{\"type\":\"slider\",\"environment\":\"train-1\","
+                                                            "\"feature\":\"road\",\"value\":1e999}")).status, 400);
+  for (double v : {-0.3, -0.2, -0.6}) {
+    Reply r = participant("POST", me + "/events", slider("train-1", "road", v));
+    EXPECT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(r.j, json({{"ok", true}}));
+  }
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", nullptr}}).status, 400);  // independent: a name
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-1"}, {"weights", all_weights(0.5)}}).status, 400);
+  Reply run = participant("POST", me + "/run", json{{"environment", "train-1"}});
+  ASSERT_EQ(run.status, 200) << run.body;
+  EXPECT_EQ(run.j["runs"], 1);
+  ASSERT_EQ(run.j["plans"].size(), 1u);
+  EXPECT_EQ(run.j["plans"][0]["environment"], "train-1");
+  EXPECT_FALSE(run.j["plans"][0].contains("reward"));
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-1"}}).j["runs"], 2);
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-2"}, {"weights", all_weights(-0.4)}}).j["runs"], 1);
+  s = participant("GET", me);
+  EXPECT_EQ(s.j["proxies"]["train-1"]["road"], -0.6);  // replayed from the log
+  EXPECT_EQ(s.j["runs"]["train-1"], 2);
+
+  // The other participant is untouched, and its token cannot be used on my state.
+  Reply o = call("GET", other, "", "");  // (not scanned: it is the other participant's own reply)
+  EXPECT_EQ(o.j["stage"], "instructions");
+  EXPECT_EQ(participant("GET", "/api/study/" + std::string(32, '0')).status, 404);
+  EXPECT_EQ(participant("POST", "/api/study/" + std::string(32, '0') + "/start").status, 404);
+  EXPECT_EQ(participant("GET", "/api/study/" + people[0].first).status, 404);  // the public id is no capability
+
+  // Submit: wrong condition 409, bad proxies 400, then good.
+  json proxies = json::object();
+  for (int e = 1; e <= 5; ++e) proxies["train-" + std::to_string(e)] = all_weights(-0.5);
+  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", all_weights(-0.5)}}).status, 409);
+  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "both"}, {"proxies", proxies}}).status, 400);
+  json missing = proxies;
+  missing.erase("train-3");
+  json extra = proxies;
+  extra["train-9"] = all_weights(-0.5);
+  json outside = proxies;
+  outside["train-2"]["sand"] = -2;
+  for (const json& p : {missing, extra, outside, json(all_weights(-0.5)), json::array()})
+    EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "independent"}, {"proxies", p}}).status, 400)
+        << p.dump();
+  s = participant("POST", me + "/submit", json{{"condition", "independent"}, {"proxies", proxies}});
+  ASSERT_EQ(s.status, 200) << s.body;
+  EXPECT_EQ(s.j["stage"], "condition");
+  EXPECT_EQ(s.j["current"], "joint");
+  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "independent"}, {"proxies", proxies}}).status, 409);
+
+  // Joint: environment must be null; a run plans every environment.
+  EXPECT_EQ(participant("POST", me + "/events", slider("train-1", "road", -0.5)).status, 400);
+  EXPECT_EQ(participant("POST", me + "/events", slider(nullptr, "lava", -0.8)).status, 200);
+  run = participant("POST", me + "/run", json{{"environment", nullptr}});
+  ASSERT_EQ(run.status, 200) << run.body;
+  EXPECT_EQ(run.j["plans"].size(), 5u);
+  EXPECT_EQ(run.j["runs"], 1);
+  s = participant("GET", me);
+  EXPECT_EQ(s.j["proxy"]["lava"], -0.8);
+  EXPECT_EQ(s.j["runs"], 1);
+  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxies", proxies}}).status, 400);
+  s = participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", all_weights(-0.45)}});
+  ASSERT_EQ(s.status, 200) << s.body;
+  EXPECT_EQ(s.j["stage"], "questionnaire");
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", nullptr}}).status, 409);
+
+  // Questionnaire: both conditions, q1..q6 integers in 1..7.
+  json answers = {{"independent", {{"q1", 7}, {"q2", 1}, {"q3", 6}, {"q4", 5}, {"q5", 2}, {"q6", 3}}},
+                  {"joint", {{"q1", 2}, {"q2", 6}, {"q3", 3}, {"q4", 2}, {"q5", 6}, {"q6", 7}}}};
+  auto changed = [&](const std::string& c, const std::string& q, const json& v) {
+    json a = answers;
+    if (v.is_discarded()) a[c].erase(q);
+    else a[c][q] = v;
+    return json{{"answers", a}};
+  };
+  const json gone = json::value_t::discarded;
+  for (const json& bad : {changed("joint", "q1", 0), changed("joint", "q1", 8), changed("independent", "q6", 3.5),
+                          changed("joint", "q6", gone), changed("joint", "q7", 4), changed("joint", "q2", "5"),
+                          json{{"answers", {{"independent", answers["independent"]}}}},
+                          json{{"answers", answers}, {"more", 1}},
+                          [&] { json a = answers; a["both"] = answers["joint"]; return json{{"answers", a}}; }()})
+    EXPECT_EQ(participant("POST", me + "/questionnaire", bad).status, 400) << bad.dump();
+  s = participant("POST", me + "/questionnaire", json{{"answers", answers}});
+  ASSERT_EQ(s.status, 200) << s.body;
+  EXPECT_EQ(s.j["stage"], "done");
+  for (const std::string a : {"/start", "/events", "/run", "/submit", "/questionnaire"})
+    EXPECT_EQ(participant("POST", me + a, json{{"answers", answers}}).status, 409) << a;
+  EXPECT_EQ(participant("GET", me).j["stage"], "done");
+
+  // Nothing secret or foreign reached the participant.
+  scan({people[1].first, people[1].second, study, kAdmin});
+
+  // The admin sees the truth, the stages, and (once scored) the regret.
+  json d = wait_scored(study, 2);
+  EXPECT_EQ(d["truth"], truth_json());
+  EXPECT_EQ(d["participants"][0]["stage"], "done");
+  EXPECT_EQ(d["participants"][1]["stage"], "instructions");
+  EXPECT_EQ(d["participants"][0]["regret"]["independent"]["state"], "done") << d.dump();
+  EXPECT_TRUE(d["participants"][0]["regret"]["joint"]["nominal"].is_number());
+  EXPECT_EQ(admin("GET", "/api/admin/studies").j["studies"][0]["completed"], 1);
+
+  // Export: two rows per participant; the measures of the flow above.
+  Reply csv = admin("GET", "/api/admin/studies/" + study + "/export?format=csv");
+  ASSERT_EQ(csv.status, 200);
+  int lines = 0;
+  for (std::size_t i = csv.body.find("\r\n"); i != std::string::npos; i = csv.body.find("\r\n", i + 2)) ++lines;
+  EXPECT_EQ(lines, 5);  // header + 2 participants × 2 conditions
+  Reply ex = admin("GET", "/api/admin/studies/" + study + "/export?format=json");
+  ASSERT_EQ(ex.status, 200);
+  EXPECT_EQ(ex.j["format"], "ird.study_export");
+  ASSERT_EQ(ex.j["rows"].size(), 4u);
+  const json& ind = ex.j["rows"][0];
+  EXPECT_EQ(ind["condition"], "independent");
+  EXPECT_EQ(ind["runs_total"], 3);
+  EXPECT_EQ(ind["runs"]["train-1"], 2);
+  EXPECT_EQ(ind["slider_events"], 3);
+  EXPECT_EQ(ind["reversals"]["train-1"]["road"], 1);  // -0.525 → -0.3 → -0.2 → -0.6
+  EXPECT_EQ(ind["likert"]["q1"], 7);
+  EXPECT_TRUE(ind["regret"]["nominal"].is_number());
+  EXPECT_TRUE(ind["regret"]["augmented"].is_null());
+  EXPECT_TRUE(ind["total_seconds"].is_number());
+  const json& joint = ex.j["rows"][1];
+  EXPECT_EQ(joint["condition"], "joint");
+  EXPECT_EQ(joint["runs"]["joint"], 1);
+  EXPECT_EQ(joint["proxies"]["proxy"]["road"], -0.45);
+  EXPECT_TRUE(joint["regret"]["augmented"].is_number());
+  EXPECT_TRUE(ex.j["rows"][2]["total_seconds"].is_null());
+}
+
+// Restarting the server on the same database keeps studies, stages, the log, and finishes
+// scoring left unfinished.
+TEST_F(StudyApi, StudiesSurviveARestart) {
+  auto [study, people] = create(2, "counterbalanced");
+  const std::string me = "/api/study/" + people[1].second;  // index 1: joint first
+  ASSERT_EQ(participant("POST", me + "/start").j["current"], "joint");
+  ASSERT_EQ(participant("POST", me + "/events", slider(nullptr, "grass", -0.7)).status, 200);
+  ASSERT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", all_weights(-0.3)}}).status, 200);
+  stop();
+  start();
+  Reply s = participant("GET", me);
+  ASSERT_EQ(s.status, 200) << s.body;
+  EXPECT_EQ(s.j["stage"], "condition");
+  EXPECT_EQ(s.j["current"], "independent");
+  EXPECT_EQ(s.j["position"], 2);
+  json d = wait_scored(study, 1);
+  EXPECT_EQ(d["participants"][1]["regret"]["joint"]["state"], "done") << d.dump();
+  Reply ex = admin("GET", "/api/admin/studies/" + study + "/export?format=json");
+  EXPECT_EQ(ex.j["rows"][2]["condition"], "joint");
+  EXPECT_EQ(ex.j["rows"][2]["slider_events"], 1);
+  EXPECT_EQ(ex.j["rows"][2]["position"], 1);
+}
+
+}  // namespace
+}  // namespace ird::studio
