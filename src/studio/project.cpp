@@ -6,6 +6,17 @@
 
 namespace ird::studio {
 
+namespace {
+
+// Extra for viewers: the grid's terrain letters ([{name, letter}]), so a layout's rows can be
+// coloured by name. Other domains have none.
+void add_terrains(json& j, const Domain& d) {
+  const json spec = d.to_json();
+  if (spec.contains("terrains")) j["terrains"] = spec["terrains"];
+}
+
+}  // namespace
+
 int Project::environment_index(const std::string& name) const {
   for (std::size_t i = 0; i < world.environments.size(); ++i)
     if (world.environments[i]->name() == name) return static_cast<int>(i);
@@ -39,12 +50,14 @@ Vector Project::default_weights() const {
 
 json Project::summary_json() const {
   const Box& box = domain().proxy_space();
-  return {{"id", id},
+  json j = {{"id", id},
           {"title", title},
           {"kind", domain().kind()},
           {"features", features()},
           {"proxy_space", {{"lo", weights_json(box.lower)}, {"hi", weights_json(box.upper)}}},
           {"environments", environment_names()}};
+  add_terrains(j, domain());
+  return j;
 }
 
 json Project::detail_json() const {

@@ -55,7 +55,7 @@ const char* status_text(int status) {
     case 404: return "not found";
     case 405: return "method not allowed";
     case 409: return "wrong stage";
-    case 413: return "request body too large (at most 1 MiB)";
+    case 413: return "request body too large";
     case 414: return "request URI too long";
     case 500: return "internal error";
     case 503: return "server stopping";
@@ -225,9 +225,12 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)) {
   http_.set_write_timeout(10);
   // Every error is JSON: handlers that set a body keep it; httplib's own errors (404 of an
   // unknown route, 413 of a too-large body, 400 of a bad request line) get a message here.
-  http_.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+  http_.set_error_handler(httplib::Server::HandlerWithResponse([max = options_.max_body](const httplib::Request&,
+                                                                                       httplib::Response& res) {
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    send_json(res, {{"error", status_text(res.status)}}, res.status);
+    std::string message = status_text(res.status);
+    if (res.status == 413) message += " (at most " + std::to_string(max) + " bytes)";
+    send_json(res, {{"error", message}}, res.status);
     return httplib::Server::HandlerResponse::Handled;
   }));
   http_.set_exception_handler([quiet = options_.quiet](const httplib::Request& req, httplib::Response& res,

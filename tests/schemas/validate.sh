@@ -98,6 +98,8 @@ arm_scene arm_scene_0.json examples/arm/train3.json[0]
 arm_scene arm_scene_1.json examples/arm/train3.json[1]
 arm_scene arm_scene_2.json examples/arm/train3.json[2]
 arm_scene arm_scene_random.json ird-generate-arm
+project $src/examples/studio/grid.json examples/studio/grid.json
+project $src/examples/studio/arm.json examples/studio/arm.json
 LIST
 
 "$py" - "$schemas" pairs.txt <<'PY'

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include <sys/wait.h>
+
 namespace fs = std::filesystem;
 using ird::json;
 
@@ -156,6 +158,8 @@ TEST(StudioProjects, ListAndDetail) {
   EXPECT_EQ(g["proxy_space"]["lo"]["road"], -1.0);
   EXPECT_EQ(g["proxy_space"]["hi"]["lava"], -0.05);
   EXPECT_EQ(g["environments"].size(), 5u);
+  EXPECT_EQ(g["terrains"][0], json({{"name", "road"}, {"letter", "r"}}));
+  EXPECT_FALSE(r.body["projects"][1].contains("terrains"));
   EXPECT_TRUE(g["environments"][0].is_string());
   EXPECT_EQ(r.body["projects"][1]["kind"], "arm");
 
@@ -193,7 +197,9 @@ TEST(StudioSessions, CreateAndBadInput) {
   expect_error(post(c, "/api/sessions", json{{"project", "nope"}}), 404, "nope");
   expect_error(post(c, "/api/sessions", json::object()), 400, "project");
   // Bodies over the bound never reach the handler.
-  expect_error(post(c, "/api/sessions", std::string(2 << 20, ' ')), 413);
+  expect_error(post(c, "/api/sessions", std::string((8 << 20) + 1, ' ')), 413, "too large");
+  // A body just under the bound is read (and refused for what it is).
+  expect_error(post(c, "/api/sessions", std::string((8 << 20) - 1, ' ')), 400, "malformed");
   expect_error(get(c, "/api/sessions/0123456789abcdef0123456789abcdef"), 404, "session");
 }
 
@@ -510,4 +516,27 @@ TEST(StudioProjects, BadProjectFilesAreInputErrors) {
   o.projects = {write("f.json", R"({"format": "ird.project", "id": "same", "world": ")" + world + "\"}"),
                 write("g.json", R"({"format": "ird.project", "id": "same", "world": ")" + world + "\"}")};
   EXPECT_THROW(ird::studio::Studio{o}, ird::InputError);
+}
+
+TEST(StudioCommand, BadFlagsExitWithTwo) {
+  TempDir tmp;
+  auto code = [&](const std::string& args) {
+    const std::string cmd = std::string(IRD_CLI) + " studio " + args + " --db " + (tmp.path / "x.db").string() +
+                            " >" + (tmp.path / "out").string() + " 2>" + (tmp.path / "err").string();
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(code("--port 70000"), 2);
+  EXPECT_NE(slurp(tmp.path / "err").find("--port"), std::string::npos) << slurp(tmp.path / "err");
+  EXPECT_EQ(code("--port -1"), 2);
+  EXPECT_EQ(code("--port 80x"), 2);
+  EXPECT_EQ(code("--bogus"), 2);
+  EXPECT_EQ(code("--project /nonexistent.json"), 2);
+  EXPECT_EQ(code("--web /nonexistent-dir"), 2);
+  EXPECT_EQ(code("--host ''"), 2);
+  std::ofstream(tmp.path / "bad.json") << R"({"format": "ird.project", "id": "x"})";
+  EXPECT_EQ(code("--port 0 --project " + (tmp.path / "bad.json").string()), 2);
+  EXPECT_NE(slurp(tmp.path / "err").find("world"), std::string::npos) << slurp(tmp.path / "err");
+  EXPECT_EQ(slurp(tmp.path / "out"), "");  // no URL before the server can serve
+  EXPECT_EQ(code("--port 0 --host 203.0.113.9"), 2);  // not an address of this machine
 }

@@ -33,7 +33,8 @@ struct StudioOptions {
   std::string admin_token;         ///< empty: $IRD_STUDIO_ADMIN_TOKEN, else a random one
   std::string cache_dir;           ///< proxy tables; empty: default_table_cache_dir()
   int http_threads = 64;           ///< httplib workers (one per open keep-alive connection)
-  std::size_t max_body = 1 << 20;  ///< request bodies larger than this get 413
+  std::size_t max_body = 8 << 20;  ///< request bodies larger than this get 413 (8 MiB: an imported
+                                   ///< ird.posterior of `ird infer`'s default 20000 draws is ~2.5 MB)
   bool build_tables_at_start = true;  ///< start building every project's tables in the background
   bool quiet = false;              ///< no notes on stderr (tests)
 };
