@@ -142,8 +142,8 @@ void ProjectTables::start(const Project& project, const std::string& cache_dir, 
           sample_proxies(project.domain().proxy_space(), project.inference.proxies, project.inference.proxy_seed);
       // A domain whose planner is not thread-safe builds its tables in forked worker
       // processes; forking a multi-threaded server could copy a lock held by another thread
-      // (the arm's Ipopt lock during a Run) into the child, so such tables are planned on this
-      // thread only. Thread-safe planners use every core.
+      // (a solver's global lock during a Run, e.g. the arm with Ipopt) into the child, so such
+      // tables are planned on this thread only. Thread-safe planners use every core.
       bool concurrent = true;
       for (const auto& e : project.world.environments) concurrent = concurrent && e->concurrent_planning();
       bool hit = false;
