@@ -4,10 +4,11 @@
 // proxies. Run by CTest (studio_e2e_designer) with IRD_BIN set; see web/e2e/support.mjs.
 
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { test } from 'node:test';
-import { projectFile, withStudio } from './support.mjs';
+import { projectFile, repo, withStudio } from './support.mjs';
 
 const GRID = ['--project', projectFile('grid')];
 const CELL = 24; // grid_view.js's cell size in SVG units
@@ -206,6 +207,13 @@ test('independent design of the grid set: keyboard, typing, runs, Combine, expor
     const proxies = await download(page, 'Download proxies', out);
     assert.equal(proxies.doc.format, 'ird.proxies');
     assert.equal(proxies.doc.proxies[envs[0]].lava, -0.95);
+    // The command line reads the downloads: regret of the mean weights and of the posterior.
+    const cli = spawnSync(process.env.IRD_BIN, [
+      'evaluate', '-w', join(repo, 'examples', 'grid', 'train5.json'), '--truth', join(out, 'grid-mean-weights.json'),
+      '-n', '2', '--weights', join(out, 'grid-mean-weights.json'), '--posterior', join(out, 'grid-posterior.json'),
+    ], { encoding: 'utf8' });
+    assert.equal(cli.status, 0, `ird evaluate on the downloads: ${cli.stderr}`);
+    assert.match(cli.stdout, /grid-posterior, risk-averse/);
 
     // Import into a new session: the sliders take the proxies, the posterior is shown.
     await page.getByRole('button', { name: 'New session' }).click();
