@@ -328,6 +328,8 @@ test('a reload restores the proxies and run counts', async () => {
     assert.equal(Number(await numberIn(b, 'lava').inputValue()), -0.06);
     assert.equal(await runCount(b), 1);
     assert.equal(await runCount(a), 0);
+    assert.equal(await b.locator('.plan-info').innerText(), '1 run so far; Run to see the path again.');
+    assert.equal(await a.locator('.plan-info').innerText(), 'Not run yet.');
     assert.equal(Number(await numberIn(page.locator('#joint'), 'road').inputValue()), -0.61);
   });
 });

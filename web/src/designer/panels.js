@@ -14,7 +14,10 @@ function summary(plan) {
   return `Path: ${size}${reward}.`;
 }
 
-function viewFigure(env, caption, viewOptions) {
+// What a view says before its first run in this page (paths are not kept across reloads).
+const notRun = (runs) => (runs > 0 ? `${runs} run${runs === 1 ? '' : 's'} so far; Run to see the path again.` : 'Not run yet.');
+
+function viewFigure(env, caption, viewOptions, runs = 0) {
   const figure = document.createElement('figure');
   figure.className = 'env-view';
   figure.dataset.environment = env.name;
@@ -28,7 +31,7 @@ function viewFigure(env, caption, viewOptions) {
   const info = document.createElement('p');
   info.className = 'plan-info';
   info.setAttribute('aria-live', 'polite');
-  info.textContent = 'Not run yet.';
+  info.textContent = notRun(runs);
   figure.append(holder, info);
   const view = createView(holder, env.layout, viewOptions);
   return { figure, view, info };
@@ -58,7 +61,7 @@ export function createDesignPanels(independentRoot, jointRoot, ctx) {
     h.textContent = env.name;
     h.id = `panel-${env.name}`;
     panel.setAttribute('aria-labelledby', h.id);
-    const { figure, view, info } = viewFigure(env, false, ctx.viewOptions);
+    const { figure, view, info } = viewFigure(env, false, ctx.viewOptions, ctx.state.runs?.[env.name] ?? 0);
     views.push(view);
     const sliders = createSliderSet({
       name: env.name,
@@ -97,7 +100,7 @@ export function createDesignPanels(independentRoot, jointRoot, ctx) {
   row.className = 'joint-views';
   row.style.setProperty('--count', String(project.environments.length));
   for (const env of project.environments) {
-    const v = viewFigure(env, true, ctx.viewOptions);
+    const v = viewFigure(env, true, ctx.viewOptions, ctx.state.joint_runs ?? 0);
     views.push(v.view);
     row.appendChild(v.figure);
     jointViews.set(env.name, v);
