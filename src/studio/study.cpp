@@ -72,7 +72,7 @@ const std::vector<std::string>& likert_questions() {
 
 namespace {
 
-constexpr int kMaxParticipantsPerRequest = 500;
+constexpr int kMaxParticipantsPerRequest = 1000;  // the admin page offers 1..1000
 constexpr std::size_t kMaxTitle = 200;
 
 std::int64_t now_ms() {
@@ -100,6 +100,7 @@ struct ParticipantRow {
 struct StudyModule {
   Studio* studio = nullptr;
   std::mutex mutex;
+  std::mutex desired_planning;  // held while desired trajectories are planned
   std::map<std::string, json> desired;                             // study id → desired plans
   std::map<std::string, std::shared_ptr<const EnvironmentSet>> tests;  // project id → test environments
 };
@@ -213,6 +214,14 @@ json create_participants(Store& s, const StudyRow& study, int count) {
 // --- what a participant sees ---------------------------------------------------------------
 // Desired trajectories: ξ*_θ* per training environment, with its features, never its reward.
 json desired_json(StudyModule& m, const StudyRow& study, const Project& p) {
+  {
+    std::lock_guard<std::mutex> lock(m.mutex);
+    auto it = m.desired.find(study.id);
+    if (it != m.desired.end()) return it->second;
+  }
+  // One thread plans, the others wait for its result (50 participants opening their links at
+  // once must not plan the same trajectories 50 times).
+  std::lock_guard<std::mutex> planning(m.desired_planning);
   {
     std::lock_guard<std::mutex> lock(m.mutex);
     auto it = m.desired.find(study.id);

@@ -34,6 +34,7 @@ class Simulant {
       : o_(o), rng_(seed), features_(features), environments_(environments), lo_(lo), hi_(hi), end_(end),
         client_(o.host, o.port) {
     client_.set_keep_alive(true);
+    client_.set_tcp_nodelay(true);  // else Nagle + delayed ACKs add ~40 ms to a request sent in two writes
     client_.set_connection_timeout(5);
     client_.set_read_timeout(60);
     client_.set_write_timeout(10);
@@ -117,7 +118,7 @@ class Simulant {
     ++report.requests;
     auto res = client_.Post(path.c_str(), body.dump(), "application/json");
     if (!res) {
-      fail(path + ": " + httplib::to_string(res.error()));
+      fail(path + ": " + httplib::to_string(res.error()) + " (request " + std::to_string(report.requests) + " of this participant)");
       return false;
     }
     if (res->status < 200 || res->status >= 300) {
@@ -161,6 +162,10 @@ LoadReport run_load(const LoadOptions& o, const std::vector<std::string>& tokens
   for (int i = 0; i < o.participants; ++i) {
     threads.emplace_back([&, i] {
       Simulant sim(o, derive_seed(o.seed, static_cast<std::uint64_t>(i)), features, environments, lo, hi, end);
+      // Participants arrive spread over ramp_seconds, as people opening links do (and since
+      // cpp-httplib listens with a backlog of 5, 50 connections in the same millisecond can
+      // overflow the accept queue).
+      std::this_thread::sleep_for(std::chrono::duration<double>(o.ramp_seconds * i / std::max(1, o.participants)));
       while (Clock::now() < end) {
         const std::size_t t = next++;
         if (t >= tokens.size()) break;

@@ -228,7 +228,7 @@ TEST_F(StudyApi, CreateValidatesItsInput) {
   truth_string["road"] = "-0.5";
   for (const json& bad : {with("order", "random"), with("order", gone), with("project", "nope"), with("truth", gone),
                           with("truth", truth_out), with("truth", truth_missing), with("truth", truth_extra),
-                          with("truth", truth_string), with("participants", 501), with("participants", -1),
+                          with("truth", truth_string), with("participants", 1001), with("participants", -1),
                           with("participants", 2.5), with("title", ""), with("title", std::string(201, 'x')),
                           with("extra", 1)}) {
     Reply r = admin("POST", "/api/admin/studies", bad);
@@ -249,7 +249,7 @@ TEST_F(StudyApi, CreateValidatesItsInput) {
   EXPECT_EQ(ok.j["participants"][0]["conditions"][0], "independent");
   EXPECT_EQ(ok.j["participants"][1]["conditions"][0], "joint");
   const std::string id = ok.j["study"];
-  for (const json& bad : {json{{"count", 0}}, json{{"count", 501}}, json{{"n", 2}}, json::object()})
+  for (const json& bad : {json{{"count", 0}}, json{{"count", 1001}}, json{{"n", 2}}, json::object()})
     EXPECT_EQ(admin("POST", "/api/admin/studies/" + id + "/participants", bad).status, 400) << bad.dump();
   Reply more = admin("POST", "/api/admin/studies/" + id + "/participants", {{"count", 3}});
   EXPECT_EQ(more.status, 201);

@@ -22,6 +22,7 @@ struct LoadOptions {
   int sliders_per_run = 3;         ///< slider events before each Run (1..this, uniformly)
   double think_min = 0.02;         ///< seconds between actions, uniform in [min, max]
   double think_max = 0.1;
+  double ramp_seconds = 1;         ///< participant i starts after i/participants × this (within seconds)
   std::uint64_t seed = 1;
 };
 
