@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: setup build run test bench clean
+.PHONY: setup build run demo test bench clean
 
 setup:
 	@scripts/setup.sh
@@ -13,7 +13,12 @@ $(BUILD)/build.ninja: | setup
 build: setup $(BUILD)/build.ninja
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The studio on the bundled projects (grid training set, 3 arm scenes); it prints its URL.
 run: build
+	$(BUILD)/apps/ird studio
+
+# The paper's grid study with simulated designers, on the bundled defaults (about 2 s).
+demo: build
 	$(BUILD)/apps/ird demo --out-dir results
 
 test: build
