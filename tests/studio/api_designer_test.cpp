@@ -540,3 +540,18 @@ TEST(StudioCommand, BadFlagsExitWithTwo) {
   EXPECT_EQ(slurp(tmp.path / "out"), "");  // no URL before the server can serve
   EXPECT_EQ(code("--port 0 --host 203.0.113.9"), 2);  // not an address of this machine
 }
+
+TEST(StudioProjects, DefaultIsTheBundledGridAndArm) {
+  ird::studio::StudioOptions o;
+  o.db = ":memory:";
+  o.quiet = true;
+  o.build_tables_at_start = false;
+  ird::studio::Studio studio(o);
+  ASSERT_EQ(studio.projects().size(), 2u);
+  EXPECT_EQ(studio.projects()[0]->id, "grid");
+  EXPECT_EQ(studio.projects()[1]->id, "arm");
+  EXPECT_EQ(studio.projects()[1]->world.environments.size(), 3u);
+  EXPECT_EQ(studio.projects()[1]->inference.proxies, 200);
+  EXPECT_TRUE(studio.admin_token_generated() || std::getenv("IRD_STUDIO_ADMIN_TOKEN"));
+  EXPECT_EQ(studio.web_dir(), kData + "/web/dist");
+}
