@@ -1,5 +1,7 @@
 #include "ird/evaluation.hpp"
 
+#include <algorithm>
+
 #include "ird/parallel.hpp"
 #include "ird/progress.hpp"
 
@@ -11,17 +13,29 @@ Vector RegretReport::sd() const {
   return ((regret.rowwise() - m.transpose()).array().square().colwise().sum() / n).sqrt().transpose();
 }
 
+int RegretReport::reference_improved() const {
+  return static_cast<int>(((reference - planned).array() > 1e-9).count());
+}
+
 RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth,
                              const std::vector<Policy>& policies, int threads, bool progress) {
   RegretReport report;
   for (const auto& p : policies) report.policies.push_back(p.name);
-  report.regret.resize(static_cast<Eigen::Index>(tests.size()), static_cast<Eigen::Index>(policies.size()));
+  const auto rows = static_cast<Eigen::Index>(tests.size()), cols = static_cast<Eigen::Index>(policies.size());
+  report.planned.resize(rows);
+  report.reference.resize(rows);
+  report.regret.resize(rows, cols);
   Progress bar("evaluating regret", static_cast<long>(tests.size()), progress);
   parallel_for(static_cast<int>(tests.size()), threads, [&](int t) {
     const Environment& env = *tests[t];
-    double best = reward(truth, env.plan(truth).features);
-    for (std::size_t p = 0; p < policies.size(); ++p)
-      report.regret(t, static_cast<Eigen::Index>(p)) = best - reward(truth, policies[p].plan(env).features);
+    // Rewards first; the reference is the best of the planner's plan under θ* and the policies'.
+    Vector achieved(cols);
+    for (Eigen::Index p = 0; p < cols; ++p) achieved[p] = reward(truth, policies[static_cast<std::size_t>(p)].plan(env).features);
+    const double planned = reward(truth, env.plan(truth).features);
+    const double best = cols > 0 ? std::max(planned, achieved.maxCoeff()) : planned;
+    report.planned[t] = planned;
+    report.reference[t] = best;
+    report.regret.row(t) = (best - achieved.array()).matrix().transpose();
     bar.advance();
   });
   bar.finish();

@@ -3,6 +3,7 @@
 #include "ird/io/formats.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -133,29 +134,35 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
     run.independent = infer_posterior(domain, envs, tables, run.independent_proxies, DesignMode::kIndependent, c.beta, prior, so);
     so.seed = derive_seed(c.seed, 1001 + 2 * static_cast<std::uint64_t>(i));
     run.augmented = infer_posterior(domain, envs, tables, {run.joint_proxy}, DesignMode::kJoint, c.beta, prior, so);
-    // 3. Regret of the five ways of planning on the shared test environments.
-    const Vector ind_mean = run.independent.posterior.mean(), aug_mean = run.augmented.posterior.mean();
-    const FeatureMatrix& ind = run.independent.posterior.draws;
-    const FeatureMatrix& aug = run.augmented.posterior.draws;
-    const Vector joint = run.joint_proxy;
-    const RiskAverseOptions risk = c.risk;
-    std::vector<Policy> policies{
-        {"nominal joint", [joint](const Environment& e) { return e.plan(joint); }},
-        {"augmented joint, mean", [aug_mean](const Environment& e) { return plan_with_mean(e, aug_mean); }},
-        {"augmented joint, risk-averse",
-         [&aug, aug_mean, risk](const Environment& e) { return plan_risk_averse(e, aug, aug_mean, risk); }},
-        {"independent, mean", [ind_mean](const Environment& e) { return plan_with_mean(e, ind_mean); }},
-        {"independent, risk-averse",
-         [&ind, ind_mean, risk](const Environment& e) { return plan_risk_averse(e, ind, ind_mean, risk); }},
-    };
-    RegretReport one = evaluate_regret(tests, c.truth, policies, c.threads, c.progress);
-    if (i == 0) {
-      r.regret.policies = one.policies;
-      r.regret.regret.resize(static_cast<Eigen::Index>(c.designers) * c.test_count, one.regret.cols());
-    }
-    r.regret.regret.middleRows(static_cast<Eigen::Index>(i) * c.test_count, c.test_count) = one.regret;
     r.designers.push_back(std::move(run));
   }
+  // 3. Regret of every designer's five ways of planning, in one evaluation, so that each test
+  // environment has one reference (the best trajectory known for θ*) shared by all designers.
+  std::vector<Policy> policies;
+  const RiskAverseOptions risk = c.risk;
+  for (const DesignerRun& run : r.designers) {
+    const Vector ind_mean = run.independent.posterior.mean(), aug_mean = run.augmented.posterior.mean();
+    const FeatureMatrix* ind = &run.independent.posterior.draws;
+    const FeatureMatrix* aug = &run.augmented.posterior.draws;
+    const Vector joint = run.joint_proxy;
+    policies.push_back({"nominal joint", [joint](const Environment& e) { return e.plan(joint); }});
+    policies.push_back({"augmented joint, mean", [aug_mean](const Environment& e) { return plan_with_mean(e, aug_mean); }});
+    policies.push_back({"augmented joint, risk-averse",
+                        [aug, aug_mean, risk](const Environment& e) { return plan_risk_averse(e, *aug, aug_mean, risk); }});
+    policies.push_back({"independent, mean", [ind_mean](const Environment& e) { return plan_with_mean(e, ind_mean); }});
+    policies.push_back({"independent, risk-averse",
+                        [ind, ind_mean, risk](const Environment& e) { return plan_risk_averse(e, *ind, ind_mean, risk); }});
+  }
+  RegretReport all = evaluate_regret(tests, c.truth, policies, c.threads, c.progress);
+  // Rows (designer, test environment), designer-major; columns the five methods.
+  constexpr Eigen::Index kMethods = 5;
+  r.regret.policies.assign(all.policies.begin(), all.policies.begin() + kMethods);
+  r.regret.planned = all.planned.replicate(c.designers, 1);
+  r.regret.reference = all.reference.replicate(c.designers, 1);
+  r.regret.regret.resize(static_cast<Eigen::Index>(c.designers) * c.test_count, kMethods);
+  for (int i = 0; i < c.designers; ++i)
+    r.regret.regret.middleRows(static_cast<Eigen::Index>(i) * c.test_count, c.test_count) =
+        all.regret.middleCols(static_cast<Eigen::Index>(i) * kMethods, kMethods);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -201,8 +208,15 @@ json experiment_result_json(const ExperimentResult& r, const World& training, co
           {"designers", designers},
           {"feasible_sets", {{"per_environment", feasible}, {"intersection", r.feasible.intersection}}},
           {"regret", regret},
+          {"reference", regret_reference_json(r.regret)},
           {"test_count", c.test_count},
           {"wall_seconds", r.wall_seconds}};
+}
+
+json regret_reference_json(const RegretReport& r) {
+  const double n = std::max<double>(1.0, static_cast<double>(r.planned.size()));
+  return {{"beaten_fraction", r.reference_improved() / n},
+          {"mean_shortfall", r.planned.size() ? (r.reference - r.planned).mean() : 0.0}};
 }
 
 std::string regret_table(const RegretReport& r) {
@@ -215,6 +229,12 @@ std::string regret_table(const RegretReport& r) {
     std::snprintf(line, sizeof line, "%-32s %10.4f %10.4f\n", r.policies[p].c_str(),
                   mean[static_cast<Eigen::Index>(p)], sd[static_cast<Eigen::Index>(p)]);
     os << line;
+  }
+  if (r.reference_improved() > 0) {
+    const json ref = regret_reference_json(r);
+    os << "(the planner's own plan under the true weights was beaten by another plan in "
+       << std::lround(100 * ref["beaten_fraction"].get<double>()) << " % of test environments, by "
+       << ref["mean_shortfall"].get<double>() << " on average; regret is measured against the best plan known)\n";
   }
   return os.str();
 }

@@ -35,6 +35,53 @@ TEST(Regret, ZeroForTheTruthAndNonNegativeForAnyWeights) {
   EXPECT_GE(r.regret.col(1).minCoeff(), -1e-12);  // exact planner: never better than optimal
   EXPECT_GT(r.regret.col(1).maxCoeff(), 0.0);
   EXPECT_EQ(r.mean().size(), 2);
+  EXPECT_EQ(r.reference_improved(), 0);  // exact planner: the reference is its own plan
+  EXPECT_EQ((r.reference - r.planned).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// A local planner in disguise: plans a grid environment under weights pulled towards `bias`, so
+// its plan under the truth is not always the best trajectory for the truth.
+class PoorPlanner final : public Environment {
+ public:
+  PoorPlanner(std::unique_ptr<Environment> inner, Vector bias) : inner_(std::move(inner)), bias_(std::move(bias)) {}
+  const std::string& name() const override { return inner_->name(); }
+  Plan plan(const Vector& theta) const override { return inner_->plan(0.5 * (theta + bias_)); }
+  Vector features(const Trajectory& t) const override { return inner_->features(t); }
+  double distance(const Trajectory& a, const Trajectory& b) const override { return inner_->distance(a, b); }
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override {
+    return inner_->parse_trajectory(j, where);
+  }
+  json to_json() const override { return inner_->to_json(); }
+  Plan exact(const Vector& theta) const { return inner_->plan(theta); }
+
+ private:
+  std::unique_ptr<Environment> inner_;
+  Vector bias_;
+};
+
+TEST(Regret, MeasuredAgainstTheBestPlanKnownWhenThePlannerIsNotExact) {
+  World w = bundled();
+  Rng rng(9);
+  EnvironmentSet tests;
+  Vector bias(5);
+  bias << -0.95, -0.05, -0.05, -0.05, -0.05;  // drawn to roads whatever they cost
+  for (int i = 0; i < 30; ++i) tests.push_back(std::make_unique<PoorPlanner>(w.domain->random_environment(rng, "t"), bias));
+  Vector other = w.domain->proxy_space().sample(rng);
+  auto exact = [](const Environment& e) { return static_cast<const PoorPlanner&>(e).exact(truth()); };
+  RegretReport r = evaluate_regret(tests, truth(), {{"exact", exact}, {"other", [other](const Environment& e) {
+                                                      return static_cast<const PoorPlanner&>(e).exact(other);
+                                                    }}},
+                                   2, false);
+  // The exact optimum is the best plan known, so its regret is 0 and nothing is negative.
+  EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GE(r.regret.minCoeff(), 0.0);
+  for (int t = 0; t < 30; ++t) {
+    const double exact_reward = reward(truth(), static_cast<const PoorPlanner&>(*tests[t]).exact(truth()).features);
+    EXPECT_DOUBLE_EQ(r.reference[t], exact_reward);
+    EXPECT_DOUBLE_EQ(r.planned[t], reward(truth(), tests[t]->plan(truth()).features));
+    EXPECT_LE(r.planned[t], r.reference[t]);
+  }
+  EXPECT_GT(r.reference_improved(), 0);  // the biased planner lost somewhere (else the test shows nothing)
 }
 
 TEST(FeasibleSets, MatchDirectReplanning) {

@@ -377,7 +377,8 @@ Command add_evaluate(CLI::App& app) {
       rows.push_back({{"policy", r.policies[p]}, {"mean", mean[static_cast<Eigen::Index>(p)]},
                       {"sd", sd[static_cast<Eigen::Index>(p)]},
                       {"per_environment", to_json_array(r.regret.col(static_cast<Eigen::Index>(p)))}});
-    if (!s->out.empty()) emit(*s, {{"format", "ird.regret"}, {"test_count", tests.size()}, {"regret", rows}});
+    if (!s->out.empty()) emit(*s, {{"format", "ird.regret"}, {"test_count", tests.size()}, {"regret", rows},
+                                  {"reference", regret_reference_json(r)}});
   };
 }
 

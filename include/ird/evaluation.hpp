@@ -16,11 +16,20 @@ struct Policy {
   std::function<Plan(const Environment&)> plan;
 };
 
+/// Rewards under θ* and regrets of policies on test environments. A local planner (the arm's)
+/// does not always find the optimum under θ*, and another policy's plan may beat it, so regret
+/// is measured against the best trajectory known for θ* in each environment: the planner's
+/// optimum under θ*, or any policy's plan in the same evaluation if that is better. With an
+/// exact planner (the grid) the reference is the planner's optimum and nothing changes.
 struct RegretReport {
   std::vector<std::string> policies;
-  Matrix regret;      ///< test environments × policies: R(ξ*_θ*; θ*) − R(ξ_plan; θ*)
+  Vector planned;     ///< per test environment: R(ξ*_θ*; θ*), the planner's plan under θ*
+  Vector reference;   ///< per test environment: max(planned, every policy's R(ξ; θ*))
+  Matrix regret;      ///< test environments × policies: reference − R(ξ_plan; θ*), ≥ 0
   Vector mean() const { return regret.colwise().mean().transpose(); }
   Vector sd() const;  ///< sample standard deviation per policy
+  /// Test environments where some policy beat the planner's own plan under θ* (by > 1e-9).
+  int reference_improved() const;
 };
 
 /// Regret of each policy on each test environment against the true weights (in parallel,

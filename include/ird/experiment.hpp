@@ -61,6 +61,10 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
 /// Results file {"format": "ird.experiment_result", ...}.
 json experiment_result_json(const ExperimentResult& r, const World& training, const ExperimentConfig& c);
 
+/// How often, and by how much, a policy's plan beat the planner's own plan under θ*:
+/// {"beaten_fraction", "mean_shortfall"} (both 0 for an exact planner).
+json regret_reference_json(const RegretReport& r);
+
 /// Text table of regret mean ± sd per method.
 std::string regret_table(const RegretReport& r);
 
