@@ -1,6 +1,7 @@
 // The designer's routes: projects, sessions (proxies per environment and joint, run counts),
 // slider events, Run, Combine (a background job), export and import in the CLI's formats.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "ird/inference/posterior.hpp"
@@ -289,8 +290,14 @@ void Studio::add_designer_routes() {
     const std::string job = jobs_->start(
         [this, p, id, mode, proxies](JobProgress& progress) {
           // 1. The project's proxy tables (built once, shared by every session).
-          if (table_state(*p).state() != ProjectTables::State::kReady)
-            progress.set(0.02, "building the project's proxy tables (once per project)");
+          // The build reports no progress of its own; the stage says how long it has run.
+          const auto t0 = std::chrono::steady_clock::now();
+          while (!tables_ready_within(*p, 0.25)) {
+            const long waited = static_cast<long>(
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            progress.set(0.02, "building the project's proxy tables (once per project; " +
+                                   std::to_string(p->inference.proxies) + " proxies, " + std::to_string(waited) + " s so far)");
+          }
           auto tables = this->tables(*p);
           // 2. The posterior.
           progress.set(0.4, "sampling the posterior");

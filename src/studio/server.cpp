@@ -181,6 +181,16 @@ std::shared_ptr<const std::vector<ProxyTable>> ProjectTables::get(const Project&
   return f.get();
 }
 
+bool ProjectTables::wait_for(const Project& project, const std::string& cache_dir, bool quiet, double seconds) {
+  start(project, cache_dir, quiet);
+  std::shared_future<std::shared_ptr<const std::vector<ProxyTable>>> f;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    f = future_;
+  }
+  return f.wait_for(std::chrono::duration<double>(seconds)) == std::future_status::ready;
+}
+
 ProjectTables::State ProjectTables::state() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return state_;
@@ -284,6 +294,10 @@ const Project& Studio::project(const std::string& id) const {
 
 ProjectTables& Studio::table_state(const Project& p) { return *tables_.at(p.id); }
 
+bool Studio::tables_ready_within(const Project& p, double seconds) {
+  return table_state(p).wait_for(p, options_.cache_dir, options_.quiet, seconds);
+}
+
 std::shared_ptr<const std::vector<ProxyTable>> Studio::tables(const Project& p) {
   return table_state(p).get(p, options_.cache_dir, options_.quiet);
 }
@@ -375,7 +389,9 @@ int run_studio(const StudioOptions& options) {
 
   auto studio = std::make_unique<Studio>(options);
   const int port = studio->bind();
-  std::cout << "ird studio: http://" << options.host << ":" << port << "/" << std::endl;
+  // An IPv6 address goes in brackets in a URL.
+  const std::string host = options.host.find(':') != std::string::npos ? "[" + options.host + "]" : options.host;
+  std::cout << "ird studio: http://" << host << ":" << port << "/" << std::endl;
   if (studio->admin_token_generated())
     std::cerr << "ird studio: admin token " << studio->admin_token() << " (set IRD_STUDIO_ADMIN_TOKEN to choose one)"
               << std::endl;

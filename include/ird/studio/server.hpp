@@ -68,6 +68,9 @@ class ProjectTables {
   enum class State { kNotStarted, kBuilding, kReady, kFailed };
   /// Starts the build on its own thread unless started already.
   void start(const Project& project, const std::string& cache_dir, bool quiet);
+  /// Waits up to `seconds` for the build (starting it if needed): true once it has finished
+  /// (ready or failed; get() then returns at once or throws).
+  bool wait_for(const Project& project, const std::string& cache_dir, bool quiet, double seconds);
   /// Waits for the tables (starting the build if needed); throws InputError if it failed.
   std::shared_ptr<const std::vector<ProxyTable>> get(const Project& project, const std::string& cache_dir,
                                                      bool quiet);
@@ -100,6 +103,8 @@ class Studio {
   const std::vector<std::unique_ptr<Project>>& projects() const { return projects_; }
   /// The project with this id; HttpError 404 if none.
   const Project& project(const std::string& id) const;
+  /// Waits up to `seconds` for the project's tables: true once their build has finished.
+  bool tables_ready_within(const Project& p, double seconds);
   /// The project's proxy tables (waits for their build); InputError if the build failed.
   std::shared_ptr<const std::vector<ProxyTable>> tables(const Project& p);
   ProjectTables& table_state(const Project& p);

@@ -31,7 +31,8 @@ std::vector<std::string> study_schema();
 void add_study_routes(httplib::Server& http, Studio& studio);
 
 /// Server-side durations of participant Run requests, seconds from the handler's entry to its
-/// reply being ready (parse, plan, the event's commit), per project id. For the load test;
+/// reply being ready (parse, plan, the event's commit), per project id, and again under
+/// "<id>:one" (one environment) or "<id>:joint" (every environment). For the load test;
 /// process-wide, thread-safe.
 class RunLatencies {
  public:
