@@ -29,9 +29,12 @@ RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth,
   parallel_for(static_cast<int>(tests.size()), threads, [&](int t) {
     const Environment& env = *tests[t];
     // Rewards first; the reference is the best of the planner's plan under θ* and the policies'.
+    // A trajectory is judged by θ*·φ plus the reward terms not under design (the arm's
+    // smoothness), the objective the planner maximises under θ*.
+    auto judge = [&](const Plan& p) { return reward(truth, p.features) + env.fixed_reward(*p.trajectory); };
     Vector achieved(cols);
-    for (Eigen::Index p = 0; p < cols; ++p) achieved[p] = reward(truth, policies[static_cast<std::size_t>(p)].plan(env).features);
-    const double planned = reward(truth, env.plan(truth).features);
+    for (Eigen::Index p = 0; p < cols; ++p) achieved[p] = judge(policies[static_cast<std::size_t>(p)].plan(env));
+    const double planned = judge(env.plan(truth));
     const double best = cols > 0 ? std::max(planned, achieved.maxCoeff()) : planned;
     report.planned[t] = planned;
     report.reference[t] = best;

@@ -47,6 +47,10 @@ class Environment {
   /// Reads a trajectory written by Trajectory::to_json; `where` names it in errors.
   virtual std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
                                                              const std::string& where) const = 0;
+  /// The part of a trajectory's reward that is not under design and that plan() optimises
+  /// besides θ·φ (the arm's smoothness cost −c_s·Σ|q_{t+1} − q_t|²; 0 for the grid). Regret
+  /// judges trajectories by θ*·φ + fixed_reward, the objective the planner maximises.
+  virtual double fixed_reward(const Trajectory&) const { return 0.0; }
   /// False when plan() must not run on several threads at once (e.g. a solver with global
   /// state); proxy tables are then built in worker processes instead of threads.
   virtual bool concurrent_planning() const { return true; }

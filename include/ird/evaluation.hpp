@@ -16,14 +16,16 @@ struct Policy {
   std::function<Plan(const Environment&)> plan;
 };
 
-/// Rewards under θ* and regrets of policies on test environments. A local planner (the arm's)
+/// Rewards under θ* and regrets of policies on test environments. A trajectory's reward is
+/// θ*·φ + Environment::fixed_reward (the arm's smoothness cost), what the planner maximises.
+/// A local planner (the arm's)
 /// does not always find the optimum under θ*, and another policy's plan may beat it, so regret
 /// is measured against the best trajectory known for θ* in each environment: the planner's
 /// optimum under θ*, or any policy's plan in the same evaluation if that is better. With an
 /// exact planner (the grid) the reference is the planner's optimum and nothing changes.
 struct RegretReport {
   std::vector<std::string> policies;
-  Vector planned;     ///< per test environment: R(ξ*_θ*; θ*), the planner's plan under θ*
+  Vector planned;     ///< per test environment: R(ξ*_θ*; θ*) of the planner's plan under θ*
   Vector reference;   ///< per test environment: max(planned, every policy's R(ξ; θ*))
   Matrix regret;      ///< test environments × policies: reference − R(ξ_plan; θ*), ≥ 0
   Vector mean() const { return regret.colwise().mean().transpose(); }

@@ -66,6 +66,13 @@ Plan ArmEnvironment::plan(const Vector& theta) const {
   return {std::make_shared<ArmTrajectory>(std::move(p.waypoints), *kin_, p.summary), phi};
 }
 
+double ArmEnvironment::fixed_reward(const Trajectory& t) const {
+  const auto& w = dynamic_cast<const ArmTrajectory&>(t).waypoints();
+  double smooth = 0;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) smooth += (w[i + 1] - w[i]).squaredNorm();
+  return -spec_->planner.smoothness_weight * smooth;
+}
+
 bool ArmEnvironment::concurrent_planning() const {
   const PlannerOptions& p = spec_->planner;
   return p.method == PlannerOptions::Method::kSco && p.qp_solver == PlannerOptions::QpSolver::kInteriorPoint;
@@ -145,6 +152,7 @@ json ArmDomain::to_json() const {
             {"margin", p.margin},
             {"solver_tolerance", p.solver_tolerance},
             {"restarts", p.restarts},
+            {"exploration_starts", p.exploration_starts},
             {"restart_noise", p.restart_noise},
             {"seed", p.seed},
             {"max_convexify_iterations", p.max_convexify_iterations},
@@ -172,6 +180,7 @@ ArmSpec ArmDomain::parse_spec(const json& j, const std::string& where) {
     p.margin = pr.number("margin", p.margin);
     p.solver_tolerance = pr.number("solver_tolerance", p.solver_tolerance);
     p.restarts = static_cast<int>(pr.integer("restarts", p.restarts, 0, 1000));
+    p.exploration_starts = static_cast<int>(pr.integer("exploration_starts", p.exploration_starts, 0, 100));
     p.restart_noise = pr.number("restart_noise", p.restart_noise);
     p.seed = static_cast<std::uint64_t>(pr.integer("seed", static_cast<long>(p.seed), 0, std::numeric_limits<long>::max()));
     p.max_convexify_iterations = static_cast<int>(pr.integer("max_convexify_iterations", p.max_convexify_iterations, 1, 100000));

@@ -6,6 +6,7 @@
 
 #include "ird/arm/arm_domain.hpp"
 #include "ird/arm/scene_io.hpp"
+#include "ird/evaluation.hpp"
 #include "ird/io/world_file.hpp"
 #include "ird/proxy_table.hpp"
 
@@ -238,6 +239,32 @@ TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
   // Loaded back, the trajectories' features are recomputed and match.
   auto [p2, t2] = parse_tables(tables_json(proxies, b), "tables.json", *w.domain, one);
   EXPECT_EQ(tables_json(p2, t2), tables_json(proxies, a));
+}
+
+TEST(ArmDomain, FixedRewardIsTheSmoothnessThePlannerTradesAgainstTheWeights) {
+  World w = bundled();
+  Vector truth(4), scaled(4);
+  truth << -0.8, -0.4, -0.6, -0.2;
+  scaled = 1.25 * truth;  // stronger weights buy more θ*·φ with a less smooth path
+  for (const auto& env : w.environments) {
+    Plan p = env->plan(truth), q = env->plan(scaled);
+    const auto& summary = dynamic_cast<const ArmTrajectory&>(*p.trajectory).summary();
+    // θ·φ + fixed reward is minus the planner's objective.
+    EXPECT_NEAR(reward(truth, p.features) + env->fixed_reward(*p.trajectory), -summary.objective, 1e-9);
+    EXPECT_LT(env->fixed_reward(*p.trajectory), 0.0);
+    // Judged by θ*·φ alone the scaled plan wins; with the smoothness the truth's own plan does.
+    EXPECT_GT(reward(truth, q.features), reward(truth, p.features)) << env->name();
+    EXPECT_GT(reward(truth, p.features) + env->fixed_reward(*p.trajectory),
+              reward(truth, q.features) + env->fixed_reward(*q.trajectory)) << env->name();
+  }
+  // So regret, which includes it, ranks the truth's plan first in these scenes.
+  RegretReport r = evaluate_regret(w.environments, truth,
+                                   {{"truth", [truth](const Environment& e) { return e.plan(truth); }},
+                                    {"scaled", [scaled](const Environment& e) { return e.plan(scaled); }}},
+                                   2, false);
+  EXPECT_EQ(r.reference_improved(), 0);
+  EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(r.regret.col(1).minCoeff(), 0.0);
 }
 
 TEST(ArmDomain, IpoptMethodPlansInProcessesWithIdenticalTables) {

@@ -43,6 +43,8 @@ class ArmEnvironment final : public Environment {
   const std::string& name() const override { return scene_.name; }
   Plan plan(const Vector& theta) const override;
   Vector features(const Trajectory& t) const override;
+  /// −c_s·Σ_t |q_{t+1} − q_t|²: the smoothness cost the planner trades against θ·φ.
+  double fixed_reward(const Trajectory& t) const override;
   double distance(const Trajectory& a, const Trajectory& b) const override;
   std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override;
   json to_json() const override;
