@@ -240,6 +240,19 @@ json desired_json(StudyModule& m, const StudyRow& study, const Project& p) {
   return out;
 }
 
+// Plans the participant's desired trajectories (once per study) before a handler takes the
+// store's lock, so planning never holds up other participants' commits.
+void warm_desired(StudyModule& m, const std::string& token) {
+  std::optional<StudyRow> study = m.studio->store().read([&](Store& s) -> std::optional<StudyRow> {
+    try {
+      return load_participant(*m.studio, s, token).second;
+    } catch (const HttpError&) {
+      return std::nullopt;  // the handler answers 404 itself
+    }
+  });
+  if (study) desired_json(m, *study, m.studio->project(study->project));
+}
+
 json project_view(const Project& p) {
   json d = p.detail_json();
   return {{"kind", d["kind"]}, {"features", d["features"]}, {"proxy_space", d["proxy_space"]},
@@ -602,6 +615,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   // Participant -------------------------------------------------------------------------------
   http.Get(R"(/api/study/([^/]+))", [m, &store](const httplib::Request& req, httplib::Response& res) {
     const std::string token = req.matches[1];
+    warm_desired(*m, token);
     send_json(res, store.read([&](Store& s) {
       auto [pr, study] = load_participant(*m->studio, s, token);
       return participant_state(*m, s, pr, study);
@@ -610,6 +624,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
 
   http.Post(R"(/api/study/([^/]+)/start)", [m, &store](const httplib::Request& req, httplib::Response& res) {
     const std::string token = req.matches[1];
+    warm_desired(*m, token);
     send_json(res, store.transaction([&](Store& s) {
       auto [pr, study] = load_participant(*m->studio, s, token);
       require_stage(pr, "instructions", "start");
@@ -725,6 +740,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   // an ird.proxies document; the participant moves on; regret is scored in the background.
   http.Post(R"(/api/study/([^/]+)/submit)", [m, &store](const httplib::Request& req, httplib::Response& res) {
     const std::string token = req.matches[1];
+    warm_desired(*m, token);
     json body = read_body(req);
     Condition submitted = Condition::kIndependent;
     json state = store.transaction([&](Store& s) {
@@ -775,6 +791,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   // Questionnaire: Q1–Q6, integers 1..7, for both conditions at once.
   http.Post(R"(/api/study/([^/]+)/questionnaire)", [m, &store](const httplib::Request& req, httplib::Response& res) {
     const std::string token = req.matches[1];
+    warm_desired(*m, token);
     json body = read_body(req);
     send_json(res, store.transaction([&](Store& s) {
       auto [pr, study] = load_participant(*m->studio, s, token);
