@@ -1,6 +1,7 @@
 #include "ird/studio/server.hpp"
 
 #include <signal.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <chrono>
@@ -233,6 +234,17 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)) {
   http_.set_keep_alive_timeout(2);
   http_.set_read_timeout(10);
   http_.set_write_timeout(10);
+  // A reply written in two pieces would otherwise wait ~40 ms for the client's delayed ACK
+  // (Nagle); measured by the load test: one participant's p99 44 -> 4 ms with it on the client.
+  http_.set_tcp_nodelay(true);
+  // httplib's default socket options set SO_REUSEPORT, so a second studio on a busy port would
+  // bind too and silently share its connections; SO_REUSEADDR alone still allows a restart on
+  // a port in TIME_WAIT. The socket is kept to raise the listen backlog after bind().
+  http_.set_socket_options([this](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    listen_socket_ = sock;
+  });
   // Every error is JSON: handlers that set a body keep it; httplib's own errors (404 of an
   // unknown route, 413 of a too-large body, 400 of a bad request line) get a message here.
   http_.set_error_handler(httplib::Server::HandlerWithResponse([max = options_.max_body](const httplib::Request&,
@@ -319,6 +331,9 @@ int Studio::bind() {
   if (port_ < 0)
     throw InputError("--host/--port: cannot listen on " + options_.host + ":" + std::to_string(options_.port) +
                      " (in use, or not an address of this machine)");
+  // httplib 0.11.4 listens with a backlog of 5: 50 participants connecting at once had first
+  // requests refused (docs/benchmarks.md, "Studio"). listen() again on the bound socket raises it.
+  if (listen_socket_ >= 0) ::listen(listen_socket_, SOMAXCONN);
   return port_;
 }
 

@@ -539,6 +539,16 @@ TEST(StudioCommand, BadFlagsExitWithTwo) {
   EXPECT_NE(slurp(tmp.path / "err").find("world"), std::string::npos) << slurp(tmp.path / "err");
   EXPECT_EQ(slurp(tmp.path / "out"), "");  // no URL before the server can serve
   EXPECT_EQ(code("--port 0 --host 203.0.113.9"), 2);  // not an address of this machine
+  // A port another studio holds: refused (httplib's default SO_REUSEPORT would share it).
+  ird::studio::StudioOptions o;
+  o.db = ":memory:";
+  o.quiet = true;
+  o.build_tables_at_start = false;
+  o.port = 0;
+  ird::studio::Studio holder(o);
+  const int port = holder.bind();
+  EXPECT_EQ(code("--port " + std::to_string(port)), 2);
+  EXPECT_NE(slurp(tmp.path / "err").find("in use"), std::string::npos) << slurp(tmp.path / "err");
 }
 
 TEST(StudioProjects, DefaultIsTheBundledGridAndArm) {

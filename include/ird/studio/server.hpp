@@ -138,6 +138,7 @@ class Studio {
   std::string admin_token_, web_dir_;
   bool admin_token_generated_ = false;
   int port_ = -1;
+  int listen_socket_ = -1;  ///< the bound socket, to raise httplib's listen backlog
 };
 
 /// The schema statements of the designer's tables (sessions, proxies, events).
