@@ -27,13 +27,12 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> quiet_ipopt() {
 
 namespace {
 
-class QpTnlp : public Ipopt::TNLP {
+class QpTnlp : public detail::CountingTnlp {
  public:
   QpTnlp(const BlockQp& qp, const Vector& x0)
       : qp_(qp), x0_(x0), n_(qp.blocks() * kDof), m_(static_cast<int>(qp.rows.size())) {}
   Vector solution, multipliers;
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
-  int iterations = 0;
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -107,12 +106,6 @@ class QpTnlp : public Ipopt::TNLP {
             else v[k] = factor * qp_.below[b](i, j);
           }
     }
-    return true;
-  }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    iterations = iter;
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn s, Ipopt::Index, const Ipopt::Number* z, const Ipopt::Number*,

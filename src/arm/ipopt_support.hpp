@@ -2,6 +2,7 @@
 #pragma once
 
 #include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
 #include <mutex>
 
 namespace ird::arm::detail {
@@ -12,5 +13,17 @@ std::mutex& ipopt_mutex();
 
 /// An Ipopt application that prints nothing; callers add options and Initialize() it.
 Ipopt::SmartPtr<Ipopt::IpoptApplication> quiet_ipopt();
+
+/// A TNLP that counts Ipopt's iterations (both of the planner's Ipopt problems report them).
+class CountingTnlp : public Ipopt::TNLP {
+ public:
+  int iterations = 0;
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    iterations = iter;
+    return true;
+  }
+};
 
 }  // namespace ird::arm::detail

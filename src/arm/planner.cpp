@@ -341,12 +341,11 @@ class ScoModel {
 
 
 // The whole problem for Ipopt: min c_s S(x) − θ·φ(x) s.t. clearance rows ≥ margin, limits.
-class WholeProblem : public Ipopt::TNLP {
+class WholeProblem : public detail::CountingTnlp {
  public:
   WholeProblem(Problem& p, const JacoKinematics& kin, const VectorXd& x0) : p_(p), kin_(kin), x0_(x0), n_(p.num_vars()), m_(p.num_rows()) {}
   VectorXd solution;
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
-  int iterations = 0;
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -397,12 +396,6 @@ class WholeProblem : public Ipopt::TNLP {
     update(x, new_x);
     for (int r = 0, k = 0; r < m_; ++r)
       for (int j = 0; j < kDof; ++j, ++k) v[k] = e_.clearance_grad(r, j);
-    return true;
-  }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    iterations = iter;
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn s, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*,
