@@ -8,6 +8,8 @@ export default defineConfig({
   build: {
     outDir: 'dist',
     emptyOutDir: true,
+    // three.js is one ~550 kB chunk, fetched only by the arm view (grid pages never load it).
+    chunkSizeWarningLimit: 700,
     rollupOptions: {
       input: {
         designer: resolve(import.meta.dirname, 'index.html'),
