@@ -1,14 +1,20 @@
 # The studio's front end: `npm run build` (Vite) writes web/dist, which `ird studio` serves, and
 # the browser tests (web/e2e/*.test.mjs, Playwright in Debian's Chromium) run under CTest.
-# npm and node come from scripts/setup.sh (Debian's nodejs and npm), which also runs `npm ci`.
+# node and npm come with the machine's Node.js 20 (Vite 8 needs >= 20.19; scripts/setup.sh
+# installs Debian's nodejs only when node is missing), and setup runs `npm ci` here.
 
 find_program(IRD_NPM npm)
 find_program(IRD_NODE node)
 set(IRD_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(NOT IRD_NPM OR NOT IRD_NODE)
+  # With tests on, a missing Node.js must not pass `make test` by registering no browser tests.
+  if(IRD_BUILD_TESTS)
+    message(FATAL_ERROR "web: npm or node not found (run scripts/setup.sh): the studio's front end "
+                        "and its browser tests need them")
+  endif()
   message(WARNING "web: npm or node not found (run scripts/setup.sh); the studio's front end "
-                  "(web/dist) is not built and the browser tests are not registered")
+                  "(web/dist) is not built")
   return()
 endif()
 if(NOT EXISTS ${IRD_WEB_DIR}/node_modules)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Durability test: every event the studio acknowledged survives `kill -9` of the server.
-# Starts `ird studio --port 0 --db tmp.db`, creates sessions, posts slider events and runs from
-# several threads at once, SIGKILLs the server while requests are still in flight, restarts it
+# Starts `ird studio --port 0 --db tmp.db`, creates sessions and study participants, posts slider
+# events and runs from several threads at once, SIGKILLs the server while requests are still in flight, restarts it
 # on the same database and checks that every acknowledged event is stored and every slider
 # holds its last acknowledged value (or a later one that was sent but whose ack was lost).
 #
@@ -46,10 +46,35 @@ def call(method, path, body=None):
     with urllib.request.urlopen(req, timeout=10) as r:
         return r.status, json.loads(r.read())
 sessions = [call("POST", "/api/sessions", {"project": "grid"})[1]["session"] for _ in range(4)]
+# Study participants too: their slider log is what a study's measures come from.
+admin = urllib.request.Request(url.rstrip("/") + "/api/admin/studies", method="POST",
+    headers={"Content-Type": "application/json", "Authorization": "Bearer t"},
+    data=json.dumps({"title": "kill -9", "project": "grid", "order": "independent_first", "participants": 4,
+                     "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}}).encode())
+with urllib.request.urlopen(admin, timeout=10) as r:
+    tokens = [p["link"].rsplit("/", 1)[1] for p in json.loads(r.read())["participants"]]
+for t in tokens: call("POST", f"/api/study/{t}/start", {})
 features = ["road", "grass", "sand", "water", "lava"]
 envs = ["train-1", "train-2", "train-3", "train-4", "train-5", None]
 acks, sent, lock = [], [], threading.Lock()
 stop = threading.Event()
+def participant(w):
+    t = tokens[w % len(tokens)]
+    env = envs[w % 5]
+    f = features[w % len(features)]
+    i = 0
+    while not stop.is_set():
+        i += 1
+        value = -0.05 - ((i * 6271 + w * 7927) % 9500) / 10000.0
+        ev = {"participant": t, "environment": env, "feature": f, "value": value, "seq": i}
+        with lock: sent.append(ev)
+        try:
+            status, body = call("POST", f"/api/study/{t}/events",
+                                {"type": "slider", "environment": env, "feature": f, "value": value})
+        except Exception:
+            return
+        if status == 200 and body == {"ok": True}:
+            with lock: acks.append(ev)
 def writer(w):
     s = sessions[w % len(sessions)]
     env = envs[w % len(envs)]
@@ -74,6 +99,7 @@ def writer(w):
         if ok:
             with lock: acks.append(ev)
 threads = [threading.Thread(target=writer, args=(w,)) for w in range(12)]
+threads += [threading.Thread(target=participant, args=(w,)) for w in range(4)]
 for t in threads: t.start()
 # Kill once enough writes were acknowledged, while the writers keep sending.
 deadline = time.time() + 30
@@ -112,6 +138,17 @@ for s, env, f, v in con.execute("SELECT session, environment, feature, value FRO
 runs_logged = defaultdict(int)
 for s, env in con.execute("SELECT session, environment FROM session_events WHERE type = 'run'"):
     runs_logged[(s, env)] += 1
+study_stored = defaultdict(int)
+for t, env, f, v in con.execute("SELECT participant, environment, feature, value FROM study_events WHERE type = 'slider'"):
+    study_stored[(t, env, f, v)] += 1
+study_acks = [a for a in acks if "participant" in a]
+if len(study_acks) < 20:
+    print(f"FAIL  only {len(study_acks)} participant events acknowledged"); failed += 1
+for a in study_acks:
+    if study_stored[(a["participant"], a["environment"], a["feature"], a["value"])] < 1:
+        print("FAIL  acknowledged participant event missing:", a); failed += 1
+acks = [a for a in acks if "participant" not in a]
+sent = [e for e in sent if "participant" not in e]
 acked_runs = defaultdict(int)
 for a in acks:
     if a.get("run"):
@@ -139,7 +176,7 @@ for (s, env, f), events in by_slider.items():
     allowed = {e["value"] for e in events if e["seq"] >= last}
     if last and value not in allowed:
         print(f"FAIL  session {s[:8]} {env} {f}: stored {value}, last acknowledged differs"); failed += 1
-print(f"checked {len(acks)} acknowledged writes after restart: {failed} problems")
+print(f"checked {len(acks)} designer and {len(study_acks)} participant acknowledged writes after restart: {failed} problems")
 sys.exit(1 if failed else 0)
 PY
 kill -TERM "$pid"
