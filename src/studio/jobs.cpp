@@ -44,6 +44,11 @@ std::string Jobs::start(Work work, const std::string& owner) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) throw HttpError(503, "the server is stopping");
+    if (!owner.empty())
+      for (const auto& [id, other] : jobs_)
+        if (other->owner == owner && (other->state == "queued" || other->state == "running"))
+          throw HttpError(409, "a job of this session is still " + other->state + " (job " + id +
+                                   "); wait for it (GET /api/jobs/" + id + ")");
     jobs_[job->id] = job;
     queue_.push_back(job);
   }

@@ -226,6 +226,7 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)) {
   for (auto& s : study_schema()) schema.push_back(std::move(s));
   store_ = std::make_unique<Store>(options_.db, schema);
   jobs_ = std::make_unique<Jobs>();
+  scoring_jobs_ = std::make_unique<Jobs>();
 
   // httplib keeps one worker per open keep-alive connection; size the pool for 50+ clients.
   const int threads = std::max(4, options_.http_threads);
@@ -295,6 +296,7 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)) {
 Studio::~Studio() {
   stop();
   jobs_.reset();  // finishes the running job before the projects go
+  scoring_jobs_.reset();
   tables_.clear();  // joins table builds
 }
 

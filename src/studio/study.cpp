@@ -356,11 +356,11 @@ json score_json(const SubmissionScore& s, const Project& p) {
           {"sampler_status", s.sampler_status}};
 }
 
-// Queues the regret of one submission on the Studio's job worker (after any Combine already
-// queued); the result is written to study_submissions.
+// Queues the regret of one submission on the Studio's scoring worker (designers' Combines
+// have their own); the result is written to study_submissions.
 void queue_scoring(const std::shared_ptr<StudyModule>& m, const std::string& token, Condition c) {
   Studio& studio = *m->studio;
-  studio.jobs().start(
+  studio.scoring_jobs().start(
       [m, token, c](JobProgress& progress) -> json {
         Studio& st = *m->studio;
         Store& store = st.store();
@@ -409,7 +409,7 @@ void queue_scoring(const std::shared_ptr<StudyModule>& m, const std::string& tok
           throw;
         }
       },
-      "study:" + token);
+      "study:" + token + ":" + std::string(condition_name(c)));  // one scoring per submission
 }
 
 // --- export -----------------------------------------------------------------------------------

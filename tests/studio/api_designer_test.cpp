@@ -360,6 +360,16 @@ TEST(StudioCombine, JobExportImport) {
   ASSERT_EQ(aug.status, 202);
   EXPECT_EQ(wait_job(c, aug.body["job"])["result"]["posterior"]["mode"], "joint");
 
+  // One Combine per session at a time: a second while the first is queued or running is
+  // refused (a client cannot fill the queue ahead of other sessions); after it, it is accepted.
+  Reply first = post(c, "/api/sessions/" + id + "/combine", json{{"method", "independent"}});
+  ASSERT_EQ(first.status, 202);
+  expect_error(post(c, "/api/sessions/" + id + "/combine", json{{"method", "augmented"}}), 409, "still");
+  EXPECT_EQ(wait_job(c, first.body["job"])["state"], "done");
+  Reply again = post(c, "/api/sessions/" + id + "/combine", json{{"method", "augmented"}});
+  ASSERT_EQ(again.status, 202);
+  EXPECT_EQ(wait_job(c, again.body["job"])["state"], "done");
+
   // Import into a fresh session: the posterior, weights (joint sliders), proxies (panels).
   const std::string other = new_session(c);
   const std::string imp = "/api/sessions/" + other + "/import";

@@ -41,7 +41,8 @@ class Jobs {
   /// Finishes the running job, drops queued ones, joins the worker.
   ~Jobs();
   /// Queues `work` and returns the job's id (random, unguessable). `owner` (e.g. a session
-  /// token) is recorded for the caller's access checks.
+  /// token) may have one job queued or running at a time: a second is refused with HTTP 409,
+  /// so no client can fill the queue ahead of everyone else's jobs.
   std::string start(Work work, const std::string& owner = "");
   /// {"state": "queued"|"running", "progress", "stage"}, {"state": "done", "result"} or
   /// {"state": "failed", "error"}; null when the id is unknown.

@@ -98,6 +98,8 @@ class Studio {
   const StudioOptions& options() const { return options_; }
   Store& store() { return *store_; }
   Jobs& jobs() { return *jobs_; }
+  /// A worker of its own for study scoring, so designers' Combines never delay it.
+  Jobs& scoring_jobs() { return *scoring_jobs_; }
   httplib::Server& http() { return http_; }
 
   const std::vector<std::unique_ptr<Project>>& projects() const { return projects_; }
@@ -134,6 +136,7 @@ class Studio {
   std::map<std::string, std::unique_ptr<ProjectTables>> tables_;
   std::unique_ptr<Store> store_;
   std::unique_ptr<Jobs> jobs_;
+  std::unique_ptr<Jobs> scoring_jobs_;
   httplib::Server http_;
   std::string admin_token_, web_dir_;
   bool admin_token_generated_ = false;
