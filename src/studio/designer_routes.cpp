@@ -240,15 +240,8 @@ void Studio::add_designer_routes() {
     Vector w = e < 0 ? session.joint : session.proxies[static_cast<std::size_t>(e)];
     if (const json* weights = r.optional("weights")) w = p.weights(*weights, r.path("weights"));
     r.finish();
-    // Plan outside the store's lock: an arm plan takes a tenth of a second.
-    json plans = json::array();
-    for (std::size_t i = 0; i < p.world.environments.size(); ++i) {
-      if (e >= 0 && static_cast<int>(i) != e) continue;
-      const Environment& env = *p.world.environments[i];
-      Plan plan = env.plan(w);
-      plans.push_back({{"environment", env.name()}, {"trajectory", plan.trajectory->to_json()},
-                       {"features", p.weights_json(plan.features)}, {"reward", reward(w, plan.features)}});
-    }
+    // Plan outside the store's lock (an arm plan takes milliseconds to tens of them).
+    json plans = p.plan_runs(w, e, true);
     const int runs = store_->transaction([&](Store& s) {
       load_session(*this, s, id);
       const std::string text = p.weights_json(w).dump();

@@ -1,8 +1,10 @@
 #include "ird/studio/project.hpp"
 
+#include <chrono>
 #include <filesystem>
 
 #include "ird/io/json_reader.hpp"
+#include "ird/parallel.hpp"
 
 namespace ird::studio {
 
@@ -42,6 +44,33 @@ Vector Project::weights(const json& j, const std::string& where) const {
 }
 
 json Project::weights_json(const Vector& w) const { return named_vector(w, features()); }
+
+json Project::plan_runs(const Vector& w, int e, bool with_reward) const {
+  std::vector<const Environment*> which;
+  bool concurrent = true;
+  for (int i = 0; i < static_cast<int>(world.environments.size()); ++i)
+    if (e < 0 || i == e) {
+      which.push_back(world.environments[static_cast<std::size_t>(i)].get());
+      concurrent = concurrent && which.back()->concurrent_planning();
+    }
+  std::vector<json> planned(which.size());
+  auto plan_one = [&](int k) {
+    const Environment& env = *which[static_cast<std::size_t>(k)];
+    Plan plan = env.plan(w);
+    json j = {{"environment", env.name()}, {"trajectory", plan.trajectory->to_json()},
+              {"features", weights_json(plan.features)}};
+    if (with_reward) j["reward"] = reward(w, plan.features);
+    planned[static_cast<std::size_t>(k)] = std::move(j);  // each plan in its own slot
+  };
+  const int n = static_cast<int>(which.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  if (n > 0) plan_one(0);
+  const bool slow = std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(2);
+  if (n > 1) parallel_for(n - 1, concurrent && slow ? n - 1 : 1, [&](int k) { plan_one(k + 1); });
+  json plans = json::array();
+  for (auto& x : planned) plans.push_back(std::move(x));
+  return plans;
+}
 
 Vector Project::default_weights() const {
   const Box& box = domain().proxy_space();

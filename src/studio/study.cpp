@@ -9,7 +9,6 @@
 #include <set>
 
 #include "ird/io/formats.hpp"
-#include "ird/parallel.hpp"
 #include "ird/studio/server.hpp"
 
 namespace ird::studio {
@@ -697,31 +696,8 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
       weights_text = p.weights_json(w).dump();
     }
     r.finish();
-    // One environment, or (joint) all of them, in parallel when the planner allows it (the
-    // arm's takes tens of milliseconds per scene; results land in their own slots).
-    std::vector<int> which;
-    bool concurrent = true;
-    for (int i = 0; i < static_cast<int>(p.world.environments.size()); ++i)
-      if (env.empty() || i == e) {
-        which.push_back(i);
-        concurrent = concurrent && p.world.environments[static_cast<std::size_t>(i)]->concurrent_planning();
-      }
-    std::vector<json> planned(which.size());
-    const int n = static_cast<int>(which.size());
-    auto plan_one = [&](int k) {
-      const Environment& en = *p.world.environments[static_cast<std::size_t>(which[static_cast<std::size_t>(k)])];
-      Plan plan = en.plan(w);
-      planned[static_cast<std::size_t>(k)] = {{"environment", en.name()}, {"trajectory", plan.trajectory->to_json()},
-                                              {"features", p.weights_json(plan.features)}};
-    };
-    // The first plan on this thread; the rest in parallel only if it took long enough to pay
-    // for starting threads (a grid plan takes microseconds, an arm plan tens of milliseconds).
-    const auto p0 = std::chrono::steady_clock::now();
-    plan_one(0);
-    const bool slow = std::chrono::steady_clock::now() - p0 > std::chrono::milliseconds(2);
-    parallel_for(n - 1, concurrent && slow ? n - 1 : 1, [&](int k) { plan_one(k + 1); });
-    json plans = json::array();
-    for (auto& x : planned) plans.push_back(std::move(x));
+    // One environment, or (joint) all of them; a participant's reply carries no reward (docs/studio.md).
+    json plans = p.plan_runs(w, env.empty() ? -1 : e, false);
     const int runs = store.transaction([&](Store& s) {
       auto [now, row] = load_participant(*m->studio, s, token);
       (void)row;

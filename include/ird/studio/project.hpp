@@ -45,6 +45,11 @@ struct Project {
   Vector weights(const json& j, const std::string& where) const;
   /// Weights as an object keyed by feature name.
   json weights_json(const Vector& w) const;
+  /// A Run's plans under `w`: in training environment `e`, or in every one (e < 0), as
+  /// [{"environment", "trajectory", "features"(, "reward" under w if with_reward)}]. Several
+  /// environments plan in parallel when the planner allows it and the first plan took long
+  /// enough to pay for threads (arm: tens of ms; grid: µs, so serially).
+  json plan_runs(const Vector& w, int e, bool with_reward) const;
   /// The middle of the proxy space: a fresh session's sliders.
   Vector default_weights() const;
   /// {"id", "title", "kind", "features", "proxy_space": {"lo", "hi"}, "environments": [name...]}
