@@ -32,7 +32,6 @@ std::string incomplete(const StudyRecord& r) {
   else if (r.regret_state != "done")
     why.push_back(r.condition + " regret not scored (regret_state " + (r.regret_state.empty() ? "empty" : r.regret_state) + ")");
   if (!r.runs_total) why.push_back(r.condition + " runs_total empty");
-  if (!r.likert) why.push_back(r.condition + " questionnaire not answered");
   std::string s;
   for (const auto& w : why) s += (s.empty() ? "" : "; ") + w;
   return s;
@@ -47,6 +46,7 @@ double measure_value(int m, const StudyRecord& r) {
     case 3: return r.condition == "joint" ? *r.regret_augmented : *r.regret_nominal;
     case 4: return *r.regret_risk_averse;
     default: {
+      if (!r.likert) return kNaN;  // no questionnaire: left out of ease_of_use only
       const auto s = scored_items(*r.likert);
       double sum = 0;
       for (double v : s) sum += v;
@@ -97,7 +97,7 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
   const int nm = static_cast<int>(study_measures().size());
 
   // 1. Group the rows by participant (first appearance order); keep complete participants.
-  std::vector<std::string> order;
+  std::vector<std::string> order, unrated;
   std::map<std::string, std::array<const StudyRecord*, 2>> rows;
   for (const StudyRecord& r : data.records) {
     if (!rows.count(r.participant)) order.push_back(r.participant);
@@ -120,8 +120,19 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
     p.values.resize(nm);
     for (int m = 0; m < nm; ++m)
       for (int k = 0; k < 2; ++k) p.values[m][k] = measure_value(m, *pair[k]);
-    for (int k = 0; k < 2; ++k) p.likert[k] = *pair[k]->likert;
+    p.rated = pair[0]->likert && pair[1]->likert;
+    if (p.rated)
+      for (int k = 0; k < 2; ++k) p.likert[k] = *pair[k]->likert;
+    else
+      unrated.push_back(id);
     a.participants.push_back(std::move(p));
+  }
+
+  if (!unrated.empty()) {
+    std::string ids;
+    for (const auto& id : unrated) ids += (ids.empty() ? "" : ", ") + id;
+    a.notes.push_back(std::to_string(unrated.size()) + " participant(s) did not answer the questionnaire and are left out of "
+                      "ease_of_use and Cronbach's alpha only: " + ids);
   }
 
   // 2. Between factors: levels of the complete participants, numeric order when all are numbers.
@@ -151,12 +162,9 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
     a.factors.push_back(f);
   }
   const int nf = static_cast<int>(a.factors.size());
-  std::vector<std::vector<int>> levels;
-  for (auto& p : a.participants) {
+  for (auto& p : a.participants)
     for (const Factor& f : a.factors)
       p.levels.push_back(static_cast<int>(std::find(f.levels.begin(), f.levels.end(), p.factors.at(f.name)) - f.levels.begin()));
-    levels.push_back(p.levels);
-  }
   // Between cells: every combination of levels, mixed radix with the last factor fastest.
   int between_cells = 1;
   for (const Factor& f : a.factors) between_cells *= static_cast<int>(f.levels.size());
@@ -181,35 +189,40 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
   };
 
   // 3. Per measure: summaries, mixed ANOVA, Tukey over condition × cells, planned contrasts.
-  std::vector<const Participant*> everyone;
-  for (const auto& p : a.participants) everyone.push_back(&p);
+  const int ease = nm - 1;
   for (int m = 0; m < nm; ++m) {
+    // Everyone scored; for ease of use, those who answered the questionnaire.
+    std::vector<const Participant*> ps;
+    for (const auto& p : a.participants)
+      if (m != ease || p.rated) ps.push_back(&p);
+    std::vector<std::vector<int>> ps_levels;
+    for (const Participant* p : ps) ps_levels.push_back(p->levels);
     MeasureAnalysis ma;
     ma.measure = study_measures()[m].name;
-    ma.overall = summarize_cell(everyone, m);
+    ma.overall = summarize_cell(ps, m);
     if (nf > 0)
       for (int c = 0; c < between_cells; ++c) {
         std::vector<const Participant*> in;
-        for (const auto& p : a.participants)
-          if (cell_of(p.levels) == c) in.push_back(&p);
+        for (const Participant* p : ps)
+          if (cell_of(p->levels) == c) in.push_back(p);
         if (in.empty()) continue;
         CellSummary s = summarize_cell(in, m);
         s.level = level_map(levels_of(c));
         ma.cells.push_back(s);
       }
     std::vector<double> first, second;
-    for (const auto& p : a.participants) {
-      first.push_back(p.values[m][0]);
-      second.push_back(p.values[m][1]);
+    for (const Participant* p : ps) {
+      first.push_back(p->values[m][0]);
+      second.push_back(p->values[m][1]);
     }
-    ma.anova = mixed_anova(first, second, a.factors, levels);
+    ma.anova = mixed_anova(first, second, a.factors, ps_levels);
     // Tukey: group = condition × between cell, condition first.
     std::vector<double> y;
     std::vector<int> group;
-    for (const auto& p : a.participants)
+    for (const Participant* p : ps)
       for (int k = 0; k < 2; ++k) {
-        y.push_back(p.values[m][k]);
-        group.push_back(k * between_cells + cell_of(p.levels));
+        y.push_back(p->values[m][k]);
+        group.push_back(k * between_cells + cell_of(p->levels));
       }
     for (int g = 0; g < 2 * between_cells; ++g) {
       PosthocCell pc{level_map(levels_of(g % between_cells))};
@@ -221,10 +234,10 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
     for (int f = 0; f < nf; ++f)
       for (std::size_t l = 0; l < a.factors[f].levels.size(); ++l) {
         std::vector<double> u, v;
-        for (const auto& p : a.participants)
-          if (p.levels[f] == static_cast<int>(l)) {
-            u.push_back(p.values[m][0]);
-            v.push_back(p.values[m][1]);
+        for (const Participant* p : ps)
+          if (p->levels[f] == static_cast<int>(l)) {
+            u.push_back(p->values[m][0]);
+            v.push_back(p->values[m][1]);
           }
         ma.contrasts.emplace_back(std::map<std::string, std::string>{{a.factors[f].name, a.factors[f].levels[l]}},
                                   paired_t(u, v));
@@ -233,13 +246,16 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
   }
 
   // 4. Cronbach's α of the six (reversed) items: per condition and pooled over both.
-  const int n = static_cast<int>(a.participants.size());
-  Matrix pooled(2 * n, 6);
+  std::vector<const Participant*> rated;
+  for (const auto& p : a.participants)
+    if (p.rated) rated.push_back(&p);
+  const int nr = static_cast<int>(rated.size());
+  Matrix pooled(2 * nr, 6);
   for (int k = 0; k < 2; ++k) {
-    Matrix items(n, 6);
-    for (int i = 0; i < n; ++i) {
-      const auto s = scored_items(a.participants[i].likert[k]);
-      for (int j = 0; j < 6; ++j) items(i, j) = pooled(k * n + i, j) = s[j];
+    Matrix items(nr, 6);
+    for (int i = 0; i < nr; ++i) {
+      const auto s = scored_items(rated[i]->likert[k]);
+      for (int j = 0; j < 6; ++j) items(i, j) = pooled(k * nr + i, j) = s[j];
     }
     a.cronbach[kConditions[k]] = cronbach_alpha(items);
   }
@@ -259,7 +275,7 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
     }
     if (!bad.empty()) {
       r.fit = Regression{};
-      r.fit.n = n;
+      r.fit.n = static_cast<int>(a.participants.size());
       r.fit.slope = r.fit.intercept = r.fit.r2 = r.fit.F = r.fit.p = r.fit.df2 = kNaN;
       r.fit.why = std::string(column) + " is not numeric (level \"" + bad + "\"), so there is no regression on it";
       r.x.clear();

@@ -231,7 +231,7 @@ Figure sweep_figure(const StudyAnalysis& a, int f) {
       for (int k = 0; k < 2; ++k) {
         std::vector<double> v;
         for (const auto& p : a.participants)
-          if (p.levels[f] == static_cast<int>(l)) v.push_back(p.values[m][k]);
+          if (p.levels[f] == static_cast<int>(l) && std::isfinite(p.values[m][k])) v.push_back(p.values[m][k]);
         per[l][k] = summarize(v);
         ss.push_back(per[l][k]);
       }

@@ -125,6 +125,7 @@ std::vector<Effect> factorial_anova(const std::vector<double>& y, const std::vec
     IRD_CHECK(static_cast<int>(l.size()) == nf, "factorial_anova: one level per factor");
     ++count[l];
   }
+  if (n == 0) return fail("no participants");
   if (static_cast<int>(count.size()) < cells) {
     // Name the first empty cell, in level order.
     std::vector<int> cell(nf, 0);

@@ -92,16 +92,22 @@ TEST(Analysis, IncompleteParticipantsAreListedNotDropped) {
   unsubmitted[1].stage = "condition";
   for (const auto* p : {&pending, &half, &unanswered, &unsubmitted}) rows.insert(rows.end(), p->begin(), p->end());
   const StudyAnalysis a = analyze_study(parse_study_csv(csv(rows), "x.csv"));
-  EXPECT_EQ(a.participants.size(), 4u);
-  ASSERT_EQ(a.excluded.size(), 4u);
+  // "quiet" is scored: in every measure but ease of use (a note says so).
+  EXPECT_EQ(a.participants.size(), 5u);
+  ASSERT_EQ(a.excluded.size(), 3u);
   EXPECT_EQ(a.excluded[0].first, "pending");
   EXPECT_NE(a.excluded[0].second.find("joint regret not scored (regret_state running)"), std::string::npos);
   EXPECT_NE(a.excluded[1].second.find("no joint row"), std::string::npos);
-  EXPECT_NE(a.excluded[2].second.find("questionnaire not answered"), std::string::npos);
-  EXPECT_NE(a.excluded[3].second.find("joint not submitted (stage condition)"), std::string::npos);
+  EXPECT_NE(a.excluded[2].second.find("joint not submitted (stage condition)"), std::string::npos);
+  ASSERT_EQ(a.notes.size(), 1u);
+  EXPECT_NE(a.notes[0].find("left out of ease_of_use and Cronbach's alpha only: quiet"), std::string::npos);
+  EXPECT_EQ(measure(a, "total_seconds").overall.condition[0].n, 5);
+  EXPECT_EQ(measure(a, "ease_of_use").overall.condition[0].n, 4);
+  EXPECT_EQ(effect(measure(a, "ease_of_use"), "condition").df2, 3);
+  EXPECT_EQ(a.cronbach.at("pooled").n, 8);
   const json j = analysis_json(a, {});
-  EXPECT_EQ(j["participants"], 4);
-  EXPECT_EQ(j["excluded"].size(), 4u);
+  EXPECT_EQ(j["participants"], 5);
+  EXPECT_EQ(j["excluded"].size(), 3u);
   EXPECT_EQ(j["excluded"][1]["participant"], "half");
 }
 

@@ -28,7 +28,8 @@ struct Participant {
   std::vector<int> levels;  ///< level code per between factor (StudyAnalysis::factors)
   /// Per measure (study_measures() order): [0] independent, [1] joint.
   std::vector<std::array<double, 2>> values;
-  std::array<std::array<int, 6>, 2> likert{};  ///< Q1..Q6 as answered, per condition
+  bool rated = false;  ///< answered the questionnaire (else left out of ease_of_use and α only)
+  std::array<std::array<int, 6>, 2> likert{};  ///< Q1..Q6 as answered, per condition (when rated)
   std::map<std::string, std::string> factors;  ///< every factor column as written
 };
 
@@ -65,7 +66,7 @@ struct RegressionResult {
 
 struct StudyAnalysis {
   std::string source;
-  std::vector<Participant> participants;  ///< complete ones, in export order
+  std::vector<Participant> participants;  ///< both conditions submitted and scored, in export order
   std::vector<std::pair<std::string, std::string>> excluded;  ///< participant, why
   std::vector<Factor> factors;   ///< between factors of the design (≥ 2 levels each)
   std::vector<std::string> notes; ///< e.g. a factor column with one level, left out
@@ -85,8 +86,9 @@ struct AnalysisOptions {
   void check(const StudyExport& data) const;
 };
 
-/// Analyses an export. Participants missing a condition, a submit, a scored regret or the
-/// questionnaire are excluded and listed with the reason. Factor levels are ordered
+/// Analyses an export. Participants missing a condition, a submit or a scored regret are
+/// excluded and listed with the reason; one without the questionnaire is left out of
+/// ease_of_use and Cronbach's α only (a note lists them). Factor levels are ordered
 /// numerically when every level is a number, else as first seen.
 StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& options = {});
 
