@@ -144,7 +144,6 @@ std::vector<Effect> factorial_anova(const std::vector<double>& y, const std::vec
     }
   }
   const int df_error = n - cells;
-  if (n == 0) return fail("no participants");
   if (df_error < 1)
     return fail("no error degrees of freedom: " + std::to_string(n) + " participants in " + std::to_string(cells) +
                 " cells (need more participants than cells)");

@@ -79,6 +79,20 @@ TEST(Analysis, MeasuresAreTheStudiosColumns) {
 
 TEST(Analysis, IncompleteParticipantsAreListedNotDropped) {
   auto rows = random_study(4, 1, 1);
+  // Answers that differ between participants (the fixture's are all alike, so ease of use
+  // would have no variance and no test); the ease of use of each, computed here.
+  std::vector<double> ease_ind, ease_joint;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int v = static_cast<int>(i / 2) + 1, joint = rows[i].condition == "joint";
+    rows[i].likert = {std::to_string(v + 2 * joint), std::to_string(7 - v), std::to_string(v), "4",
+                      std::to_string(1 + joint + (i % 3)), std::to_string(v + joint)};
+    double sum = 0;
+    for (int q = 0; q < 6; ++q) {
+      const int x = std::stoi(rows[i].likert[q]);
+      sum += (q == 1 || q == 4 || q == 5) ? 8 - x : x;
+    }
+    (joint ? ease_joint : ease_ind).push_back(sum / 6);
+  }
   auto pending = participant("pending", 100, 200, 0.1, 0.2, 0.15);
   pending[1].regret_state = "running";
   pending[1].nominal = pending[1].augmented = pending[1].risk_averse = "";
@@ -103,8 +117,18 @@ TEST(Analysis, IncompleteParticipantsAreListedNotDropped) {
   EXPECT_NE(a.notes[0].find("left out of ease_of_use and Cronbach's alpha only: quiet"), std::string::npos);
   EXPECT_EQ(measure(a, "total_seconds").overall.condition[0].n, 5);
   EXPECT_EQ(measure(a, "ease_of_use").overall.condition[0].n, 4);
-  EXPECT_EQ(effect(measure(a, "ease_of_use"), "condition").df2, 3);
+  // Ease of use over the four who answered: the paired t of the values computed above.
+  const Effect& ease = effect(measure(a, "ease_of_use"), "condition");
+  ASSERT_TRUE(ease.ok) << ease.why;
+  EXPECT_EQ(ease.df2, 3);
+  const PairedT t = paired_t(ease_ind, ease_joint);
+  EXPECT_NEAR(ease.F, t.t * t.t, 1e-9 * ease.F);
+  EXPECT_NEAR(measure(a, "ease_of_use").overall.condition[1].mean, summarize(ease_joint).mean, 1e-12);
+  // Time keeps "quiet": its condition effect has five participants.
+  EXPECT_EQ(effect(measure(a, "total_seconds"), "condition").df2, 4);
   EXPECT_EQ(a.cronbach.at("pooled").n, 8);
+  EXPECT_EQ(a.cronbach.at("joint").n, 4);
+  EXPECT_TRUE(a.cronbach.at("pooled").ok) << a.cronbach.at("pooled").why;
   const json j = analysis_json(a, {});
   EXPECT_EQ(j["participants"], 5);
   EXPECT_EQ(j["excluded"].size(), 3u);
