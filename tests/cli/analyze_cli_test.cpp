@@ -161,7 +161,7 @@ TEST_F(Analyze, BadExportsExitTwoNamingRowAndColumnAndWriteNothing) {
   write("afile", "x");
   res = run("good.csv --out-dir afile/sub");
   EXPECT_EQ(res.code, 2);
-  EXPECT_NE(res.err.find("afile is a file"), std::string::npos) << res.err;
+  EXPECT_NE(res.err.find("afile is not a directory"), std::string::npos) << res.err;
   res = run("good.csv --factors num_env --out-dir out");
   EXPECT_EQ(res.code, 2);
   EXPECT_NE(res.err.find("factors: \"num_env\" is not a factor column of good.csv (its factor columns: num_envs)"),
@@ -171,6 +171,68 @@ TEST_F(Analyze, BadExportsExitTwoNamingRowAndColumnAndWriteNothing) {
   EXPECT_EQ(res.code, 2);
   EXPECT_NE(res.err.find("--out-dir"), std::string::npos) << res.err;
   EXPECT_EQ(listing("out"), before_);
+}
+
+TEST_F(Analyze, AFailedWriteLeavesEveryOutputAsItWas) {
+  write("good.csv", csv(rows_, {"num_envs"}));
+  ASSERT_EQ(run("good.csv --out-dir out").code, 0);
+  // A second export with other numbers: had anything been written, analysis.json would differ.
+  auto other = rows_;
+  other[0].total_seconds = "999";
+  write("other.csv", csv(other, {"num_envs"}));
+  int checked = 0;
+  // report.html is checked before the work; a figure's name is known only after it, so
+  // conditions.svg tests that nothing is written until every output is ready.
+  for (const char* in_the_way : {"report.html", "conditions.svg", "sweep_num_envs.svg"}) {
+    fs::remove(dir_ / "out" / in_the_way);
+    fs::create_directories(dir_ / "out" / in_the_way);
+    before_ = listing("out");
+    const Result r = run("other.csv --out-dir out");
+    EXPECT_EQ(r.code, 2) << in_the_way << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string("out/") + in_the_way + ": it is a directory, expected a file"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(listing("out"), before_) << in_the_way << ": the output folder changed on a failure";
+    for (const auto& e : fs::directory_iterator(dir_ / "out"))
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "temporary left: " << e.path();
+    fs::remove(dir_ / "out" / in_the_way);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
+  // With the way clear, the same command replaces them.
+  ASSERT_EQ(run("other.csv --out-dir out").code, 0);
+  EXPECT_NE(slurp(dir_ / "out/analysis.json").find("999"), std::string::npos);
+}
+
+TEST_F(Analyze, NoDataIsSaidInWordsNeverNan) {
+  // Nobody answered the questionnaire (as in a simulated study): ease of use has no data.
+  auto rows = rows_;
+  for (auto& r : rows) r.likert = {"", "", "", "", "", ""};
+  write("quiet.csv", csv(rows, {"num_envs"}));
+  Result r = run("quiet.csv --out-dir out");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ease_of_use: independent n/a, joint n/a; condition not testable"), std::string::npos) << r.out;
+  double sum = 0;
+  for (const auto& row : rows_) sum += row.condition == "independent" ? std::stod(row.total_seconds) : 0;
+  std::ostringstream mean;
+  mean << "total_seconds: independent " << sum / 6 << ", joint ";
+  EXPECT_NE(r.out.find(mean.str()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("note: 6 participant(s) did not answer the questionnaire"), std::string::npos) << r.out;
+  ird::json j = ird::json::parse(slurp(dir_ / "out/analysis.json"));
+  EXPECT_TRUE(j["measures"]["ease_of_use"]["independent"]["mean"].is_null());
+  EXPECT_EQ(j["measures"]["ease_of_use"]["independent"]["n"], 0);
+  EXPECT_FALSE(j["measures"]["total_seconds"]["independent"]["mean"].is_null());
+  // A study with no complete participant: every mean is n/a.
+  write("none.csv", csv({rows_[0]}));
+  r = run("none.csv --out-dir none");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("0 complete participants, 1 excluded"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("total_seconds: independent n/a, joint n/a; condition not testable: no participants"),
+            std::string::npos)
+      << r.out;
+  for (const std::string& text : {r.out, slurp(dir_ / "none/analysis.json"), slurp(dir_ / "out/analysis.json")}) {
+    EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+    EXPECT_EQ(text.find("NaN"), std::string::npos) << text;
+  }
 }
 
 }  // namespace
