@@ -63,6 +63,10 @@ add_test(NAME defaults_doc COMMAND ${PROJECT_SOURCE_DIR}/scripts/defaults_doc.sh
 ird_add_test(test_analysis analysis/distributions_test.cpp analysis/statistics_test.cpp
              analysis/study_export_test.cpp analysis/analysis_test.cpp cli/analyze_cli_test.cpp)
 add_dependencies(test_analysis ird_cli)
+# The command's numbers against SciPy and statsmodels (Debian's python3-scipy, python3-statsmodels).
+add_test(NAME analysis_reference
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/analysis/reference_check.py $<TARGET_FILE:ird_cli>)
+set_tests_properties(analysis_reference PROPERTIES ENVIRONMENT "${ird_test_env}" TIMEOUT 300)
 
 # Install to a scratch prefix, move it, and build and run a separate project against it
 # (find_package(ird 0.2 CONFIG) and pkg-config): tests/consumer/run.sh.
