@@ -47,10 +47,7 @@ double measure_value(int m, const StudyRecord& r) {
     case 4: return *r.regret_risk_averse;
     default: {
       if (!r.likert) return kNaN;  // no questionnaire: left out of ease_of_use only
-      const auto s = scored_items(*r.likert);
-      double sum = 0;
-      for (double v : s) sum += v;
-      return sum / 6;
+      return ease_of_use(*r.likert);
     }
   }
 }
@@ -77,6 +74,12 @@ const std::vector<MeasureInfo>& study_measures() {
                                           {"regret_risk_averse", "regret, risk-averse"},
                                           {"ease_of_use", "ease of use (1-7)"}};
   return m;
+}
+
+double ease_of_use(const std::array<int, 6>& answers) {
+  double sum = 0;
+  for (double v : scored_items(answers)) sum += v;
+  return sum / 6;
 }
 
 void AnalysisOptions::check(const StudyExport& data) const {

@@ -25,6 +25,7 @@ add_library(ird_studio
   study_store.cpp
   study_service.cpp
   study_routes.cpp
+  study_analysis.cpp
 )
 add_library(ird::studio ALIAS ird_studio)
 set_target_properties(ird_studio PROPERTIES EXPORT_NAME studio

@@ -3,6 +3,7 @@
 #include "http.hpp"
 #include "ird/io/formats.hpp"
 #include "ird/studio/study.hpp"
+#include "ird/studio/study_analysis.hpp"
 
 namespace ird::studio {
 
@@ -94,6 +95,30 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
                     {"environments", p.environment_names()},
                     {"features", p.features()},
                     {"rows", rows}});
+  });
+
+  // The analysis of the complete participants by the library code of `ird analyze`
+  // (docs/analysis.md): a row per participant and condition, the ird.analysis document, the
+  // figures; and the report. No query parameters.
+  auto no_params = [](Req req) {
+    for (const auto& [key, value] : req.params)
+      throw InputError("query: unknown parameter \"" + key.substr(0, 200) + "\" (this route takes none)");
+  };
+  http.Get(R"(/api/admin/studies/([^/]+)/analysis)", [&, admin, no_params](Req req, Res res) {
+    admin(req);
+    no_params(req);
+    const StudyExport x = service.export_study(req.matches[1]);
+    send_json(res, study_analysis_reply(x, studio.project(x.project)));
+  });
+
+  http.Get(R"(/api/admin/studies/([^/]+)/report)", [&, admin, no_params](Req req, Res res) {
+    admin(req);
+    no_params(req);
+    const StudyExport x = service.export_study(req.matches[1]);
+    const std::string html = study_report_html(x, studio.project(x.project));
+    res.status = 200;
+    res.set_header("Content-Disposition", "attachment; filename=\"analysis-" + x.id + ".html\"");
+    res.set_content(html, "text/html; charset=utf-8");
   });
 
   // Participant ---------------------------------------------------------------------------

@@ -22,6 +22,10 @@ struct MeasureInfo {
 };
 const std::vector<MeasureInfo>& study_measures();
 
+/// Ease of use of one condition's answers Q1..Q6 (1..7): their mean with Q2, Q5 and Q6
+/// (worded negatively) reversed as 8 − x.
+double ease_of_use(const std::array<int, 6>& answers);
+
 /// A participant with both conditions complete.
 struct Participant {
   std::string id;

@@ -1,12 +1,14 @@
 // The study admin page (/admin): sign in with the admin token (kept in sessionStorage), create a
 // study (project, hidden truth weights, condition order, participant count), list the studies,
-// show one study's participant links and stages, add participants, download the export.
+// show one study's participant links and stages, add participants, download the export, and
+// follow its results and analysis (results.js).
 // API: docs/studio.md "Admin"; every call carries `Authorization: Bearer <token>`.
 
 import { ApiError, adminApi } from '../common/api.js';
 import { $, el, errorBanner, saveFile } from '../common/dom.js';
 import { featureBounds, formatNumber } from '../common/format.js';
 import { createSliderSet } from '../common/sliders.js';
+import { followResults } from './results.js';
 
 const TOKEN_KEY = 'ird-studio-admin-token';
 
@@ -24,12 +26,15 @@ const admin = adminApi(() => token);
 let projects = [];
 let truthRows = null;
 let currentStudy = null;
+let stopResults = null;  // stops the open study's results updates
 
 // ---- Sign in / out ----------------------------------------------------------------------------
 
 function signOut(message = '') {
   token = '';
   sessionStorage.removeItem(TOKEN_KEY);
+  stopResults?.();
+  stopResults = null;
   for (const id of ['#create', '#studies', '#detail']) $(id).hidden = true;
   $('#sign-out').hidden = true;
   $('#token-status').textContent = message;
@@ -199,6 +204,10 @@ const absoluteLink = (link) => new URL(link, window.location.origin).href;
 
 async function openStudy(id, { focus = true } = {}) {
   const s = await admin.study(id);
+  if (currentStudy !== id || !stopResults) {
+    stopResults?.();
+    stopResults = followResults(id, admin, showError);
+  }
   currentStudy = id;
   const section = $('#detail');
   section.hidden = false;

@@ -73,6 +73,23 @@ export const api = {
 /** The admin's routes, every call with the admin token `token()`. */
 export function adminApi(token) {
   const call = (method, path, body) => request(method, path, body, { token: token() });
+  // A file download: downloads need the bearer header, so the reply is fetched as a Blob.
+  async function file(path) {
+    let r;
+    try {
+      r = await fetch(path, { headers: { Authorization: `Bearer ${token()}` } });
+    } catch (e) {
+      throw new ApiError(0, `The studio server did not answer (${e.message}).`, path);
+    }
+    if (!r.ok) {
+      let message = `HTTP ${r.status}`;
+      try {
+        message = (await r.json()).error ?? message;
+      } catch { /* not JSON */ }
+      throw new ApiError(r.status, message, path);
+    }
+    return r.blob();
+  }
   return {
     projects: () => request('GET', '/api/projects'),
     project: (id) => request('GET', `/api/projects/${enc(id)}`),
@@ -81,23 +98,11 @@ export function adminApi(token) {
     createStudy: (body) => call('POST', '/api/admin/studies', body),
     addParticipants: (id, count) => call('POST', `/api/admin/studies/${enc(id)}/participants`, { count }),
     /** The export as a Blob (`format`: "csv" or "json"), for a download. */
-    async exportFile(id, format) {
-      const path = `/api/admin/studies/${enc(id)}/export?format=${enc(format)}`;
-      let r;
-      try {
-        r = await fetch(path, { headers: { Authorization: `Bearer ${token()}` } });
-      } catch (e) {
-        throw new ApiError(0, `The studio server did not answer (${e.message}).`, path);
-      }
-      if (!r.ok) {
-        let message = `HTTP ${r.status}`;
-        try {
-          message = (await r.json()).error ?? message;
-        } catch { /* not JSON */ }
-        throw new ApiError(r.status, message, path);
-      }
-      return r.blob();
-    },
+    exportFile: (id, format) => file(`/api/admin/studies/${enc(id)}/export?format=${enc(format)}`),
+    /** The results per participant and, once enough are complete, the analysis and figures. */
+    analysis: (id) => call('GET', `/api/admin/studies/${enc(id)}/analysis`),
+    /** The analysis report (report.html) as a Blob, for a download. */
+    reportFile: (id) => file(`/api/admin/studies/${enc(id)}/report`),
   };
 }
 
