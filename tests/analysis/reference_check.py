@@ -123,7 +123,11 @@ def check_tukey(a, measure, people, factor_names):
 
 
 def main():
-    tmp = tempfile.mkdtemp(prefix="ird-reference-")
+    with tempfile.TemporaryDirectory(prefix="ird-reference-") as tmp:
+        return check(tmp)
+
+
+def check(tmp):
     rng = np.random.default_rng(20261215)
 
     # 1. No between factor: the condition effect is the paired t.
