@@ -39,7 +39,7 @@ export function followResults(id, admin, onError) {
     } catch (e) {
       if (stopped) return;
       // A study without participants is a state, not a failure: say it where the rows go.
-      if (e instanceof ApiError && e.status === 409) showEmpty(e.message);
+      if (e instanceof ApiError && e.status === 409) showEmpty('No participants yet: add participant links above (Add participants).');
       else onError('Loading the results', e);
     }
     if (!stopped && !document.hidden) timer = setTimeout(update, POLL_MS);
@@ -79,6 +79,7 @@ export function followResults(id, admin, onError) {
   };
 }
 
+// The study has no participants (the server's 409): nothing to show yet.
 function showEmpty(message) {
   $('#results-table tbody').replaceChildren();
   $('#results-status').textContent = message;
