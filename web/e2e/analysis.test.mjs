@@ -167,6 +167,24 @@ test('the admin page shows results as participants finish, then the analysis and
     assert.equal(csv.name, `study-${study}.csv`);
     execFileSync(process.env.IRD_BIN, ['analyze', csv.name, '--out-dir', 'cli'], { cwd: out });
     assert.equal(readFileSync(join(out, 'cli', 'report.html'), 'utf8'), html, 'the page\'s report is ird analyze\'s');
+
+    // A study without participants (possible through the API only) says so where the rows go.
+    const auth = { 'Content-Type': 'application/json', Authorization: `Bearer ${ADMIN_TOKEN}` };
+    const { truth } = await (await fetch(new URL(`/api/admin/studies/${study}`, studio.url), { headers: auth })).json();
+    const r = await fetch(new URL('/api/admin/studies', studio.url), {
+      method: 'POST',
+      headers: auth,
+      body: JSON.stringify({ title: 'empty', project: 'grid', truth, order: 'independent_first', participants: 0 }),
+    });
+    const body = await r.text();
+    assert.equal(r.status, 201, body);
+    const empty = JSON.parse(body).study;
+    await page.click('#refresh');
+    await page.click(`#study-table tr[data-study="${empty}"] button.open-study`);
+    await page.waitForFunction(() => document.querySelector('#results-status')?.textContent.startsWith('No participants yet'), null, { timeout: TIMEOUT });
+    assert.equal(await page.locator('#results-table tbody tr').count(), 0);
+    assert.equal(await page.isHidden('#analysis'), true);
+    assert.equal(await page.isHidden('#error'), true, 'no error banner for an empty study');
     assert.deepEqual(errors, [], 'no page errors');
   });
 });
