@@ -66,15 +66,23 @@ TEST(Analysis, MeasuresAreTheStudiosColumns) {
   // Ease of use: Q2, Q5, Q6 reversed. Independent 5,3,5,4,2,3 → 5,5,5,4,6,5; joint 3,5,2,3,5,6 → 3,3,2,3,3,2.
   EXPECT_NEAR(measure(a, "ease_of_use").overall.condition[0].mean, 5, 1e-12);
   EXPECT_NEAR(measure(a, "ease_of_use").overall.condition[1].mean, 16 / 6.0, 1e-12);
-  // The condition effect of each measure is the paired t² of its columns.
+  // The condition effect of each measure is the paired t² of its columns; runs (5 in every
+  // row) and ease of use (the same answers in every row) have no variance, so no test.
+  int tested = 0;
   for (const auto& m : a.measures) {
     const Effect& e = effect(m, "condition");
     const PairedT& t = m.contrasts[0].second;
-    if (!e.ok) continue;
+    if (m.measure == "runs_total" || m.measure == "ease_of_use") {
+      EXPECT_FALSE(e.ok) << m.measure;
+      EXPECT_NE(e.why.find("no variation"), std::string::npos) << m.measure << ": " << e.why;
+      continue;
+    }
+    ASSERT_TRUE(e.ok) << m.measure << ": " << e.why;
     EXPECT_NEAR(e.F, t.t * t.t, 1e-9 * e.F) << m.measure;
     EXPECT_NEAR(e.p, t.p, 1e-12) << m.measure;
+    ++tested;
   }
-  EXPECT_TRUE(effect(measure(a, "total_seconds"), "condition").ok);
+  EXPECT_EQ(tested, 4);
 }
 
 TEST(Analysis, IncompleteParticipantsAreListedNotDropped) {

@@ -82,6 +82,14 @@ run demo --out-dir demo -n 5
 run analyze study.csv --out-dir analysis
 run analyze study.csv --factors num_envs --out-dir analysis_num_envs
 run analyze "$src/examples/study/study.csv" --out-dir analysis_example
+# Nobody answered the questionnaire (as in a simulated study): ease of use and alpha without data.
+"$py" -c 'import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+qs = [rows[0].index("q%d" % i) for i in range(1, 7)]
+for r in rows[1:]:
+    for i in qs: r[i] = ""
+csv.writer(open(sys.argv[2], "w", newline="")).writerows(rows)' study.csv quiet.csv
+run analyze quiet.csv --out-dir analysis_quiet
 
 # Each bundled arm scene, and a random one, against the scene schema.
 "$py" -c 'import json, sys
@@ -121,6 +129,7 @@ project $src/examples/studio/grid.json examples/studio/grid.json
 analysis analysis/analysis.json ird-analyze
 analysis analysis_num_envs/analysis.json ird-analyze-factors
 analysis analysis_example/analysis.json ird-analyze-examples/study
+analysis analysis_quiet/analysis.json ird-analyze-no-questionnaire
 project $src/examples/studio/arm.json examples/studio/arm.json
 LIST
 
