@@ -132,6 +132,7 @@ test('the admin page shows results as participants finish, then the analysis and
     const time = await page.textContent(`${row(people[0].id, 'independent')} td[data-measure="total_seconds"]`);
     assert.ok(Number(time) > 0, `the first participant's time is shown, got "${time}"`);
     assert.equal(await page.textContent(`${row(people[0].id, 'joint')} td[data-measure="ease_of_use"]`), shown(ease(ANSWERS[0].joint)));
+    assert.equal(await page.textContent(`${row(people[0].id, 'independent')} td.answers`), ANSWERS[0].independent.join(' '));
     assert.equal(await page.isHidden('#analysis'), true, 'no analysis with one participant');
 
     await participate(participant, new URL(people[1].href, studio.url).href, ANSWERS[1], 3);

@@ -1,5 +1,5 @@
 // The admin page's results of one study: a row per participant × condition as they finish
-// (stage, time, runs, regrets, ease of use, scoring), and once enough participants are
+// (stage, time, runs, regrets, ease of use and the answers, scoring), and once enough participants are
 // complete the analysis (condition effects, figures) and the report download. Everything comes
 // from GET /api/admin/studies/{id}/analysis, computed by the same library code as
 // `ird analyze` (docs/analysis.md); the page asks again every few seconds while the study is
@@ -95,11 +95,8 @@ function render(reply) {
         el('td', {}, p.participant),
         el('td', {}, p.stage),
         el('td', {}, condition),
-        ...MEASURES.map(([key]) => el('td', {
-          class: 'num',
-          dataset: { measure: key },
-          title: key === 'ease_of_use' && m.likert ? `Q1–Q6: ${m.likert.join(', ')}` : undefined,
-        }, num(m[key]))),
+        ...MEASURES.map(([key]) => el('td', { class: 'num', dataset: { measure: key } }, num(m[key]))),
+        el('td', { class: 'answers' }, m.likert ? m.likert.join(' ') : '–'),
         el('td', {}, m.regret_state || '–'),
       ]));
     }
