@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <regex>
 
 #include "analysis/export_fixture.hpp"
 #include "ird/analysis/analysis.hpp"
@@ -272,6 +273,39 @@ TEST(Figures, StarBracketOnlyWhenSignificant) {
   EXPECT_EQ(brackets, significant);
   EXPECT_EQ(s.rfind("<svg", 0), 0u);
   EXPECT_NE(s.find("</svg>"), std::string::npos);
+}
+
+// The bars drawn: one per measure × condition, each labelled with its cell's mean, and within
+// a panel (one axis from 0) each bar's height proportional to its mean.
+TEST(Figures, BarsAreTheMeansToScale) {
+  const StudyAnalysis a = analyze_study(parse_study_csv(csv(random_study(12, 1, 9)), "x.csv"));
+  const std::string svg = study_figures(a)[0].svg;
+  const std::regex bar("<rect x='[^']+' y='[^']+' width='[^']+' height='([^']+)' fill='[^']+'><title>(independent|joint): "
+                       "([^ ]+) ± [^(]+\\(n = ([0-9]+)\\)</title>");
+  std::vector<double> heights, labels;
+  std::vector<std::string> conditions;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), bar); it != std::sregex_iterator(); ++it) {
+    heights.push_back(std::stod((*it)[1]));
+    conditions.push_back((*it)[2]);
+    labels.push_back(std::stod((*it)[3]));
+    EXPECT_EQ(std::stoi((*it)[4]), 12);
+  }
+  // Panels in order: time, runs, the three regrets, ease of use; independent then joint.
+  ASSERT_EQ(heights.size(), 12u);
+  const std::vector<std::pair<int, int>> panels{{0, 2}, {2, 4}, {4, 10}, {10, 12}};
+  for (int i = 0; i < 12; ++i) {
+    const Summary& s = a.measures[i / 2].overall.condition[i % 2];
+    EXPECT_EQ(conditions[i], i % 2 ? "joint" : "independent");
+    EXPECT_NEAR(labels[i], s.mean, 5e-3 * std::abs(s.mean)) << i;  // printed to 3 digits
+  }
+  int compared = 0;
+  for (const auto& [from, to] : panels)
+    for (int i = from + 1; i < to; ++i) {
+      const double mi = a.measures[i / 2].overall.condition[i % 2].mean, m0 = a.measures[from / 2].overall.condition[0].mean;
+      EXPECT_NEAR(heights[i] / heights[from], mi / m0, 1e-4 * mi / m0) << "bar " << i;
+      ++compared;
+    }
+  EXPECT_EQ(compared, 8);
 }
 
 TEST(Report, SelfContainedAndComplete) {
