@@ -138,8 +138,12 @@ test('the admin page shows results as participants finish, then the analysis and
     await participate(participant, new URL(people[1].href, studio.url).href, ANSWERS[1], 3);
     await participant.close();
 
-    // Both scored: the analysis appears without a reload (the page asks every 5 s).
+    // Both scored: the analysis appears without a reload (the page asks every 5 s), and the
+    // participant list and progress follow by themselves.
     await page.waitForSelector('#analysis:not([hidden])', { timeout: 240_000 });
+    await page.waitForFunction((id) => document.querySelector(`#participant-table tr[data-participant="${id}"] .stage`)?.textContent.startsWith('done'),
+      people[1].id, { timeout: TIMEOUT });
+    await page.waitForFunction(() => document.querySelector('#detail-info')?.textContent.includes('2 of 3 done'), null, { timeout: TIMEOUT });
     assert.match(await page.textContent('#results-status'), /^2 complete participants/);
     assert.equal(await page.locator('#results-table tbody tr').count(), 6, 'three participants × two conditions');
     assert.equal(await page.textContent(`${row(people[2].id, 'independent')} td[data-measure="total_seconds"]`), '–');

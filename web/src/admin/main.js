@@ -206,7 +206,11 @@ async function openStudy(id, { focus = true } = {}) {
   const s = await admin.study(id);
   if (currentStudy !== id || !stopResults) {
     stopResults?.();
-    stopResults = followResults(id, admin, showError);
+    // As participants move on, their stages and the progress here follow (openStudy again keeps
+    // these updates running: same study).
+    stopResults = followResults(id, admin, showError, () => {
+      openStudy(id, { focus: false }).then(loadStudies).catch((err) => showError('Refreshing the study', err));
+    });
   }
   currentStudy = id;
   const section = $('#detail');

@@ -24,18 +24,26 @@ const pText = (p) => (p < 0.0001 ? 'p < .0001' : `p = ${p.toFixed(p < 0.001 ? 4 
 
 /**
  * Shows and keeps up to date the results of study `id`, through `admin` (adminApi).
- * `onError(context, error)` reports a failure. Returns a function that stops the updates.
+ * `onError(context, error)` reports a failure; `onStages()` (optional) is called when a
+ * participant's stage has changed since the last update (the page then refreshes the study's
+ * participant list and progress). Returns a function that stops the updates.
  */
-export function followResults(id, admin, onError) {
+export function followResults(id, admin, onError, onStages = () => {}) {
   let stopped = false;
   let timer = null;
+  let stages = null;  // "participant:stage ..." of the last reply
 
   async function update() {
     timer = null;
     if (stopped) return;
     try {
       const reply = await admin.analysis(id);
-      if (!stopped) render(reply);
+      if (!stopped) {
+        render(reply);
+        const now = (reply.participants ?? []).map((p) => `${p.participant}:${p.stage}`).join(' ');
+        if (stages !== null && now !== stages) onStages();
+        stages = now;
+      }
     } catch (e) {
       if (stopped) return;
       // A study without participants is a state, not a failure: say it where the rows go.
