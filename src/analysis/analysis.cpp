@@ -132,8 +132,10 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
   }
 
   if (!unrated.empty()) {
+    // The first ten by name (a simulated study has hundreds; `included` lists everyone).
     std::string ids;
-    for (const auto& id : unrated) ids += (ids.empty() ? "" : ", ") + id;
+    for (std::size_t i = 0; i < std::min<std::size_t>(unrated.size(), 10); ++i) ids += (i ? ", " : "") + unrated[i];
+    if (unrated.size() > 10) ids += " and " + std::to_string(unrated.size() - 10) + " more";
     a.notes.push_back(std::to_string(unrated.size()) + " participant(s) did not answer the questionnaire and are left out of "
                       "ease_of_use and Cronbach's alpha only: " + ids);
   }

@@ -4,12 +4,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
+#include <cmath>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "analysis/export_fixture.hpp"
+#include "ird/analysis/study_export.hpp"
 #include "ird/core/common.hpp"
 
 namespace fs = std::filesystem;
@@ -233,6 +237,46 @@ TEST_F(Analyze, NoDataIsSaidInWordsNeverNan) {
     EXPECT_EQ(text.find("nan"), std::string::npos) << text;
     EXPECT_EQ(text.find("NaN"), std::string::npos) << text;
   }
+}
+
+// A simulated study's own export (`ird study`: no questionnaire, a factor column): everyone
+// is analysed, ease of use has no data, and the condition effect of regret is the paired t of
+// the CSV's columns.
+TEST_F(Analyze, ASimulatedStudysExport) {
+  std::ofstream(dir_ / "s.json") << R"({"format": "ird.study", "training": ")" << IRD_DATA_DIR
+                                 << R"(/examples/grid/train5.json",
+      "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95},
+      "designers": 6, "proxies": 200, "test_count": 3, "boltzmann": {"candidates": 100}, "models": ["boltzmann"],
+      "sampler": {"chains": 2, "warmup": 100, "samples": 100, "thin": 1}, "kind": "environments", "environments": [2, 3]})";
+  const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(IRD_CLI) +
+                          "' study --quiet --config s.json --out-dir sim >study.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "study.txt");
+  const Result r = run("sim/study-boltzmann-product.csv --out-dir out");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("12 complete participants, 0 excluded; factor environments (2 levels)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("12 participant(s) did not answer the questionnaire"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" and 2 more"), std::string::npos) << r.out;  // ten named
+  EXPECT_NE(r.out.find("ease_of_use: independent n/a, joint n/a"), std::string::npos) << r.out;
+  const ird::json j = ird::json::parse(slurp(dir_ / "out/analysis.json"));
+  EXPECT_EQ(j["measures"]["ease_of_use"]["joint"]["n"], 0);
+  EXPECT_EQ(j["measures"]["regret_nominal"]["joint"]["n"], 12);
+  EXPECT_TRUE(j["likert"]["cronbach_alpha"]["pooled"].is_null());
+  // The paired t of regret_nominal from the export's columns, by its own parse here.
+  const auto e = ird::analysis::read_study_csv((dir_ / "sim/study-boltzmann-product.csv").string());
+  std::map<std::string, std::array<double, 2>> regret;
+  for (const auto& rec : e.records) regret[rec.participant][rec.condition == "joint"] = rec.regret_nominal.value();
+  ASSERT_EQ(regret.size(), 12u);
+  double sum = 0, sum2 = 0;
+  for (const auto& [id, v] : regret) sum += v[0] - v[1], sum2 += (v[0] - v[1]) * (v[0] - v[1]);
+  const double mean = sum / 12, sd = std::sqrt((sum2 - 12 * mean * mean) / 11), t = mean / (sd / std::sqrt(12.0));
+  int checked = 0;
+  for (const auto& a : j["contrasts"])
+    if (a["measure"] == "regret_nominal" && a["level"].empty()) {
+      ASSERT_EQ(a["status"], "ok") << a.dump();
+      EXPECT_NEAR(a["t"].get<double>(), t, 1e-9 * std::abs(t));
+      ++checked;
+    }
+  EXPECT_EQ(checked, 1);
 }
 
 }  // namespace
