@@ -247,6 +247,13 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
         ma.contrasts.emplace_back(std::map<std::string, std::string>{{a.factors[f].name, a.factors[f].levels[l]}},
                                   paired_t(u, v));
       }
+    // Ease of use without a single answer: say why in the questionnaire's words.
+    if (m == ease && ps.empty() && !a.participants.empty()) {
+      const std::string why = "no participant answered the questionnaire";
+      for (Effect& e : ma.anova) e.why = why;
+      ma.posthoc.why = why;
+      for (auto& c : ma.contrasts) c.second.why = why;
+    }
     a.measures.push_back(std::move(ma));
   }
 

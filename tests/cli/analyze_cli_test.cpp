@@ -214,7 +214,10 @@ TEST_F(Analyze, NoDataIsSaidInWordsNeverNan) {
   write("quiet.csv", csv(rows, {"num_envs"}));
   Result r = run("quiet.csv --out-dir out");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("ease_of_use: independent n/a, joint n/a; condition not testable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ease_of_use: independent n/a, joint n/a; condition not testable: no participant answered the "
+                       "questionnaire"),
+            std::string::npos)
+      << r.out;
   double sum = 0;
   for (const auto& row : rows_) sum += row.condition == "independent" ? std::stod(row.total_seconds) : 0;
   std::ostringstream mean;
