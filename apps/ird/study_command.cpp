@@ -32,7 +32,7 @@ Command add_study(CLI::App& app) {
     StudyConfig c = read_study_config(s->config);
     c.threads = s->threads < 0 ? 0 : s->threads;
     c.progress = !s->quiet;
-    StudySummary r = run_study(c, s->out_dir);
+    StudySummary r = run_study(c, s->out_dir, {{"--config", s->config}});
     int resumed = 0;
     for (const auto& cell : r.cells) resumed += cell.resumed ? 1 : 0;
     std::cerr << "study " << study_kind_name(c.kind) << ": " << r.cells.size() << " cells (" << resumed

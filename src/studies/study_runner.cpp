@@ -15,6 +15,7 @@
 #include "ird/core/progress.hpp"
 #include "ird/evaluation/evaluation.hpp"
 #include "ird/io/formats.hpp"
+#include "ird/io/output_files.hpp"
 #include "ird/io/settings_json.hpp"
 #include "ird/studies/experiment.hpp"
 
@@ -381,7 +382,8 @@ struct ParticipantResult {
 
 }  // namespace
 
-StudySummary run_study(const StudyConfig& c, const std::string& out_dir) {
+StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
+                       std::vector<std::pair<std::string, std::string>> inputs) {
   const auto start = std::chrono::steady_clock::now();
   const Domain& domain = *c.training.domain;
   const auto& features = domain.feature_names();
@@ -393,6 +395,16 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir) {
   std::error_code ec;
   fs::create_directories(dir / "cells", ec);
   if (ec) throw InputError("study: --out-dir " + out_dir + ": cannot create: " + ec.message());
+  // The study's own files, checked now (a folder or an input where one should be fails before
+  // the work) and written together at the end.
+  inputs.emplace_back("the study's training set", c.training_path);
+  OutputFiles outputs(inputs);
+  auto csv_file = [&](DesignerModel m, JointNormaliser n) {
+    return dir / ("study-" + std::string(designer_model_name(m)) + "-" + joint_normaliser_name(n) + ".csv");
+  };
+  for (DesignerModel m : c.models)
+    for (JointNormaliser n : c.joint_normalisers) outputs.expect(csv_file(m, n).string(), "--out-dir");
+  for (const char* name : {"study.json", "report.md"}) outputs.expect((dir / name).string(), "--out-dir");
 
   // 1. The settings on disk: a folder holds one study; a run with other settings is refused
   //    rather than mixed with its finished cells.
@@ -750,8 +762,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir) {
                  << mean("regret_risk_averse", 3) << " |\n";
         }
       }
-      const fs::path file = dir / ("study-" + std::string(designer_model_name(m)) + "-" + joint_normaliser_name(n) + ".csv");
-      write_text_file(file.string(), out);
+      const fs::path file = csv_file(m, n);
+      outputs.add(file.string(), out, "--out-dir");
       summary.csv_files.push_back(file.string());
     }
 
@@ -763,10 +775,11 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir) {
                      {"training", cell.training_summary}, {"resumed", cell.resumed}});
   json files = json::array();
   for (const auto& f : summary.csv_files) files.push_back(fs::path(f).filename().string());
-  write_json_file((dir / "study.json").string(),
-                  {{"format", "ird.study_result"}, {"config", settings}, {"cells", cells}, {"csv", files}});
+  const json record = {{"format", "ird.study_result"}, {"config", settings}, {"cells", cells}, {"csv", files}};
+  outputs.add((dir / "study.json").string(), record.dump(1) + "\n", "--out-dir");
   summary.report_file = (dir / "report.md").string();
-  write_text_file(summary.report_file, report.str());
+  outputs.add(summary.report_file, report.str(), "--out-dir");
+  outputs.commit();
   return summary;
 }
 

@@ -65,6 +65,10 @@ std::map<std::string, std::string> input_files() {
           "designer": {"count": 1, "candidates": 20}, "proxies": 20, "test_count": 2,
           "sampler": {"chains": 1, "warmup": 10, "samples": 10, "thin": 1}})"},
       {"project.json", R"({"format": "ird.project", "id": "p", "title": "p", "world": "world.json"})"},
+      {"mystudy.json", R"({"format": "ird.study", "kind": "main", "training": "world.json",
+          "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95},
+          "designers": 1, "models": ["boltzmann"], "joint_normalisers": ["product"], "proxies": 20, "test_count": 2,
+          "boltzmann": {"candidates": 20}, "sampler": {"chains": 1, "warmup": 10, "samples": 10, "thin": 1}})"},
   };
 }
 
@@ -83,6 +87,8 @@ std::vector<Command> commands() {
                     out("-o", "out.json")}, false, {}},
       {"demo", {text("demo"), in("--config", "experiment.json"), out("--out-dir", "res")}, false,
        {"results.json", "regret.svg", "posterior.svg"}},
+      {"study", {text("study --quiet"), in("--config", "mystudy.json"), out("--out-dir", "res")}, false,
+       {"study.json", "report.md", "study-boltzmann-product.csv"}},
       {"studio", {text("studio --port 0"), in("--project", "project.json"), out("--db", "studio.db")}, true, {}},
   };
 }

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ird/inference/likelihood.hpp"
@@ -87,7 +88,11 @@ struct StudySummary {
 /// Runs the study into `out_dir` (created): cells/<id>.csv and .json per finished cell, then
 /// study-<model>-<normaliser>.csv, study.json and report.md. Same seed → same files for any
 /// thread count. Throws InputError naming the cell when its training set cannot be found;
-/// cells finished before stay on disk and are reused by the next run.
-StudySummary run_study(const StudyConfig& config, const std::string& out_dir);
+/// cells finished before stay on disk and are reused by the next run. The study's own files
+/// (the CSVs, study.json, report.md) are checked before any work and written together at the
+/// end (OutputFiles): a run that fails leaves those of an earlier run as they were. `inputs`:
+/// (flag, path) of the files the caller read (the study file), which no output may replace.
+StudySummary run_study(const StudyConfig& config, const std::string& out_dir,
+                       std::vector<std::pair<std::string, std::string>> inputs = {});
 
 }  // namespace ird
