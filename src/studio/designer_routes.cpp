@@ -20,7 +20,7 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
   http.Post(R"(/api/projects/([^/]+)/plan)", [&d, &studio](Req req, Res res) {
     const std::string id = req.matches[1];
     const Project& p = studio.project(id);
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"weights": {feature: number}})");
     ObjectReader r(body, "body");
     const Vector w = p.weights(r.required("weights"), r.path("weights"));
     r.finish();
@@ -29,7 +29,7 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
 
   // Sessions ------------------------------------------------------------------------------
   http.Post("/api/sessions", [&d](Req req, Res res) {
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"project": id})");
     ObjectReader r(body, "body");
     const std::string project = r.string("project");
     r.finish();
@@ -40,7 +40,7 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
   // A slider change: stored and logged in one transaction, then "ok".
   http.Post(R"(/api/sessions/([^/]+)/events)", [&d](Req req, Res res) {
     const std::string id = req.matches[1];
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"type": "slider", "environment": name or null, "feature", "value"})");
     d.slider(id, parse_slider_event(d.project_of(id), body, "body"));
     send_json(res, {{"ok", true}});
   });
@@ -48,7 +48,7 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
   // Run: {"environment": name or null (joint), "weights" (optional)}.
   http.Post(R"(/api/sessions/([^/]+)/run)", [&d](Req req, Res res) {
     const std::string id = req.matches[1];
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"environment": name or null, "weights" (optional)})");
     const Project& p = d.project_of(id);
     ObjectReader r(body, "body");
     const int e = p.environment_field(r);
@@ -61,7 +61,7 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
   // Combine: {"mode": "independent" | "joint"} (joint: IRD-augmented), as a background job.
   http.Post(R"(/api/sessions/([^/]+)/combine)", [&d](Req req, Res res) {
     const std::string id = req.matches[1];
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"mode": "independent" or "joint"})");
     ObjectReader r(body, "body");
     const DesignMode mode = parse_mode(r.string("mode"), r.path("mode"));
     r.finish();
@@ -77,7 +77,7 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
   http.Get(R"(/api/sessions/([^/]+)/export)", [&d](Req req, Res res) { send_json(res, d.export_session(req.matches[1])); });
   http.Post(R"(/api/sessions/([^/]+)/import)", [&d](Req req, Res res) {
     const std::string id = req.matches[1];
-    send_json(res, d.import(id, read_body(req), "body"));
+    send_json(res, d.import(id, read_body(req, "(an ird.weights, ird.proxies or ird.posterior file)"), "body"));
   });
 }
 

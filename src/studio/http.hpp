@@ -19,10 +19,9 @@ struct Studio::Http {
 /// The request body as a JSON object, by the library's strict parser (parse_json_text: the
 /// byte of a syntax error, the JSON path of a repeated key or of a number too large for a
 /// double): 400 otherwise, or when it is not an object. (Bodies over the bound never reach a
-/// handler: 413.)
-json read_body(const httplib::Request& req);
-/// The request body as JSON of any type (same checks except "is an object").
-json read_body_value(const httplib::Request& req);
+/// handler: 413.) `expected` says what the route takes, e.g. `{"project": id}`; an empty body
+/// or one that is not an object is a 400 naming it.
+json read_body(const httplib::Request& req, const std::string& expected);
 /// Sends `j` with status `status` as compact application/json.
 void send_json(httplib::Response& res, const json& j, int status = 200);
 /// Sends JSON text already serialised.

@@ -65,14 +65,11 @@ bool same_secret(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-json read_body_value(const httplib::Request& req) {
-  if (req.body.empty()) throw HttpError(400, "body: expected a JSON document, got an empty body");
-  return parse_json_text(req.body, "body");
-}
-
-json read_body(const httplib::Request& req) {
-  json j = read_body_value(req);
-  if (!j.is_object()) throw HttpError(400, "body: expected a JSON object");
+json read_body(const httplib::Request& req, const std::string& expected) {
+  if (req.body.empty()) throw HttpError(400, "body: expected a JSON object " + expected + ", got an empty body");
+  json j = parse_json_text(req.body, "body");
+  if (!j.is_object())
+    throw HttpError(400, "body: expected a JSON object " + expected + ", got " + std::string(j.type_name()));
   return j;
 }
 

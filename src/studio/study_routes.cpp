@@ -32,7 +32,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   // Admin ---------------------------------------------------------------------------------
   http.Post("/api/admin/studies", [&, admin](Req req, Res res) {
     admin(req);
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"title", "project", "truth", "order", "participants", "consent", "instructions"})");
     ObjectReader r(body, "body");
     NewStudy in;
     in.title = r.string("title");
@@ -64,7 +64,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
 
   http.Post(R"(/api/admin/studies/([^/]+)/participants)", [&, admin](Req req, Res res) {
     admin(req);
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"count": number of participants})");
     ObjectReader r(body, "body");
     const int count = static_cast<int>(r.integer("count", 1, kMaxParticipantsPerRequest));
     r.finish();
@@ -129,7 +129,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
     service.expect_stage(token, Stage::kInstructions, "start");
     bool consented = false;  // an empty body, {} or {"consent": true}
     if (!req.body.empty()) {
-      const json body = read_body(req);
+      const json body = read_body(req, R"({"consent": true or false})");
       ObjectReader r(body, "body");
       consented = r.boolean("consent", false);
       r.finish();
@@ -141,7 +141,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   http.Post(R"(/api/study/([^/]+)/events)", [&](Req req, Res res) {
     const std::string token = req.matches[1];
     service.expect_stage(token, Stage::kCondition, "events");
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"type": "slider", "environment": name or null, "feature", "value"})");
     service.slider(token, parse_slider_event(service.project_of(token), body, "body"));
     send_json(res, {{"ok", true}});
   });
@@ -150,7 +150,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   http.Post(R"(/api/study/([^/]+)/run)", [&](Req req, Res res) {
     const std::string token = req.matches[1];
     service.expect_stage(token, Stage::kCondition, "run");
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"environment": name or null, "weights" (optional)})");
     const Project& p = service.project_of(token);
     ObjectReader r(body, "body");
     StudyRun run;
@@ -164,7 +164,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   http.Post(R"(/api/study/([^/]+)/submit)", [&](Req req, Res res) {
     const std::string token = req.matches[1];
     service.expect_stage(token, Stage::kCondition, "submit");
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"condition", "proxies": {environment: weights}} or {"condition": "joint", "proxy": weights})");
     const Project& p = service.project_of(token);
     ObjectReader r(body, "body");
     StudySubmission sub;
@@ -190,7 +190,7 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   http.Post(R"(/api/study/([^/]+)/questionnaire)", [&](Req req, Res res) {
     const std::string token = req.matches[1];
     service.expect_stage(token, Stage::kQuestionnaire, "questionnaire");
-    const json body = read_body(req);
+    const json body = read_body(req, R"({"answers": {"independent": {"q1".."q6"}, "joint": {"q1".."q6"}}, "comment"})");
     ObjectReader r(body, "body");
     ObjectReader a(r.required("answers"), r.path("answers"));
     std::map<DesignMode, std::array<int, 6>> answers;

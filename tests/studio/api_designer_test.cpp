@@ -76,6 +76,7 @@ class Server {
   }
   httplib::Client& client() { return *client_; }
   ird::studio::Studio& studio() { return *studio_; }
+  int port() const { return port_; }
 
  private:
   std::unique_ptr<ird::studio::Studio> studio_;
@@ -814,4 +815,34 @@ TEST(StudioHttp, TheGoalIsPlannedWithoutASession) {
                "road");
   expect_error(post(c, "/api/projects/grid/plan", json{{"weights", w}, {"x", 1}}), 400, "x");
   expect_error(post(c, "/api/projects/nope/plan", json{{"weights", w}}), 404);
+}
+
+// An empty body (Content-Length: 0) to a route that takes one is a 400 naming what the route
+// expects, and a POST without any length a 411 saying to send one; both JSON.
+TEST(StudioHttp, AnEmptyBodyIsA400NamingWhatTheRouteExpects) {
+  TempDir tmp;
+  Server s((tmp.path / "db").string());
+  auto& c = s.client();
+  const std::string id = new_session(c);
+  const std::vector<std::pair<std::string, std::string>> routes = {
+      {"/api/projects/grid/plan", "\"weights\""},
+      {"/api/sessions", "\"project\""},
+      {"/api/sessions/" + id + "/events", "\"slider\""},
+      {"/api/sessions/" + id + "/run", "\"environment\""},
+      {"/api/sessions/" + id + "/combine", "\"mode\""},
+      {"/api/sessions/" + id + "/import", "ird.proxies"},
+  };
+  for (const auto& [path, expected] : routes) {
+    SCOPED_TRACE(path);
+    const Reply empty = post(c, path, std::string());
+    expect_error(empty, 400, "empty body");
+    EXPECT_NE(empty.body.value("error", "").find(expected), std::string::npos) << empty.raw;
+    const Reply array = post(c, path, std::string("[]"));
+    expect_error(array, 400, "got array");
+    EXPECT_NE(array.body.value("error", "").find(expected), std::string::npos) << array.raw;
+    const std::string nolength = raw_exchange(s.port(), "POST " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 20);
+    EXPECT_NE(nolength.find(" 411 "), std::string::npos) << nolength;
+    EXPECT_NE(nolength.find("application/json"), std::string::npos) << nolength;
+    EXPECT_NE(nolength.find("an empty body is Content-Length: 0"), std::string::npos) << nolength;
+  }
 }

@@ -280,6 +280,31 @@ TEST_F(StudyApi, CreateValidatesItsInput) {
 
 // One participant through the whole protocol, every wrong-stage action on the way, bad input
 // at each stage, another participant's state untouched, and the export at the end.
+// An empty body (Content-Length: 0) to a route that takes one is a 400 naming what it expects
+// (the questionnaire's is checked in the flow below; start takes an empty body).
+TEST_F(StudyApi, AnEmptyBodyIsA400NamingWhatTheRouteExpects) {
+  auto [study, people] = create(1, "independent_first");
+  const std::string me = "/api/study/" + people[0].second;
+  ASSERT_EQ(participant("POST", me + "/start").status, 200);  // to the condition stage
+  const std::vector<std::pair<std::string, std::string>> routes = {
+      {"/api/admin/studies", "\"title\""},
+      {"/api/admin/studies/" + study + "/participants", "\"count\""},
+      {me + "/events", "\"slider\""},
+      {me + "/run", "\"environment\""},
+      {me + "/submit", "\"condition\""},
+  };
+  for (const auto& [path, expected] : routes) {
+    const Reply r = call("POST", path, "", path.rfind("/api/admin/", 0) == 0 ? kAdmin : "");
+    EXPECT_EQ(r.status, 400) << path << ": " << r.body;
+    const std::string error = r.j.is_object() ? r.j.value("error", "") : "";
+    EXPECT_NE(error.find(expected), std::string::npos) << path << ": " << r.body;
+    EXPECT_NE(error.find("empty body"), std::string::npos) << path << ": " << r.body;
+  }
+  // Nothing was changed by them: still one participant, in the first condition.
+  EXPECT_EQ(admin("GET", "/api/admin/studies/" + study).j["participants"].size(), 1u);
+  EXPECT_EQ(participant("GET", me).j["current"], "independent");
+}
+
 TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
   auto [study, people] = create(2, "independent_first");
   const std::string me = "/api/study/" + people[0].second;
@@ -406,6 +431,10 @@ TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
                           json{{"answers", answers}, {"more", 1}},
                           [&] { json a = answers; a["both"] = answers["joint"]; return json{{"answers", a}}; }()})
     EXPECT_EQ(participant("POST", me + "/questionnaire", bad).status, 400) << bad.dump();
+  Reply empty = participant("POST", me + "/questionnaire", std::string());  // Content-Length: 0
+  EXPECT_EQ(empty.status, 400) << empty.body;
+  EXPECT_NE(empty.j.value("error", "").find("\"answers\""), std::string::npos) << empty.body;
+  EXPECT_NE(empty.j.value("error", "").find("empty body"), std::string::npos) << empty.body;
   s = participant("POST", me + "/questionnaire", json{{"answers", answers}});
   ASSERT_EQ(s.status, 200) << s.body;
   EXPECT_EQ(s.j["stage"], "done");
