@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
         }
         if (!running()) break;
         int status = 0;
-        const json job = c.call("POST", base + "/combine", {{"method", rng() % 2 ? "independent" : "augmented"}}, &status);
+        const json job = c.call("POST", base + "/combine", {{"mode", rng() % 2 ? "independent" : "joint"}}, &status);
         if (status != 202 || !job.is_object() || !job.contains("job")) {
           if (status != 0 && status < 500) tally.fail("combine: " + std::to_string(status));
           continue;
@@ -278,14 +278,13 @@ int main(int argc, char** argv) {
             c.call("POST", base + "/run", {{"environment", env}});
             ++tally.runs;
           }
+          // The submission is the sliders as logged (the server refuses others, issue 9.6): read
+          // back from the participant's state, as the study page does.
+          const json now = c.call("GET", base);
+          if (!now.is_object()) break;
           json submit = {{"condition", condition}};
-          if (joint) {
-            submit["proxy"] = weights(rng);
-          } else {
-            json per = json::object();
-            for (const auto& e : environments) per[e] = weights(rng);
-            submit["proxies"] = per;
-          }
+          if (joint) submit["proxy"] = now["proxy"];
+          else submit["proxies"] = now["proxies"];
           state = c.call("POST", base + "/submit", submit);
           ++tally.submits;
         }

@@ -79,7 +79,8 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 LABELS install)
 add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh ${PROJECT_SOURCE_DIR})
 
 # The studio soak (bench/studio_soak.cpp): `ird studio` driven over HTTP by designers and study
-# participants; built with the tests, run by hand (figures: docs/benchmarks.md).
+# participants. A short bounded run is a test (memory, WAL and answers checked from outside);
+# longer runs by hand (figures: docs/benchmarks.md).
 if(NOT TARGET studio_soak)
   pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
   add_executable(studio_soak ${PROJECT_SOURCE_DIR}/bench/studio_soak.cpp)
@@ -87,4 +88,12 @@ if(NOT TARGET studio_soak)
   target_compile_definitions(studio_soak PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}" IRD_CLI="$<TARGET_FILE:ird_cli>")
   add_dependencies(studio_soak ird_cli)
 endif()
-# Not a CTest entry yet: on today's server the WAL grows past its bound (docs/benchmarks.md).
+# 30 s with 4 designers and 4 participants; the bounds are those of a long run (defaults of
+# studio_soak) but for growth, which a short run has less time for, and the probe's wait, a
+# liveness bound (30 s) rather than a speed check on a loaded machine. IRD_SOAK_SECONDS overrides.
+set(IRD_SOAK_SECONDS 30 CACHE STRING "Seconds of the studio soak under CTest")
+add_test(NAME studio_soak
+         COMMAND studio_soak --seconds ${IRD_SOAK_SECONDS} --designers 4 --participants 4 --rss-limit-mb 1500
+                 --rss-growth-mb 300 --wal-limit-mb 64 --probe-limit-s 30)
+math(EXPR ird_soak_timeout "${IRD_SOAK_SECONDS} * 3 + 240")
+set_tests_properties(studio_soak PROPERTIES ENVIRONMENT "${ird_test_env}" TIMEOUT ${ird_soak_timeout} LABELS soak)
