@@ -52,6 +52,7 @@ ird_add_layer(ird_core core
   io/plot.cpp
   io/xml.cpp
   io/json_reader.cpp
+  io/text_file.cpp
   io/output_files.cpp
   io/world_file.cpp
   io/formats.cpp

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "ird/io/json_reader.hpp"
+#include "ird/io/text_file.hpp"
 
 namespace ird::analysis {
 
@@ -138,15 +139,8 @@ void check_records(StudyExport& e) {
   }
 }
 
-std::string read_text(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a study export file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// Bounded, and failing at a NUL byte: `ird analyze /dev/zero` read forever (issue 15).
+std::string read_text(const std::string& path) { return read_text_file(path, "a study export file"); }
 
 }  // namespace
 

@@ -89,6 +89,7 @@ std::vector<Command> commands() {
        {"results.json", "regret.svg", "posterior.svg"}},
       {"study", {text("study --quiet"), in("--config", "mystudy.json"), out("--out-dir", "res")}, false,
        {"study.json", "report.md", "study-boltzmann-product.csv"}},
+      {"analyze", {text("analyze"), in("", "export.csv"), out("--out-dir", "res")}, false, {"analysis.json", "report.html", "conditions.svg"}},
       {"studio", {text("studio --port 0"), in("--project", "project.json"), out("--db", "studio.db")}, true, {}},
   };
 }
@@ -117,11 +118,13 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
     fs::create_directories(dir);
     for (const auto& [name, body] : input_files()) spit(dir / name, body);
     if (made_.empty()) {
-      // The inputs other commands write: tables and a posterior (made once, then copied).
+      // The inputs other commands write: tables, a posterior and a study's CSV (made once, then copied).
       EXPECT_EQ(run(dir, "tables -w world.json -m 20 -o tables.json").code, 0);
       EXPECT_EQ(run(dir, "infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json").code, 0);
+      EXPECT_EQ(run(dir, "study --quiet --config mystudy.json --out-dir made-study").code, 0);
       made_["tables.json"] = slurp(dir / "tables.json");
       made_["posterior.json"] = slurp(dir / "posterior.json");
+      made_["export.csv"] = slurp(dir / "made-study" / "study-boltzmann-product.csv");  // what analyze reads
     }
     for (const auto& [name, body] : made_) spit(dir / name, body);
     return dir;
@@ -143,7 +146,8 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
     std::string s;
     for (std::size_t i = 0; i < c.args.size(); ++i) {
       const Arg& a = c.args[i];
-      s += (s.empty() ? "" : " ") + (a.kind == Arg::kText ? a.text : a.text + " '" + (static_cast<int>(i) == replaced ? value : a.file) + "'");
+      const std::string flag = a.text.empty() ? "" : a.text + " ";  // empty: a positional argument
+      s += (s.empty() ? "" : " ") + (a.kind == Arg::kText ? a.text : flag + "'" + (static_cast<int>(i) == replaced ? value : a.file) + "'");
     }
     return s;
   }

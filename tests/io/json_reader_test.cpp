@@ -1,4 +1,5 @@
 #include "ird/io/json_reader.hpp"
+#include "ird/io/text_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -141,6 +142,41 @@ TEST(JsonFiles, PipesAreParsedAsTheyAreReadUpToTheLimit) {
     EXPECT_NE(error_of([&] { read_json_file(trailing.path(), 1 << 20); }).find("more than 1048576 bytes"),
               std::string::npos);
   }
+}
+
+// Text inputs (the CSV export `ird analyze` reads) have the same bounds; `ird analyze /dev/zero`
+// read forever (issue 15, found by the fault-injection test).
+TEST(TextFiles, DevicesPipesAndDirectoriesAreBounded) {
+  EXPECT_EXIT(
+      {
+        alarm(20);
+        const std::string e = error_of([] { read_text_file("/dev/zero", "a CSV file"); });
+        std::exit(e == "/dev/zero: a NUL byte at byte 0, expected a CSV file (text)" ? 0 : 3);
+      },
+      ::testing::ExitedWithCode(0), "");
+  {
+    PipeWriter p("a,b\n1,2\n", "", 0);
+    EXPECT_EQ(read_text_file(p.path(), "a CSV file"), "a,b\n1,2\n");
+  }
+  {
+    PipeWriter endless("", std::string(4096, 'x'), -1);
+    EXPECT_EQ(error_of([&] { read_text_file(endless.path(), "a CSV file", 1 << 20); }),
+              endless.path() + ": more than 1048576 bytes, the most an input may have");
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "ird-text-test";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(error_of([&] { read_text_file(dir.string(), "a CSV file"); }),
+            dir.string() + ": is a directory, expected a CSV file");
+  std::ofstream(dir / "big.csv") << std::string(2000, 'x');
+  EXPECT_EQ(error_of([&] { read_text_file((dir / "big.csv").string(), "a CSV file", 1000); }),
+            (dir / "big.csv").string() + ": more than 1000 bytes, the most an input may have");
+  EXPECT_EQ(read_text_file((dir / "big.csv").string(), "a CSV file").size(), 2000u);
+  std::ofstream(dir / "nul.csv", std::ios::binary) << std::string("a,b\n1,") << '\0' << "2\n";
+  EXPECT_EQ(error_of([&] { read_text_file((dir / "nul.csv").string(), "a CSV file"); }),
+            (dir / "nul.csv").string() + ": a NUL byte at byte 6, expected a CSV file (text)");
+  EXPECT_NE(error_of([&] { read_text_file((dir / "missing.csv").string(), "a CSV file"); }).find("cannot open"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(JsonFiles, ARegularFileOverTheLimitIsRefusedBeforeReading) {
