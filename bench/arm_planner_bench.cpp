@@ -26,16 +26,18 @@ void BM_ArmPlan(benchmark::State& state) {
   Vector theta(4);
   theta << -0.5, -0.3, -0.6, -0.2;
   int converged = 0, plans = 0;
-  double objective = 0;
+  double objective = 0, swept = 0;
   for (auto _ : state) {
     arm::ArmPlan p = arm::plan_trajectory(kin, env.scene(), theta, o);
     converged += p.summary.status == arm::PlannerSummary::Status::kConverged;
     objective = p.summary.objective;
+    swept = p.summary.min_swept_clearance;
     ++plans;
     benchmark::DoNotOptimize(p.features);
   }
   state.counters["converged_fraction"] = plans ? double(converged) / plans : 0.0;
   state.counters["objective"] = objective;
+  state.counters["min_swept_clearance"] = swept;
   state.SetLabel(labels[state.range(0)]);
 }
 BENCHMARK(BM_ArmPlan)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(3)->ReportAggregatesOnly(true);
@@ -51,7 +53,7 @@ void BM_ArmPlanSurvey(benchmark::State& state) {
   for (auto _ : state) {
     Rng rng(5);
     std::uniform_real_distribution<double> u(-1, 1);
-    int n = 50, sco_conv = 0, nlp_conv = 0, worse = 0, worse_big = 0, better = 0;
+    int n = 50, sco_conv = 0, nlp_conv = 0, worse = 0, worse_big = 0, better = 0, sco_infeasible = 0, nlp_infeasible = 0;
     double sco_viol = 0, nlp_viol = 0, diff = 0, sco_s = 0, nlp_s = 0;
     for (int i = 0; i < n; ++i) {
       arm::Scene s = arm::random_scene(rng, "r", kin);
@@ -59,6 +61,8 @@ void BM_ArmPlanSurvey(benchmark::State& state) {
       for (int d = 0; d < 4; ++d) theta[d] = u(rng);
       arm::ArmPlan a = arm::plan_trajectory(kin, s, theta, sco), b = arm::plan_trajectory(kin, s, theta, nlp);
       sco_conv += a.summary.status == arm::PlannerSummary::Status::kConverged;
+      sco_infeasible += a.summary.status == arm::PlannerSummary::Status::kInfeasible;
+      nlp_infeasible += b.summary.status == arm::PlannerSummary::Status::kInfeasible;
       nlp_conv += b.summary.status == arm::PlannerSummary::Status::kConverged;
       sco_viol = std::max(sco_viol, a.summary.max_violation);
       nlp_viol = std::max(nlp_viol, b.summary.max_violation);
@@ -68,6 +72,8 @@ void BM_ArmPlanSurvey(benchmark::State& state) {
       sco_s += a.summary.seconds / n, nlp_s += b.summary.seconds / n;
     }
     state.counters["sco_converged"] = sco_conv;
+    state.counters["sco_infeasible"] = sco_infeasible;  // swept rows violated or a collision at 40 sub-steps
+    state.counters["nlp_infeasible"] = nlp_infeasible;
     state.counters["nlp_converged"] = nlp_conv;
     state.counters["sco_max_violation"] = sco_viol;
     state.counters["nlp_max_violation"] = nlp_viol;

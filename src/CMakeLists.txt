@@ -93,6 +93,7 @@ ird_add_layer(ird_arm arm
   arm/kinematics.cpp
   arm/scene.cpp
   arm/scene_io.cpp
+  arm/collision.cpp
   arm/features.cpp
   arm/block_qp.cpp
   ${ird_arm_ipopt_sources}

@@ -153,6 +153,8 @@ json ArmDomain::to_json() const {
             {"margin", p.margin},
             {"solver_tolerance", p.solver_tolerance},
             {"restarts", p.restarts},
+            {"infeasible_restarts", p.infeasible_restarts},
+            {"collision_substeps", p.collision_substeps},
             {"exploration_starts", p.exploration_starts},
             {"restart_noise", p.restart_noise},
             {"seed", p.seed},
@@ -184,6 +186,8 @@ ArmSpec ArmDomain::parse_spec(const json& j, const std::string& where) {
     p.margin = pr.number("margin", p.margin);
     p.solver_tolerance = pr.number("solver_tolerance", p.solver_tolerance);
     p.restarts = static_cast<int>(pr.integer("restarts", p.restarts, 0, 1000));
+    p.infeasible_restarts = static_cast<int>(pr.integer("infeasible_restarts", p.infeasible_restarts, 0, 100));
+    p.collision_substeps = static_cast<int>(pr.integer("collision_substeps", p.collision_substeps, 1, 100));
     p.exploration_starts = static_cast<int>(pr.integer("exploration_starts", p.exploration_starts, 0, 100));
     p.restart_noise = pr.number("restart_noise", p.restart_noise);
     p.seed = static_cast<std::uint64_t>(pr.integer("seed", static_cast<long>(p.seed), 0, std::numeric_limits<long>::max()));

@@ -4,7 +4,8 @@
 //   Q Δv − Gᵀ Δy = −r_d,  G Δv − Δw = −r_p,  Y Δw + W Δy = −r_c
 // reduces with D = Y W⁻¹ to (Q + Gᵀ D G) Δv = −r_d − Gᵀ W⁻¹ (r_c + Y r_p); the s block of that
 // matrix is diagonal, and eliminating it leaves H + D_lower + D_upper + Σ_r e_r a_r a_rᵀ with
-// e_r = D_row D_s / (D_row + D_s), block tridiagonal like H.
+// e_r = D_row D_s / (D_row + D_s), block tridiagonal like H (a row spanning blocks i, i+1 adds
+// to both diagonal blocks and to the sub-diagonal block between them).
 #include "ird/arm/block_qp.hpp"
 
 #include <Eigen/Cholesky>
@@ -30,7 +31,8 @@ void BlockQp::validate() const {
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const Row& row = rows[r];
     if (row.block < 0 || row.block >= nb) fail("rows[" + std::to_string(r) + "].block: out of range");
-    if (!row.a.allFinite() || !std::isfinite(row.b)) fail("rows[" + std::to_string(r) + "]: expected finite a and b");
+    if (row.spans_next && row.block + 1 >= nb) fail("rows[" + std::to_string(r) + "].spans_next: no next block");
+    if (!row.a.allFinite() || !row.next.allFinite() || !std::isfinite(row.b)) fail("rows[" + std::to_string(r) + "]: expected finite a and b");
     if (!(row.penalty > 0) || !std::isfinite(row.penalty)) fail("rows[" + std::to_string(r) + "].penalty: expected > 0");
   }
 }
@@ -54,7 +56,7 @@ void BlockQp::hessian_times(const Vector& x, Vector& out) const {
 
 double BlockQp::objective(const Vector& x) const {
   double f = 0.5 * x.dot(hessian_times(x)) + g.dot(x);
-  for (const Row& r : rows) f += r.penalty * std::max(0.0, r.b - r.a.dot(x.segment<kDof>(r.block * kDof)));
+  for (const Row& r : rows) f += r.penalty * std::max(0.0, r.b - r.dot(x));
   return f;
 }
 
@@ -93,11 +95,19 @@ bool BlockQpSolver::factor(const BlockQp& qp) {
     chol_[i] = qp.diagonal[i];
     for (int j = 0; j < kDof; ++j) chol_[i](j, j) += d_[2 * m + i * kDof + j] + d_[2 * m + n + i * kDof + j];
   }
-  for (int r = 0; r < m; ++r) chol_[qp.rows[r].block].noalias() += e_[r] * qp.rows[r].a * qp.rows[r].a.transpose();
-  // Block Cholesky: L_0 L_0ᵀ = K_0; B_i = H_{i,i−1} L_{i−1}^{−T}; L_i L_iᵀ = K_i − B_i B_iᵀ.
+  below_.assign(qp.below.begin(), qp.below.end());
+  for (int r = 0; r < m; ++r) {
+    const BlockQp::Row& row = qp.rows[r];
+    chol_[row.block].noalias() += e_[r] * row.a * row.a.transpose();
+    if (row.spans_next) {
+      chol_[row.block + 1].noalias() += e_[r] * row.next * row.next.transpose();
+      below_[row.block].noalias() += e_[r] * row.next * row.a.transpose();
+    }
+  }
+  // Block Cholesky: L_0 L_0ᵀ = K_0; B_i = K_{i,i−1} L_{i−1}^{−T}; L_i L_iᵀ = K_i − B_i B_iᵀ.
   for (int i = 0; i < nb; ++i) {
     if (i > 0) {
-      coupling_[i] = chol_[i - 1].triangularView<Eigen::Lower>().solve(qp.below[i - 1].transpose()).transpose();
+      coupling_[i] = chol_[i - 1].triangularView<Eigen::Lower>().solve(below_[i - 1].transpose()).transpose();
       chol_[i].noalias() -= coupling_[i] * coupling_[i].transpose();
     }
     Eigen::LLT<Block> llt(chol_[i]);
@@ -130,7 +140,7 @@ BlockQpSummary BlockQpSolver::solve(const BlockQp& qp, Vector& x_out, Vector* ro
 
   // G v − h for the current (x, s), into out (K).
   auto constraint_values = [&](const Vector& x, const Vector& s, Vector& out) {
-    for (int r = 0; r < m; ++r) out[r] = rows[r].a.dot(x.segment<kDof>(rows[r].block * kDof)) + s[r] - rows[r].b;
+    for (int r = 0; r < m; ++r) out[r] = rows[r].dot(x) + s[r] - rows[r].b;
     out.segment(m, m) = s;
     out.segment(2 * m, n) = x - qp.lower;
     out.segment(2 * m + n, n) = qp.upper - x;
@@ -138,7 +148,7 @@ BlockQpSummary BlockQpSolver::solve(const BlockQp& qp, Vector& x_out, Vector* ro
   // Gᵀ y into (gx, gs).
   auto transpose_times = [&](const Vector& y, Vector& gx, Vector& gs) {
     gx = y.segment(2 * m, n) - y.segment(2 * m + n, n);
-    for (int r = 0; r < m; ++r) gx.segment<kDof>(rows[r].block * kDof) += y[r] * rows[r].a;
+    for (int r = 0; r < m; ++r) rows[r].add_to(gx, y[r]);
     gs = y.head(m) + y.segment(m, m);
   };
 
@@ -149,7 +159,7 @@ BlockQpSummary BlockQpSolver::solve(const BlockQp& qp, Vector& x_out, Vector* ro
   if (x_out.size() == n && x_out.allFinite()) x_ = x_out.cwiseMax(qp.lower).cwiseMin(qp.upper);
   else x_ = 0.5 * (qp.lower + qp.upper);
   s_.resize(m);
-  for (int r = 0; r < m; ++r) s_[r] = std::max(0.0, rows[r].b - rows[r].a.dot(x_.segment<kDof>(rows[r].block * kDof)));
+  for (int r = 0; r < m; ++r) s_[r] = std::max(0.0, rows[r].b - rows[r].dot(x_));
   w_.resize(K);
   y_.resize(K);
   constraint_values(x_, s_, w_);
@@ -177,14 +187,14 @@ BlockQpSummary BlockQpSolver::solve(const BlockQp& qp, Vector& x_out, Vector* ro
     dx_ = rhs_x_;
     for (int r = 0; r < m; ++r) {
       const double dsum = d_[r] + d_[m + r];
-      dx_.segment<kDof>(rows[r].block * kDof) -= (d_[r] * rhs_s_[r] / dsum) * rows[r].a;
+      rows[r].add_to(dx_, -(d_[r] * rhs_s_[r] / dsum));
     }
     back_solve(dx_);
     ds_.resize(m);
     for (int r = 0; r < m; ++r)
-      ds_[r] = (rhs_s_[r] - d_[r] * rows[r].a.dot(dx_.segment<kDof>(rows[r].block * kDof))) / (d_[r] + d_[m + r]);
+      ds_[r] = (rhs_s_[r] - d_[r] * rows[r].dot(dx_)) / (d_[r] + d_[m + r]);
     // Δw = G Δv + r_p, Δy = −W⁻¹ (r_c + Y Δw).
-    for (int r = 0; r < m; ++r) dw[r] = rows[r].a.dot(dx_.segment<kDof>(rows[r].block * kDof)) + ds_[r];
+    for (int r = 0; r < m; ++r) dw[r] = rows[r].dot(dx_) + ds_[r];
     dw.segment(m, m) = ds_;
     dw.segment(2 * m, n) = dx_;
     dw.segment(2 * m + n, n) = -dx_;

@@ -37,6 +37,7 @@ class QpTnlp : public detail::CountingTnlp {
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = n_ + m_, m = m_, nnz_jac = m_ * (kDof + 1), style = C_STYLE;
+    for (const auto& r : qp_.rows) nnz_jac += r.spans_next ? kDof : 0;
     nnz_h = qp_.blocks() * kDof * (kDof + 1) / 2 + (qp_.blocks() - 1) * kDof * kDof;  // lower triangle
     return true;
   }
@@ -51,8 +52,7 @@ class QpTnlp : public detail::CountingTnlp {
     for (int i = 0; i < n_; ++i) x[i] = x0_.size() == n_ ? std::clamp(x0_[i], qp_.lower[i], qp_.upper[i]) : 0.5 * (qp_.lower[i] + qp_.upper[i]);
     for (int r = 0; r < m_; ++r) {
       const auto& row = qp_.rows[r];
-      double lin = 0;
-      for (int j = 0; j < kDof; ++j) lin += row.a[j] * x[row.block * kDof + j];
+      const double lin = row.dot(Eigen::Map<const Vector>(x, n_));
       x[n_ + r] = std::max(0.0, row.b - lin) + 1e-3;
     }
     return true;
@@ -72,7 +72,7 @@ class QpTnlp : public detail::CountingTnlp {
   bool eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Index, Ipopt::Number* g) override {
     for (int r = 0; r < m_; ++r) {
       const auto& row = qp_.rows[r];
-      g[r] = z[n_ + r] + row.a.dot(Eigen::Map<const Config>(z + row.block * kDof));
+      g[r] = z[n_ + r] + row.dot(Eigen::Map<const Vector>(z, n_));
     }
     return true;
   }
@@ -83,6 +83,10 @@ class QpTnlp : public detail::CountingTnlp {
       for (int j = 0; j < kDof; ++j, ++k) {
         if (row) row[k] = r, col[k] = rr.block * kDof + j;
         else v[k] = rr.a[j];
+      }
+      for (int j = 0; rr.spans_next && j < kDof; ++j, ++k) {
+        if (row) row[k] = r, col[k] = (rr.block + 1) * kDof + j;
+        else v[k] = rr.next[j];
       }
       if (row) row[k] = r, col[k] = n_ + r;
       else v[k] = 1.0;

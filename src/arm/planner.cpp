@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "ird/arm/block_qp.hpp"
+#include "ird/arm/collision.hpp"
 #include "ird/config.hpp"
 
 #if IRD_HAVE_IPOPT
@@ -35,6 +36,8 @@ bool PlannerOptions::IsValid(std::string* error) const {
   if (restarts < 0 || restarts > 1000) return fail("restarts: expected 0..1000");
   if (exploration_starts < 0 || exploration_starts > 10) return fail("exploration_starts: expected 0..10");
   if (!(restart_noise >= 0) || !std::isfinite(restart_noise)) return fail("restart_noise: expected >= 0");
+  if (infeasible_restarts < 0 || infeasible_restarts > 100) return fail("infeasible_restarts: expected 0..100");
+  if (collision_substeps < 1 || collision_substeps > 100) return fail("collision_substeps: expected 1..100");
   if (!(features.sigma_head > 0 && features.sigma_torso > 0 && features.sigma_vase > 0))
     return fail("features.sigma_*: expected > 0");
   if (!IRD_HAVE_IPOPT && method == Method::kNlp)
@@ -150,89 +153,143 @@ class Problem {
   PointJacobian jac_;
 };
 
-// Sequential convex optimisation (TrajOpt) with a second-order convex model. Constraint rows
-// are (interior waypoint, capsule, object) pairs; only pairs closer than margin +
-// check_distance enter a subproblem (TrajOpt's d_check), while the merit counts every pair.
+// Sequential convex optimisation (TrajOpt) with a second-order convex model and continuous
+// collision constraints. The arm moves between waypoints by linear interpolation in joint
+// space; a constraint row is a (segment, check) pair whose value is the smallest clearance of
+// that check over the segment's sub-steps s = j/K (collision.hpp's checks: objects, base, self).
+// Its gradient is the clearance's at the minimising sub-step q(s*) = (1 − s*) q_t + s* q_{t+1},
+// shared (1 − s*) : s* between the two waypoints (the derivative of the minimum where the
+// minimiser is unique). Only rows closer than margin + check_distance enter a subproblem
+// (TrajOpt's d_check); the merit counts every row.
 struct PairEvaluation {
   double smooth = 0;                // Σ |q_{t+1} − q_t|²
   FeatureVec phi;                   // Σ_t φ(q_t)
   double reward = 0;                // θ·φ
   VectorXd reward_grad;             // d(θ·φ)/dx
   std::vector<Block> reward_curv;   // per interior waypoint: PSD part of the Lagrangian's curvature
-  std::vector<double> clearance;    // per pair: (t − 1)·kPairs + capsule·kNumObjects + object
-  std::vector<Config> clearance_grad;  // per pair, filled for pairs within the check distance
-  double violation_sum = 0;         // Σ over pairs of max(0, margin − clearance)
+  std::vector<double> clearance;    // per row (segment · checks + check): smallest over the sub-steps
+  std::vector<int> where;           // per row: the minimising sub-step j (0..K)
+  std::vector<Config> clearance_grad;  // per row within the check distance: ∇_q clearance at q(s*)
+  double violation_sum = 0;         // Σ over rows of max(0, target − clearance)
   double max_violation = 0;
+  int worst_row = -1;               // the row of max_violation
 };
-
-constexpr int kPairs = kNumCapsules * kNumObjects;
 
 class ScoModel {
  public:
   ScoModel(const Problem& p, const JacoKinematics& kin, const Scene& scene, const Vector& theta)
-      : p_(p), kin_(kin), scene_(scene), theta_(theta), o_(p.options()), interior_(p.options().waypoints - 2) {}
+      : p_(p), kin_(kin), scene_(scene), theta_(theta), o_(p.options()), interior_(p.options().waypoints - 2),
+        checks_(collision_checks()), C_(static_cast<int>(checks_.size())), K_(p.options().collision_substeps) {
+    // The fixed endpoints' own clearances: rows of the first and last segment ask no more than
+    // the endpoint has (a scene's start may be nearer an object than the margin).
+    KinematicsData d;
+    start_clear_.resize(C_), goal_clear_.resize(C_);
+    kin_.forward(scene_.start, d);
+    for (int c = 0; c < C_; ++c) start_clear_[c] = check_clearance(kin_, d, scene_, checks_[c], nullptr, jac_);
+    kin_.forward(scene_.goal, d);
+    for (int c = 0; c < C_; ++c) goal_clear_[c] = check_clearance(kin_, d, scene_, checks_[c], nullptr, jac_);
+  }
 
-  // Values at x; with `model`, also the gradients of the reward and of the pairs within the
+  int segments() const { return o_.waypoints - 1; }
+  int checks() const { return C_; }
+  const CollisionCheck& check(int c) const { return checks_[c]; }
+
+  // The clearance a row must keep: the margin, or less next to a fixed endpoint that has less.
+  double target(std::size_t k) const {
+    const int t = static_cast<int>(k) / C_, c = static_cast<int>(k) % C_;
+    double b = o_.margin;
+    if (t == 0) b = std::min(b, start_clear_[c]);
+    if (t == segments() - 1) b = std::min(b, goal_clear_[c]);
+    return b;
+  }
+
+  // Values at x; with `model`, also the gradients of the reward and of the rows within the
   // check distance, and the reward's convexified curvature.
   void evaluate(const VectorXd& x, bool model, const std::vector<double>* multipliers, PairEvaluation& e) {
-    const int T = o_.waypoints;
+    const int T = o_.waypoints, S = segments();
     e.smooth = 0;
     for (int t = 0; t + 1 < T; ++t) e.smooth += (p_.waypoint(x, t + 1) - p_.waypoint(x, t)).squaredNorm();
     e.phi.setZero();
-    e.clearance.resize(static_cast<std::size_t>(interior_) * kPairs);
     if (model) {
       e.reward_grad.setZero(interior_ * kDof);
       e.reward_curv.resize(interior_);
-      e.clearance_grad.resize(e.clearance.size());
     }
-    e.violation_sum = e.max_violation = 0;
     FeatureVec phi;
     FeatureJacobian dphi;
     for (int t = 0; t < T; ++t) {
-      const Config q = p_.waypoint(x, t);
-      kin_.forward(q, data_);
+      kin_.forward(p_.waypoint(x, t), data_);
       const bool interior = t > 0 && t < T - 1;
       waypoint_features(kin_, scene_, o_.features, data_, phi, model && interior ? &dphi : nullptr);
       e.phi += phi;
-      if (!interior) continue;
-      const int a = t - 1;
-      // Clearance of every capsule from every object, with gradients for the near pairs.
-      for (int c = 0; c < kNumCapsules; ++c) {
-        const LinkCapsule& cap = kin_.capsules()[c];
-        const Eigen::Isometry3d& f = data_.frame[cap.frame];
-        for (int obj = 0; obj < kNumObjects; ++obj) {
-          Vec3 on_link, on_object;
-          const double d = pair_clearance(f * cap.a, f * cap.b, cap.radius, static_cast<Object>(obj), on_link, on_object);
-          const std::size_t k = static_cast<std::size_t>(a) * kPairs + c * kNumObjects + obj;
-          e.clearance[k] = d;
-          const double v = std::max(0.0, o_.margin - d);
-          e.violation_sum += v;
-          e.max_violation = std::max(e.max_violation, v);
-          if (model && d < o_.margin + o_.check_distance) {
-            Vec3 dir = on_link - on_object;
-            double len = dir.norm();
-            // Degenerate witness (core contact): push up out of the table, else away from the object.
-            if (len < 1e-12) dir = Vec3::UnitZ(), len = 1;
-            kin_.point_jacobian(data_, cap.frame, on_link, jac_);
-            e.clearance_grad[k] = ((dir / len).transpose() * jac_).transpose();
-          }
-        }
+      if (model && interior) e.reward_grad.segment<kDof>((t - 1) * kDof) = dphi.transpose() * theta_;
+    }
+    e.reward = theta_.dot(e.phi);
+    // Kinematics at every sub-step (u = t·K + j; u = t·K is waypoint t), clearances of every
+    // check there (the fixed endpoints' sub-steps are never a row's minimum, so skipped).
+    const int U = S * K_ + 1;
+    samples_.resize(U);
+    sample_clear_.resize(static_cast<std::size_t>(U) * C_);
+    for (int u = 1; u < U - 1; ++u) {
+      const int t = u / K_, j = u % K_;
+      const double s = double(j) / K_;
+      const Config q = j == 0 ? p_.waypoint(x, t) : Config((1 - s) * p_.waypoint(x, t) + s * p_.waypoint(x, t + 1));
+      kin_.forward(q, samples_[u]);
+      // Beyond the check distance a lower bound stands in for the clearance: such a row is
+      // neither violated nor in the subproblem either way.
+      for (int c = 0; c < C_; ++c) {
+        double& d = sample_clear_[static_cast<std::size_t>(u) * C_ + c];
+        d = check_lower_bound(kin_, samples_[u], scene_, checks_[c]);
+        if (d < o_.margin + o_.check_distance) d = check_clearance(kin_, samples_[u], scene_, checks_[c], nullptr, jac_);
       }
-      if (!model) continue;
-      // Curvature of the Lagrangian −θ·φ_t − Σ λ_k clearance_k at this waypoint (λ the last
-      // subproblem's multipliers of its pairs) by forward differences of the analytic
-      // gradients, symmetrised and projected on the positive semidefinite cone.
-      const Config grad = dphi.transpose() * theta_;
-      e.reward_grad.segment<kDof>(a * kDof) = grad;
-      const std::size_t first = static_cast<std::size_t>(a) * kPairs;
-      Config lagrangian_grad = -grad;
+    }
+    const std::size_t R = static_cast<std::size_t>(S) * C_;
+    e.clearance.resize(R);
+    e.where.resize(R);
+    if (model) e.clearance_grad.resize(R);
+    e.violation_sum = e.max_violation = 0;
+    e.worst_row = -1;
+    for (int t = 0; t < S; ++t)
+      for (int c = 0; c < C_; ++c) {
+        const int j0 = t == 0 ? 1 : 0, j1 = t == S - 1 ? K_ - 1 : K_;
+        double best = std::numeric_limits<double>::infinity();
+        int best_j = j0;
+        for (int j = j0; j <= j1; ++j) {
+          const double d = sample_clear_[static_cast<std::size_t>(t * K_ + j) * C_ + c];
+          if (d < best) best = d, best_j = j;
+        }
+        const std::size_t k = static_cast<std::size_t>(t) * C_ + c;
+        e.clearance[k] = best;
+        e.where[k] = best_j;
+        const double v = std::max(0.0, target(k) - best);
+        e.violation_sum += v;
+        if (v > e.max_violation) e.max_violation = v, e.worst_row = static_cast<int>(k);
+        if (model && best < o_.margin + o_.check_distance)
+          check_clearance(kin_, samples_[t * K_ + best_j], scene_, checks_[c], &e.clearance_grad[k], jac_);
+      }
+    if (!model) return;
+    // Curvature of the Lagrangian −θ·φ_t − Σ λ_k clearance_k at each interior waypoint (λ the
+    // last subproblem's multipliers of the rows whose minimum lies on that waypoint) by forward
+    // differences of the analytic gradients, symmetrised and projected on the positive
+    // semidefinite cone. Rows whose minimum lies between waypoints add no curvature.
+    for (int t = 1; t < T - 1; ++t) {
+      const int a = t - 1;
+      const Config q = p_.waypoint(x, t);
+      const Config grad = e.reward_grad.segment<kDof>(a * kDof);
       active_.clear();
       if (multipliers)
-        for (int k = 0; k < kPairs; ++k)
-          if ((*multipliers)[first + k] > 0 && e.clearance[first + k] < o_.margin + o_.check_distance) {
-            active_.push_back(k);
-            lagrangian_grad -= (*multipliers)[first + k] * e.clearance_grad[first + k];
-          }
+        for (int c = 0; c < C_; ++c) {
+          double lambda = 0;
+          const std::size_t before = static_cast<std::size_t>(t - 1) * C_ + c, after = static_cast<std::size_t>(t) * C_ + c;
+          if (e.where[before] == K_ && e.clearance[before] < o_.margin + o_.check_distance) lambda += (*multipliers)[before];
+          if (e.where[after] == 0 && e.clearance[after] < o_.margin + o_.check_distance) lambda += (*multipliers)[after];
+          if (lambda > 0) active_.emplace_back(c, lambda);
+        }
+      Config lagrangian_grad = -grad;
+      for (const auto& [c, lambda] : active_) {
+        Config g;
+        check_clearance(kin_, samples_[t * K_], scene_, checks_[c], &g, jac_);
+        lagrangian_grad -= lambda * g;
+      }
       Block hess;
       for (int j = 0; j < kDof; ++j) {
         Config qh = q;
@@ -241,59 +298,28 @@ class ScoModel {
         FeatureVec phi_h;
         waypoint_features(kin_, scene_, o_.features, data_, phi_h, &dphi);
         Config gh = -(dphi.transpose() * theta_);
-        for (int k : active_) gh -= (*multipliers)[first + k] * pair_gradient(k);
+        for (const auto& [c, lambda] : active_) {
+          Config g;
+          check_clearance(kin_, data_, scene_, checks_[c], &g, jac_);
+          gh -= lambda * g;
+        }
         hess.col(j) = (gh - lagrangian_grad) / kCurvatureStep;
       }
       hess = 0.5 * (hess + hess.transpose()).eval();
       eig_.computeDirect(hess);
       e.reward_curv[a] = eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(0.0).asDiagonal() * eig_.eigenvectors().transpose();
     }
-    e.reward = theta_.dot(e.phi);
   }
 
   double merit(const PairEvaluation& e, double mu) const {
     return o_.smoothness_weight * e.smooth - e.reward + mu * e.violation_sum;
   }
 
-  // clearance() for a capsule (world segment a–b) and an object, with a shortcut for the
-  // common case of a segment wholly above the table top and inside its footprint, where the
-  // signed distance to the box is the height above the top, smallest at the lower end (the
-  // end clearance() picks too: its search ends with both ends, the start winning ties).
-  double pair_clearance(const Vec3& a, const Vec3& b, double r, Object obj, Vec3& on_link, Vec3& on_object) const {
-    if (obj == kTable) {
-      const AlignedBox& box = scene_.table;
-      const double top = box.top();
-      auto above = [&](const Vec3& p) {
-        return p.z() >= top && std::abs(p.x() - box.center.x()) <= box.half_extent.x() &&
-               std::abs(p.y() - box.center.y()) <= box.half_extent.y();
-      };
-      if (above(a) && above(b)) {
-        on_link = a.z() <= b.z() ? a : b;
-        on_object = Vec3(on_link.x(), on_link.y(), top);
-        return (on_link.z() - top) - r;
-      }
-    }
-    return arm::clearance(a, b, r, scene_, obj, &on_link, &on_object);
-  }
-
-  // Gradient of pair k's clearance (k = capsule·kNumObjects + object) at the configuration in data_.
-  Config pair_gradient(int k) {
-    const LinkCapsule& cap = kin_.capsules()[k / kNumObjects];
-    const Eigen::Isometry3d& f = data_.frame[cap.frame];
-    Vec3 on_link, on_object;
-    pair_clearance(f * cap.a, f * cap.b, cap.radius, static_cast<Object>(k % kNumObjects), on_link, on_object);
-    Vec3 dir = on_link - on_object;
-    double len = dir.norm();
-    if (len < 1e-12) dir = Vec3::UnitZ(), len = 1;
-    kin_.point_jacobian(data_, cap.frame, on_link, jac_);
-    return ((dir / len).transpose() * jac_).transpose();
-  }
-
   // The convex subproblem in the step d = x' − x: smoothness exactly, −θ·φ to second order
-  // (convexified), the near pairs linearised as ℓ1 hinges μ·max(0, margin − c − ∇c·d), and the
-  // box |d|∞ ≤ trust within the joint limits.
+  // (convexified), the near rows linearised as ℓ1 hinges μ·max(0, target − c − ∇c·d) over the
+  // one or two interior waypoints of their segment, and the box |d|∞ ≤ trust within the limits.
   void build(const VectorXd& x, const PairEvaluation& e, double mu, double trust, BlockQp& qp) const {
-    const int N = interior_, n = N * kDof;
+    const int N = interior_, n = N * kDof, T = o_.waypoints;
     const double cs = o_.smoothness_weight;
     qp.diagonal.resize(N);
     qp.below.assign(std::max(0, N - 1), Block(-2 * cs * Block::Identity()));
@@ -314,10 +340,18 @@ class ScoModel {
     rows_pair_.clear();
     for (std::size_t k = 0; k < e.clearance.size(); ++k)
       if (e.clearance[k] < o_.margin + o_.check_distance) {
+        const int t = static_cast<int>(k) / C_;
+        const double s = double(e.where[k]) / K_;
+        const Config& g = e.clearance_grad[k];
         BlockQp::Row r;
-        r.block = static_cast<int>(k / kPairs);
-        r.a = e.clearance_grad[k];
-        r.b = o_.margin - e.clearance[k];
+        if (t == 0) {  // waypoint 0 is fixed
+          r.block = 0, r.a = s * g;
+        } else if (t + 1 == T - 1) {  // the last waypoint is fixed
+          r.block = t - 1, r.a = (1 - s) * g;
+        } else {
+          r.block = t - 1, r.a = (1 - s) * g, r.next = s * g, r.spans_next = true;
+        }
+        r.b = target(k) - e.clearance[k];
         r.penalty = mu;
         qp.rows.push_back(r);
         rows_pair_.push_back(k);
@@ -326,7 +360,7 @@ class ScoModel {
 
   std::size_t row_pair(std::size_t r) const { return rows_pair_[r]; }
 
-  // The rows' multipliers of the subproblem last built, spread over all pairs (0 elsewhere).
+  // The rows' multipliers of the subproblem last built, spread over all rows (0 elsewhere).
   void multipliers(const BlockQp& qp, const VectorXd& row_y, const PairEvaluation& e, std::vector<double>& pair_y) const {
     pair_y.assign(e.clearance.size(), 0.0);
     for (std::size_t r = 0; r < qp.rows.size() && static_cast<Eigen::Index>(r) < row_y.size(); ++r)
@@ -341,11 +375,16 @@ class ScoModel {
   const Vector& theta_;
   const PlannerOptions& o_;
   const int interior_;
+  const std::vector<CollisionCheck>& checks_;
+  const int C_, K_;
+  std::vector<double> start_clear_, goal_clear_;
   KinematicsData data_;
+  std::vector<KinematicsData> samples_;
+  std::vector<double> sample_clear_;
   PointJacobian jac_;
   Eigen::SelfAdjointEigenSolver<Block> eig_;
-  std::vector<int> active_;
-  mutable std::vector<std::size_t> rows_pair_;  // pair of each row of the last build
+  std::vector<std::pair<int, double>> active_;
+  mutable std::vector<std::size_t> rows_pair_;  // row of each QP row of the last build
 };
 
 
@@ -435,7 +474,12 @@ class WholeProblem : public detail::CountingTnlp {
 
 struct Attempt {
   VectorXd x;
-  Evaluation eval;
+  Evaluation eval;       // features and smoothness at the waypoints
+  double max_violation = 0;  // of the swept constraints (ScoModel), for either method
+  int worst_row = -1;
+  // The dense check (kDenseSubsteps), run where the swept constraints hold.
+  SweepMinimum dense{-std::numeric_limits<double>::infinity(), 0, 0, 0};
+  double clearance = -std::numeric_limits<double>::infinity();
   int iterations = 0;
   bool converged = false;
 };
@@ -514,8 +558,7 @@ Attempt optimise_sco(Problem& p, ScoModel& model, VectorXd x, BlockQpSolver& sol
             const VectorXd first_y = row_y;
             for (std::size_t r = 0; r < qp.rows.size(); ++r) {
               const std::size_t k = model.row_pair(r);
-              const int blk = qp.rows[r].block;
-              qp.rows[r].b -= trial.clearance[k] - e.clearance[k] - qp.rows[r].a.dot(d.segment<kDof>(blk * kDof));
+              qp.rows[r].b -= trial.clearance[k] - e.clearance[k] - qp.rows[r].dot(d);
             }
             VectorXd d2 = d;
             const BlockQpSummary s2 = o.qp_solver == PlannerOptions::QpSolver::kInteriorPoint
@@ -564,12 +607,21 @@ Attempt optimise_sco(Problem& p, ScoModel& model, VectorXd x, BlockQpSolver& sol
 
 ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
                         const PlannerOptions& options) {
+  return plan_trajectory(kin, scene, theta, options, {});
+}
+
+ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                        const PlannerOptions& options, const std::vector<std::vector<Config>>& warm_starts) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("arm planner options: " + error);
   if (theta.size() != kNumFeatures)
     throw InputError("arm plan: weights: expected " + std::to_string(kNumFeatures) + " weights, got " +
                      std::to_string(theta.size()));
   check_finite(theta, "arm plan: weights");
+  for (std::size_t i = 0; i < warm_starts.size(); ++i)
+    if (static_cast<int>(warm_starts[i].size()) != options.waypoints)
+      throw InputError("arm plan: warm start " + std::to_string(i) + ": expected " + std::to_string(options.waypoints) +
+                       " waypoints, got " + std::to_string(warm_starts[i].size()));
   auto start = std::chrono::steady_clock::now();
   Problem problem(kin, scene, theta, options);
   const int T = options.waypoints, n = problem.num_vars();
@@ -578,7 +630,12 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
     out.waypoints = {scene.start, scene.goal};
     out.features = trajectory_features(kin, scene, options.features, out.waypoints);
     out.summary.status = PlannerSummary::Status::kConverged;
-    out.summary.max_violation = std::max(0.0, options.margin - min_clearance(kin, scene, out.waypoints));
+    out.summary.min_swept_clearance = min_swept_clearance(kin, scene, out.waypoints, kDenseSubsteps).clearance;
+    out.summary.max_violation = 0;  // nothing to optimise; only a penetration counts
+    if (out.summary.min_swept_clearance < 0) {
+      out.summary.status = PlannerSummary::Status::kInfeasible;
+      out.summary.message = "the straight segment from start to goal collides";
+    }
     out.summary.objective = options.smoothness_weight * (scene.goal - scene.start).squaredNorm() - theta.dot(Vector(out.features));
     return out;
   }
@@ -610,33 +667,72 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
     for (int i = 0; i < N; ++i) flung.segment<kDof>(i * kDof) = D.row(i).transpose();
   }
   const int total_starts = options.restarts + 1 + explore;
-  for (int r = 0; r < total_starts; ++r) {
+  // Rescue starts: while the best plan is infeasible, up to infeasible_restarts more noisy
+  // straight lines, from their own seeded stream (so they leave the restarts' noise as it was).
+  Rng rescue_rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
+  int rescues = 0;
+  auto feasible = [&](const Attempt& t) { return t.max_violation <= options.constraint_tolerance && t.clearance >= 0; };
+  const int planned = total_starts + static_cast<int>(warm_starts.size());
+  for (int r = 0; r < planned || (rescues < options.infeasible_restarts && !feasible(best)); ++r) {
     VectorXd x0 = line;
-    if (r > options.restarts) {
+    if (r >= total_starts && r < planned) {
+      const auto& w = warm_starts[static_cast<std::size_t>(r - total_starts)];
+      for (int t = 1; t < T - 1; ++t)
+        for (int j = 0; j < kDof; ++j)
+          x0[(t - 1) * kDof + j] = std::clamp(w[t][j], kin.limits().lower[j], kin.limits().upper[j]);
+    } else if (r >= planned) {
+      ++rescues;
+      for (int i = 0; i < n; ++i)
+        x0[i] = std::clamp(x0[i] + noise(rescue_rng), kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
+    } else if (r > options.restarts) {
       x0 = line + double(r - options.restarts) * flung;
       for (int i = 0; i < n; ++i) x0[i] = std::clamp(x0[i], kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
-    }
-    if (r > 0 && r <= options.restarts)
+    } else if (r > 0) {
       for (int i = 0; i < n; ++i)
         x0[i] = std::clamp(x0[i] + noise(rng), kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
+    }
     Attempt a = options.method == PlannerOptions::Method::kNlp ? optimise_nlp(problem, kin, x0)
                                                                  : optimise_sco(problem, model, x0, solver);
     out.summary.iterations += a.iterations;
+    // Every method is judged by the swept constraints (the nlp method optimises waypoints only)
+    // and, where those hold, by the dense check.
+    PairEvaluation swept;
+    model.evaluate(a.x, false, nullptr, swept);
+    a.max_violation = swept.max_violation;
+    a.worst_row = swept.worst_row;
+    if (a.max_violation <= options.constraint_tolerance) {
+      std::vector<Config> w;
+      for (int t = 0; t < T; ++t) w.push_back(problem.waypoint(a.x, t));
+      a.dense = min_swept_clearance(kin, scene, w, kDenseSubsteps);
+      a.clearance = a.dense.clearance;
+    }
     // Keep the best: feasible before infeasible, then the lower objective.
     auto key = [&](const Attempt& t) {
-      bool feasible = t.eval.max_violation <= options.constraint_tolerance;
-      return std::make_pair(!feasible, options.smoothness_weight * t.eval.smooth - t.eval.reward);
+      return std::make_pair(!feasible(t), options.smoothness_weight * t.eval.smooth - t.eval.reward);
     };
     if (!have || key(a) < key(best)) best = std::move(a), have = true;
   }
-  out.summary.restarts_run = options.restarts;
+  out.summary.restarts_run = options.restarts + rescues;
   for (int t = 0; t < T; ++t) out.waypoints.push_back(problem.waypoint(best.x, t));
   out.features = best.eval.phi;
   out.summary.objective = options.smoothness_weight * best.eval.smooth - best.eval.reward;
-  out.summary.max_violation = best.eval.max_violation;
-  if (best.eval.max_violation > options.constraint_tolerance) {
+  out.summary.max_violation = best.max_violation;
+  // The dense check: every check at kDenseSubsteps sub-steps of every segment. The planner's
+  // constraints hold at collision_substeps sub-steps with the margin; a penetration between
+  // them (clearance < 0) makes the plan infeasible whatever the optimiser said.
+  const SweepMinimum& dense = best.dense;
+  out.summary.min_swept_clearance = dense.clearance;
+  if (best.max_violation > options.constraint_tolerance) {
+    const int c = best.worst_row % model.checks(), t = best.worst_row / model.checks();
     out.summary.status = PlannerSummary::Status::kInfeasible;
-    out.summary.message = "clearance constraints still violated after the penalty iterations";
+    out.summary.message = "clearance still violated after the penalty iterations: " +
+                          check_label(model.check(c)) + " between waypoints " + std::to_string(t) + " and " +
+                          std::to_string(t + 1) + " (" + std::to_string(best.max_violation) + " m short of the margin)";
+  } else if (dense.clearance < 0) {
+    out.summary.status = PlannerSummary::Status::kInfeasible;
+    out.summary.message = "collision between sub-steps: " + check_label(collision_checks()[dense.check]) +
+                          " between waypoints " + std::to_string(dense.segment) + " and " +
+                          std::to_string(dense.segment + 1) + " (clearance " + std::to_string(dense.clearance) + " m)";
   } else {
     out.summary.status = best.converged ? PlannerSummary::Status::kConverged : PlannerSummary::Status::kIterationLimit;
   }

@@ -36,6 +36,8 @@ double signed_box_distance(const Vec3& p, const AlignedBox& box, Vec3* witness) 
   return -depth;
 }
 
+}  // namespace
+
 // Closest points of segments p1–q1 and p2–q2 (Ericson, Real-Time Collision Detection, 5.1.9):
 // the clamped solution, with degenerate (point) and parallel segments handled.
 void closest_points_segments(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2, Vec3& c1,
@@ -70,8 +72,6 @@ void closest_points_segments(const Vec3& p1, const Vec3& q1, const Vec3& p2, con
   c1 = p1 + s * d1;
   c2 = p2 + t * d2;
 }
-
-}  // namespace
 
 double distance(const Vec3& p, const AlignedBox& b, Vec3* nearest) {
   // Clamping p into the box gives its nearest point (p itself when inside).
@@ -108,6 +108,20 @@ double clearance(const Vec3& a, const Vec3& b, double r, const Scene& s, Object 
   double d = 0.0;
   switch (o) {
     case kTable: {
+      // A segment wholly above the top within the footprint (the common case): the signed
+      // distance is the height above the top, smallest at the lower end (the end the search
+      // below picks too, the start winning ties).
+      const AlignedBox& box = s.table;
+      auto above = [&](const Vec3& p) {
+        return p.z() > box.top() && std::abs(p.x() - box.center.x()) <= box.half_extent.x() &&
+               std::abs(p.y() - box.center.y()) <= box.half_extent.y();
+      };
+      if (above(a) && above(b)) {
+        link_point = a.z() <= b.z() ? a : b;
+        object_point = Vec3(link_point.x(), link_point.y(), box.top());
+        d = link_point.z() - box.top() - r;
+        break;
+      }
       // Signed distance from a point of the segment to the box is convex along the segment.
       const Vec3 ab = b - a;
       const double t = detail::minimise_convex(

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "convex_search.hpp"
+#include "ird/arm/collision.hpp"
 #include "ird/io/json_reader.hpp"
 
 namespace ird::arm {
@@ -127,12 +128,16 @@ std::optional<Problem> config_problem(const JacoKinematics& kin, const Scene& s,
                      "joint " + std::to_string(j + 1) + " at " + fmt(q[j]) + " rad is outside its limits [" +
                          fmt(lim.lower[j]) + ", " + fmt(lim.upper[j]) + "] rad"};
   // Then every link capsule against every object.
-  int link = 0;
-  Object object = kTable;
-  const double c = configuration_clearance(kin, s, q, &link, &object);
-  if (c < 0.0)
-    return Problem{field, link_label(link) + " collides with " + object_label(object) + " (clearance " + fmt(c) +
-                              " m)"};
+  // Then every collision check: links against objects, the robot's base and each other.
+  int which = 0;
+  const double c = all_checks_clearance(kin, s, q, &which);
+  if (c < 0.0) {
+    const CollisionCheck& k = collision_checks()[which];
+    const std::string what = k.kind == CollisionCheck::Kind::kObject
+                                 ? link_label(k.capsule) + " collides with " + object_label(static_cast<Object>(k.other))
+                                 : check_label(k) + " collide";
+    return Problem{field, what + " (clearance " + fmt(c) + " m)"};
+  }
   return std::nullopt;
 }
 
@@ -255,7 +260,7 @@ std::optional<Config> solve_position_ik(const JacoKinematics& kin, const Scene& 
       }
     // Accept a converged, collision-free solution; keep the one nearest the reference.
     if (damped_least_squares(kin, target, q) > tolerance) continue;
-    if (configuration_clearance(kin, scene, q) < min_clearance) continue;
+    if (all_checks_clearance(kin, scene, q) < min_clearance) continue;
     const double d = (q - reference).norm();
     if (d < best_distance) {
       best_distance = d;

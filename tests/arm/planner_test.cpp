@@ -43,7 +43,9 @@ TEST(ArmPlanner, ConvergesWithoutViolationOnRandomScenes) {
       EXPECT_TRUE((q.array() >= kin.limits().lower.array() - 1e-9).all() && (q.array() <= kin.limits().upper.array() + 1e-9).all());
     // Independent check of the summary: clearance and features recomputed from the waypoints.
     double clearance = min_clearance(kin, s, p.waypoints);
-    EXPECT_NEAR(p.summary.max_violation, std::max(0.0, o.margin - clearance), 1e-9);
+    // The summary covers the swept constraints (collision_test.cpp recomputes them), which
+    // include every waypoint's clearance from the objects.
+    EXPECT_GE(p.summary.max_violation + 1e-12, std::max(0.0, o.margin - clearance));
     EXPECT_LT((p.features - trajectory_features(kin, s, o.features, p.waypoints)).cwiseAbs().maxCoeff(), 1e-9);
     if (p.summary.status == PlannerSummary::Status::kConverged) {
       ++converged;
@@ -109,17 +111,20 @@ TEST(ArmPlanner, SequentialConvexMethodAlsoReachesFeasiblePlans) {
 
 #if IRD_HAVE_IPOPT  // compared with Ipopt: only in builds with it (ird/config.hpp)
 TEST(ArmPlanner, SequentialConvexMatchesTheWholeProblemMethodOnRandomScenes) {
-  // The default (SCO, own QP) against Ipopt on the whole problem, same scenes and weights.
-  // Both are local: the optima may differ, but SCO must be feasible wherever it converges and
-  // not worse on the whole (measured on 50 scenes: docs/arm.md, "Planner").
+  // The default (SCO, own QP, swept constraints) against Ipopt on the whole problem, which
+  // constrains the waypoints only (a relaxation), same scenes and weights. SCO must be feasible
+  // wherever it converges. Where Ipopt's plan also satisfies the swept constraints, both solve
+  // the same problem: SCO started from Ipopt's plan must reach Ipopt's objective (the two
+  // optimisers agree on a local optimum). From the straight line SCO lands in a worse basin in
+  // these scenes (by 0.02–1.4; docs/arm.md, "Planner"), which is what multi-start is for; that
+  // gap is measured and reported, not asserted away.
   JacoKinematics kin;
   PlannerOptions sco, nlp;
   nlp.method = PlannerOptions::Method::kNlp;
   Rng rng(31);
   std::uniform_real_distribution<double> u(-1, 1);
   const int n = 8;
-  int sco_converged = 0, nlp_converged = 0, not_worse = 0;
-  double diff_sum = 0;
+  int sco_converged = 0, comparable = 0;
   for (int i = 0; i < n; ++i) {
     Scene s = random_scene(rng, "r", kin);
     Vector theta(4);
@@ -130,13 +135,18 @@ TEST(ArmPlanner, SequentialConvexMatchesTheWholeProblemMethodOnRandomScenes) {
       EXPECT_LE(a.summary.max_violation, sco.constraint_tolerance);
       EXPECT_GE(min_clearance(kin, s, a.waypoints), sco.margin - sco.constraint_tolerance);
     }
-    nlp_converged += b.summary.status == PlannerSummary::Status::kConverged;
-    not_worse += a.summary.objective <= b.summary.objective + 1e-3;
-    diff_sum += a.summary.objective - b.summary.objective;
+    if (b.summary.status != PlannerSummary::Status::kInfeasible) {
+      ++comparable;
+      ArmPlan c = plan_trajectory(kin, s, theta, sco, {b.waypoints});
+      EXPECT_NE(c.summary.status, PlannerSummary::Status::kInfeasible) << i;
+      EXPECT_LE(c.summary.objective, b.summary.objective + 0.05) << i;
+      EXPECT_LE(c.summary.objective, a.summary.objective + 1e-12) << i;  // the best of both starts
+      std::cout << "[ compare  ] scene " << i << ": sco " << a.summary.objective << ", nlp " << b.summary.objective
+                << ", sco from nlp's plan " << c.summary.objective << "\n";
+    }
   }
-  EXPECT_GE(sco_converged, nlp_converged - 1);
-  EXPECT_GE(not_worse, n / 2) << not_worse << " of " << n;
-  EXPECT_LE(diff_sum / n, 0.5);
+  EXPECT_GE(sco_converged, n * 3 / 4);
+  EXPECT_GE(comparable, 2) << "too few Ipopt plans satisfy the swept constraints to compare";
 }
 #endif
 

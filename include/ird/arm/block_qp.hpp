@@ -1,11 +1,12 @@
 // A convex QP with a block-tridiagonal Hessian (7 × 7 blocks, one per waypoint), box bounds and
-// ℓ1 hinge penalties on rows that each touch one block: TrajOpt's convex subproblem,
-//   minimise   ½ xᵀ H x + gᵀ x + Σ_r μ_r · max(0, b_r − a_rᵀ x_{block(r)})
+// ℓ1 hinge penalties on rows that each touch one block or two consecutive ones (a swept
+// collision between two waypoints): TrajOpt's convex subproblem,
+//   minimise   ½ xᵀ H x + gᵀ x + Σ_r μ_r · max(0, b_r − a_rᵀ x_{block(r)} − n_rᵀ x_{block(r)+1})
 //   subject to lower ≤ x ≤ upper.
 // Solved by a primal-dual interior point method (Mehrotra predictor–corrector) on the slack
 // form (s_r ≥ 0, a_rᵀ x + s_r ≥ b_r). Every Newton system reduces exactly to one
-// block-tridiagonal system in x, factored by block Cholesky in O(N · 7³): the rows only add to
-// the diagonal blocks. Pure Eigen, no global state: safe to call from many threads, each with
+// block-tridiagonal system in x, factored by block Cholesky in O(N · 7³): a row adds to its
+// diagonal blocks and, spanning two, to the sub-diagonal block between them. Pure Eigen, no global state: safe to call from many threads, each with
 // its own solver object.
 #pragma once
 
@@ -23,10 +24,22 @@ using Block = Eigen::Matrix<double, kDof, kDof>;
 /// The QP's data; x has blocks() · 7 entries, block i being entries 7i .. 7i + 6.
 struct BlockQp {
   struct Row {
-    int block = 0;           ///< which block of x the row touches
+    int block = 0;           ///< which block of x the row touches (the first of two)
     Config a = Config::Zero();
-    double b = 0;            ///< the row asks a·x_block ≥ b
+    Config next = Config::Zero();  ///< coefficients on block + 1 when spans_next
+    bool spans_next = false;
+    double b = 0;            ///< the row asks a·x_block (+ next·x_{block+1}) ≥ b
     double penalty = 1;      ///< μ_r > 0: price per unit of violation
+    double dot(const Vector& x) const {
+      double v = a.dot(x.segment<kDof>(block * kDof));
+      if (spans_next) v += next.dot(x.segment<kDof>((block + 1) * kDof));
+      return v;
+    }
+    /// out += scale · (the row's coefficients, spread over x's layout).
+    void add_to(Vector& out, double scale) const {
+      out.segment<kDof>(block * kDof) += scale * a;
+      if (spans_next) out.segment<kDof>((block + 1) * kDof) += scale * next;
+    }
   };
   std::vector<Block> diagonal;   ///< H_ii, N blocks (symmetric; H must be positive semidefinite)
   std::vector<Block> below;      ///< H_{i+1,i}, N − 1 blocks
@@ -79,7 +92,8 @@ class BlockQpSolver {
   // s ≥ 0, x ≥ lower, x ≤ upper (sizes m, m, n, n).
   Vector x_, s_, w_, y_;
   Vector rd_, rp_, rc_, dx_, ds_, dw_, dy_, dw_aff_, dy_aff_, rhs_x_, rhs_s_, d_, e_, t_, hx_;
-  std::vector<Block> chol_, coupling_;  // L_i (lower-triangular) and B_i = H_{i,i−1} L_{i−1}^{−T}
+  std::vector<Block> chol_, coupling_;  // L_i (lower-triangular) and B_i = K_{i,i−1} L_{i−1}^{−T}
+  std::vector<Block> below_;            // K_{i+1,i}: H's plus the two-block rows' terms
 };
 
 #if IRD_HAVE_IPOPT

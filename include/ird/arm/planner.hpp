@@ -27,7 +27,10 @@ struct PlannerOptions {
   Method method = Method::kSco;  ///< measured 15–40× faster than kNlp at similar objectives (docs/arm.md)
   int waypoints = 25;                 ///< T, including both fixed endpoints
   double smoothness_weight = 1.0;     ///< c_s
-  double margin = 0.03;               ///< m: required clearance of every link from every object
+  double margin = 0.03;               ///< m: required clearance of every link from every object, the base and the other links
+  /// K: the swept constraints hold at K equal sub-steps of every segment between waypoints
+  /// (joint-space interpolation); a final dense check at kDenseSubsteps catches what lies between.
+  int collision_substeps = 3;
   double constraint_tolerance = 1e-3; ///< m: a violation below this counts as satisfied
   double initial_penalty = 10.0;      ///< μ at the start
   double penalty_growth = 10.0;       ///< μ ← μ·growth while constraints are violated
@@ -53,6 +56,9 @@ struct PlannerOptions {
   /// smoothness-preconditioned reward gradient there; they find better local optima where the
   /// reward pulls far from the line, at about 2–3× the time each (docs/arm.md).
   int exploration_starts = 0;
+  /// While the best plan is infeasible (a constraint violated or a collision between
+  /// sub-steps), up to this many more starts from noisy straight lines (seeded).
+  int infeasible_restarts = 4;
   double restart_noise = 0.3;         ///< rad: sd of the perturbation of interior waypoints
   std::uint64_t seed = 1;             ///< of the restarts' perturbations
   FeatureParams features;
@@ -60,14 +66,18 @@ struct PlannerOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// Sub-steps per segment of the final dense collision check of every plan.
+inline constexpr int kDenseSubsteps = 40;
+
 struct PlannerSummary {
   enum class Status { kConverged, kIterationLimit, kInfeasible };
   Status status = Status::kIterationLimit;
   int iterations = 0;          ///< convex subproblems solved
   double objective = 0;        ///< c_s·smoothness − θ·φ at the result
-  double max_violation = 0;    ///< m: max(0, margin − clearance) over waypoints, links, objects
+  double max_violation = 0;    ///< m: max(0, margin − clearance) over the swept constraints (segments × sub-steps × checks)
+  double min_swept_clearance = 0;  ///< m: smallest clearance of the dense check (negative: a collision)
   double seconds = 0;
-  int restarts_run = 0;
+  int restarts_run = 0;        ///< restarts plus the rescue starts that were needed
   std::string message;
   static const char* status_name(Status s);
 };
@@ -82,6 +92,10 @@ struct ArmPlan {
 /// InputError on invalid options or θ of the wrong size; a poor result is a status.
 [[nodiscard]] ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
                                       const PlannerOptions& options);
+/// The same with warm starts: initial trajectories (T waypoints each; their endpoints are
+/// replaced by the scene's) tried after the options' own starts, keeping the best of all.
+[[nodiscard]] ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                                      const PlannerOptions& options, const std::vector<std::vector<Config>>& warm_starts);
 
 /// φ(ξ) and the smallest clearance of a given trajectory (for checks and tests).
 FeatureVec trajectory_features(const JacoKinematics& kin, const Scene& scene, const FeatureParams& params,

@@ -24,9 +24,9 @@ double configuration_clearance(const JacoKinematics& kin, const Scene& scene, co
                                int* link = nullptr, Object* object = nullptr);
 
 /// Position inverse kinematics: joint angles within the joint limits placing the end effector
-/// within `tolerance` (m) of `target` (m, base frame) with configuration_clearance at least
-/// `min_clearance` (m). Damped least squares on the position Jacobian from `reference` and
-/// from 24 fixed pseudo-random seeds; of the solutions found, the nearest to `reference` in
+/// within `tolerance` (m) of `target` (m, base frame) with a clearance of at least
+/// `min_clearance` (m) in every collision check (collision.hpp: objects, base, self). Damped
+/// least squares on the position Jacobian from `reference` and from 24 fixed pseudo-random seeds; of the solutions found, the nearest to `reference` in
 /// joint space. Deterministic; nullopt when no seed succeeds.
 std::optional<Config> solve_position_ik(const JacoKinematics& kin, const Scene& scene, const Vec3& target,
                                         const Config& reference, double tolerance = 1e-3,
@@ -38,7 +38,8 @@ std::optional<Config> solve_position_ik(const JacoKinematics& kin, const Scene& 
 /// or missing fields, arrays of the wrong length, non-finite numbers, radii, extents or heights
 /// <= 0, a vase lower than twice its radius, an object reaching into the robot's base
 /// (kBaseRadius, kBaseHeight), a start or goal outside kin.limits() or in collision
-/// (configuration_clearance < 0), an end-effector goal that inverse kinematics cannot reach.
+/// (any collision check of collision.hpp below 0: objects, the robot's base, the arm's own
+/// links), an end-effector goal that inverse kinematics cannot reach.
 Scene parse_scene(const json& j, const std::string& where, const JacoKinematics& kin);
 
 /// The scene as JSON in the format parse_scene reads; the goal is written as joint angles.
