@@ -9,10 +9,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "ird/arm/collision.hpp"
+#include "ird/arm/scene_io.hpp"
 #include "ird/core/common.hpp"
 
 namespace fs = std::filesystem;
@@ -722,6 +725,57 @@ TEST_F(Cli, ArmBadInputIsNamed) {
   w["domain"]["planner"] = {{"waypoints", 1}};
   write("bad_spec.json", w.dump());
   expect_input_error("plan -w bad_spec.json --weights weights.json", {"bad_spec.json", "domain.planner.waypoints"});
+}
+
+TEST_F(Cli, ArmScenesThatCannotBePlannedAreNamed) {
+  // Each scene problem of issue 12's "Bad input", as a user meets it: exit 2 and a message
+  // naming the file, the scene and the field.
+  const ird::json base = ird::json::parse(slurp(kArm3));
+  auto expect_scene_error = [&](const std::function<void(ird::json&)>& edit, const std::vector<std::string>& expected) {
+    ird::json w = base;
+    edit(w["environments"][1]);
+    write("bad_scene.json", w.dump());
+    std::vector<std::string> all = {"bad_scene.json", "environments[1]"};
+    all.insert(all.end(), expected.begin(), expected.end());
+    expect_input_error("plan -w bad_scene.json --weights weights.json", all);
+  };
+  // An object overlapping the robot's base.
+  expect_scene_error([](ird::json& e) { e["vase"]["base"] = {0.1, 0.0, 0.0}; }, {"vase", "robot's base"});
+  expect_scene_error([](ird::json& e) { e["person"]["torso"]["base"] = {0.1, 0.1, 0.1}; }, {"person.torso", "robot's base"});
+  // A goal inside an object, and one out of reach.
+  expect_scene_error([](ird::json& e) { e["goal"] = {{"end_effector", {e["vase"]["base"][0], e["vase"]["base"][1], 0.1}}}; },
+                     {"goal.end_effector", "inverse kinematics"});
+  expect_scene_error([](ird::json& e) { e["goal"] = {{"end_effector", {2.5, 0.0, 0.4}}}; }, {"goal.end_effector"});
+  // Infeasible starts: outside a joint limit; the arm folded into itself; the hand in the base.
+  expect_scene_error([](ird::json& e) { e["start"][1] = 0.3; }, {"start[1]", "outside its limits"});
+  const ird::arm::JacoKinematics kin;
+  const ird::arm::Scene scene = ird::arm::parse_scene(base["environments"][1], "train3.json", kin);
+  ird::Rng rng(5);
+  int found = 0;
+  for (auto kind : {ird::arm::CollisionCheck::Kind::kSelf, ird::arm::CollisionCheck::Kind::kBase}) {
+    for (int trial = 0; trial < 200000; ++trial) {
+      ird::arm::Config q;
+      for (int j = 0; j < ird::arm::kDof; ++j)
+        q[j] = std::uniform_real_distribution<double>(kin.limits().lower[j], kin.limits().upper[j])(rng);
+      int which = 0;
+      if (ird::arm::all_checks_clearance(kin, scene, q, &which) > -0.01) continue;
+      const auto& check = ird::arm::collision_checks()[which];
+      if (check.kind != kind) continue;
+      // Only this kind collides: every object check clear.
+      ird::arm::KinematicsData d;
+      ird::arm::PointJacobian jac;
+      kin.forward(q, d);
+      bool objects_clear = true;
+      for (int k = 0; k < ird::arm::kNumObjectChecks; ++k)
+        objects_clear = objects_clear && ird::arm::check_clearance(kin, d, scene, ird::arm::collision_checks()[k], nullptr, jac) > 0;
+      if (!objects_clear) continue;
+      ++found;
+      expect_scene_error([&](ird::json& e) { e["start"] = std::vector<double>(q.data(), q.data() + ird::arm::kDof); },
+                         {"start", ird::arm::check_label(check), "collide"});
+      break;
+    }
+  }
+  EXPECT_EQ(found, 2);  // a self collision and a base collision were both tried
 }
 
 TEST_F(Cli, SecondInferenceLoadsTheCachedTables) {
