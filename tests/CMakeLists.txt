@@ -97,3 +97,6 @@ add_test(NAME studio_soak
                  --rss-growth-mb 300 --wal-limit-mb 64 --probe-limit-s 30)
 math(EXPR ird_soak_timeout "${IRD_SOAK_SECONDS} * 3 + 240")
 set_tests_properties(studio_soak PROPERTIES ENVIRONMENT "${ird_test_env}" TIMEOUT ${ird_soak_timeout} LABELS soak)
+
+# The JSON Schemas' settings objects have the field lists' fields, types and ranges.
+add_test(NAME schemas_fields COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/schemas/fields_match.py $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR}/docs/schemas)

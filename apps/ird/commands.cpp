@@ -1,6 +1,7 @@
 #include "commands.hpp"
 #include "flags.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -47,18 +48,6 @@ const CLI::Validator kNonNegativeInteger(
       return parse_whole(s, x) && x >= 0 ? "" : "expected an integer >= 0, got " + s;
     },
     "NONNEGATIVE");
-const CLI::Validator kNonNegativeNumber(
-    [](std::string& s) -> std::string {
-      double x = 0;
-      return parse_whole(s, x) && std::isfinite(x) && x >= 0 ? "" : "expected a finite number >= 0, got " + s;
-    },
-    "NONNEGATIVE");
-const CLI::Validator kFraction(
-    [](std::string& s) -> std::string {
-      double x = 0;
-      return parse_whole(s, x) && x >= 0 && x <= 1 ? "" : "expected a number in [0, 1], got " + s;
-    },
-    "FRACTION");
 const CLI::Validator kPositiveNumber(
     [](std::string& s) -> std::string {
       double x = 0;
@@ -97,11 +86,22 @@ std::vector<std::string> env_names(const World& w) {
 // Checks settings before any work, naming a field by its flag ("samples: ..." is reported as
 // "--samples: ...").
 template <class T>
-void check_flags(const T& settings, const std::string& command) {
+void check_flags(const T& settings, const std::string& command, const FlagOptions& flags = {}) {
   std::string error;
   if (settings.IsValid(&error)) return;
-  for (const FieldInfo& f : describe_fields(settings))
-    if (error.rfind(f.name + ":", 0) == 0) throw InputError(command + ": " + flag_name(f.name) + error.substr(f.name.size()));
+  // The field the message starts with, and every field with a compound name it mentions (a
+  // whole word: "min_feasible ... max_feasible"), become their flags.
+  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; };
+  for (const FieldInfo& f : describe_fields(settings)) {
+    const std::string flag = flag_name(flags.prefix + f.name);
+    for (std::size_t at = error.find(f.name); at != std::string::npos; at = error.find(f.name, at + 1)) {
+      const std::size_t end = at + f.name.size();
+      if ((at > 0 && (word(error[at - 1]) || error[at - 1] == '-')) || (end < error.size() && word(error[end]))) continue;
+      if (at > 0 && f.name.find('_') == std::string::npos) continue;
+      error.replace(at, f.name.size(), flag);
+      at += flag.size() - 1;
+    }
+  }
   throw InputError(command + ": " + error);
 }
 
@@ -137,7 +137,7 @@ Command add_generate(CLI::App& app) {
   struct State : Common {
     std::string spec, truth;
     int count = 100;
-    bool training = false, allow_alike = false, allow_all = false;
+    bool training = false;
     TrainingSetOptions t;
   };
   auto s = std::make_shared<State>();
@@ -145,36 +145,22 @@ Command add_generate(CLI::App& app) {
   app.add_option("-n,--count", s->count, "Number of environments (default: 100, or 5 with --training)")->check(CLI::Range(1, 1000000));
   app.add_flag("--training", s->training, "Draw a training set by rejection (needs --truth)");
   app.add_option("--truth", s->truth, "True weights file (for --training)");
-  app.add_option("--proxies", s->t.proxies, "Proxies for feasible-set estimates")->check(CLI::Range(1, 10000000))->capture_default_str();
-  app.add_option("--min-feasible", s->t.min_feasible, "Reject environments below this feasible fraction")->check(kFraction)->capture_default_str();
-  app.add_option("--max-feasible", s->t.max_feasible, "Reject environments above this feasible fraction")->check(kFraction)->capture_default_str();
-  app.add_option("--min-intersection", s->t.min_intersection, "Reject sets below this intersection")->check(kFraction)->capture_default_str();
-  app.add_option("--max-intersection", s->t.max_intersection, "Reject sets above this intersection")->check(kFraction)->capture_default_str();
-  app.add_option("--max-attempts", s->t.max_attempts, "Give up after this many sets")->check(CLI::Range(1, 1000000))->capture_default_str();
-  app.add_flag("--allow-alike", s->allow_alike, "With --training: allow environments showing the same set of terrains");
-  app.add_flag("--allow-all-features", s->allow_all, "With --training: allow environments showing every feature");
+  FlagOptions training_flags;
+  training_flags.skip = {"count"};  // -n serves plain sets too, with its own default
+  add_flags(app, s->t, training_flags);
   add_seed(app, *s);
   add_threads(app, *s);
   add_out(app, *s);
   return [s, &app] {
     OutputFiles out({{"--spec", s->spec}, {"--truth", s->truth}});
     expect_out(out, *s);
-    s->t.distinct_terrain_sets = !s->allow_alike;
-    s->t.allow_all_features = s->allow_all;
     auto domain = s->spec.empty() ? make_domain(json{{"kind", "grid"}}, "default grid")
                                   : make_domain(read_json_file(s->spec), s->spec);
     EnvironmentSet envs;
     if (s->training) {
       if (s->truth.empty()) throw InputError("generate: --training needs --truth FILE");
-      // Contradictory bounds would reject every set, slowly, for --max-attempts sets.
-      auto bounds = [](double lo, double hi, const char* flags) {
-        if (!(lo >= 0 && lo <= hi && hi <= 1))
-          throw InputError(std::string("generate: ") + flags + ": expected 0 <= min <= max <= 1, got " +
-                           std::to_string(lo) + " and " + std::to_string(hi));
-      };
-      bounds(s->t.min_feasible, s->t.max_feasible, "--min-feasible/--max-feasible");
-      bounds(s->t.min_intersection, s->t.max_intersection, "--min-intersection/--max-intersection");
-      s->t.count = app.count("--count") ? s->count : 5;
+      s->t.count = app.count("--count") ? s->count : TrainingSetOptions{}.count;
+      check_flags(s->t, "generate");
       s->t.seed = s->seed;
       s->t.threads = s->threads;
       auto [set, summary] = generate_training_set(*domain, read_weights(s->truth, *domain), s->t);
@@ -256,9 +242,7 @@ Command add_design(CLI::App& app) {
   app.add_option("--truth", s->truth, "True weights file")->required();
   app.add_option("--mode", s->mode, "independent (a proxy per environment) or joint (one for all)")
       ->check(CLI::IsMember({"independent", "joint"}))->capture_default_str();
-  app.add_option("--beta", s->d.beta, "Designer rationality")->check(kPositiveNumber)->capture_default_str();
-  app.add_option("--joint-beta", s->d.joint_beta, "Designer rationality in joint mode (0: same as --beta)")->check(kNonNegativeNumber)->capture_default_str();
-  app.add_option("--candidates", s->d.candidates, "Candidate proxies considered")->check(CLI::Range(1, 10000000))->capture_default_str();
+  add_flags(app, s->d);
   add_seed(app, *s);
   add_threads(app, *s);
   add_out(app, *s);
@@ -337,8 +321,9 @@ Command add_evaluate(CLI::App& app) {
   app.add_option("-n,--test-count", s->test_count, "Random test environments")->check(CLI::Range(1, 1000000))->capture_default_str();
   app.add_option("--posterior", s->posteriors, "Posterior file; adds its mean and risk-averse plans (repeatable)");
   app.add_option("--weights", s->weights, "Weights file, or a joint design (ird.proxies), planned as is: nominal (repeatable)");
-  app.add_option("--risk-samples", s->risk.samples, "Posterior draws for risk-averse planning")->check(CLI::Range(1, 100000))->capture_default_str();
-  app.add_option("--risk-quantile", s->risk.quantile, "Lower quantile maximised")->check(kFraction)->capture_default_str();
+  FlagOptions risk_flags;
+  risk_flags.prefix = "risk_averse.";
+  add_flags(app, s->risk, risk_flags);
   app.add_option("--plot", s->plot, "Also write the regret comparison as SVG");
   add_seed(app, *s);
   add_threads(app, *s);
@@ -435,21 +420,21 @@ Command add_demo(CLI::App& app) {
   struct State {
     std::string config;  // empty: the bundled one, found when the command runs
     std::string out_dir = "results";
-    std::uint64_t seed = 0;
-    bool seed_given = false;
+    ExperimentConfig overrides;  ///< the flags given replace the file's values
     int threads = 0;
-    int test_count = 0;
-    int designers = 0;
   };
   auto s = std::make_shared<State>();
   app.add_option("--config", s->config,
                  "Experiment file (ird.experiment; default: examples/grid/demo.json of the bundled data)");
   app.add_option("--out-dir", s->out_dir, "Folder for results.json, regret.svg, posterior.svg")->capture_default_str();
-  app.add_option("--seed", s->seed, "Override the experiment's seed")->check(kSeed);
-  app.add_option("-n,--test-count", s->test_count, "Override the number of test environments")->check(CLI::Range(1, 1000000));
-  app.add_option("--designers", s->designers, "Override the number of simulated designers")->check(CLI::Range(1, 100000));
+  const std::set<std::string> overridable = {"seed", "test_count", "designers"};
+  FlagOptions override_flags;
+  override_flags.only = overridable;
+  override_flags.aliases = {{"test_count", "-n"}};
+  override_flags.override_help = true;
+  add_flags(app, s->overrides, override_flags);
   app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")->check(kNonNegativeInteger);
-  return [s, &app] {
+  return [s, &app, overridable] {
     // Before the study runs: an output folder (or a folder above it) that is a file.
     for (std::filesystem::path p(s->out_dir); !p.empty(); p = p.parent_path()) {
       std::error_code ec;
@@ -465,9 +450,7 @@ Command add_demo(CLI::App& app) {
     OutputFiles out({{"--config", s->config}, {"the experiment's training set", f.training_path}});
     for (const char* name : {"/results.json", "/regret.svg", "/posterior.svg"}) out.expect(s->out_dir + name, "--out-dir");
     ExperimentConfig& c = f.config;
-    if (app.count("--seed")) c.seed = s->seed;
-    if (s->test_count > 0) c.test_count = s->test_count;
-    if (s->designers > 0) c.designers = s->designers;
+    apply_given_flags(app, s->overrides, c, overridable);
     c.threads = s->threads;
     const Domain& d = *f.training.domain;
     std::cout << "ird demo: " << f.training.environments.size() << " training environments (" << f.training_path

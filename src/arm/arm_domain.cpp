@@ -6,16 +6,15 @@
 #include "ird/arm/scene_io.hpp"
 #include "ird/config.hpp"
 #include "ird/io/json_reader.hpp"
+#include "ird/io/settings_json.hpp"
 
 namespace ird::arm {
 
 void ArmSpec::validate(const std::string& where) const {
   if (!std::isfinite(weight_min) || !std::isfinite(weight_max) || !(weight_min < weight_max))
     throw InputError(where + ": weight_min < weight_max expected");
-  if (!(feasible_epsilon >= 0) || !std::isfinite(feasible_epsilon))
-    throw InputError(where + ": feasible_epsilon: expected a number >= 0");
   std::string error;
-  if (!planner.IsValid(&error)) throw InputError(where + ": planner." + error);
+  if (!check_fields(*this, &error)) throw InputError(where + ": " + error);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -140,64 +139,16 @@ std::unique_ptr<Environment> ArmDomain::parse_environment(const json& j, const s
 }
 
 json ArmDomain::to_json() const {
-  const ArmSpec& s = *spec_;
-  const PlannerOptions& p = s.planner;
-  return {{"kind", "arm"},
-          {"weight_min", s.weight_min},
-          {"weight_max", s.weight_max},
-          {"feasible_epsilon", s.feasible_epsilon},
-          {"planner",
-           {{"method", p.method == PlannerOptions::Method::kNlp ? "nlp" : "sco"},
-            {"waypoints", p.waypoints},
-            {"smoothness_weight", p.smoothness_weight},
-            {"margin", p.margin},
-            {"solver_tolerance", p.solver_tolerance},
-            {"restarts", p.restarts},
-            {"infeasible_restarts", p.infeasible_restarts},
-            {"collision_substeps", p.collision_substeps},
-            {"exploration_starts", p.exploration_starts},
-            {"restart_noise", p.restart_noise},
-            {"seed", p.seed},
-            {"max_convexify_iterations", p.max_convexify_iterations},
-            {"max_penalty_iterations", p.max_penalty_iterations},
-            {"sigma_head", p.features.sigma_head},
-            {"sigma_torso", p.features.sigma_torso},
-            {"sigma_vase", p.features.sigma_vase}}}};
+  json j = {{"kind", "arm"}};
+  write_fields(j, *spec_);
+  return j;
 }
 
 ArmSpec ArmDomain::parse_spec(const json& j, const std::string& where) {
   ArmSpec s;
   ObjectReader r(j, where);
   if (r.string("kind") != "arm") throw InputError(r.path("kind") + ": expected \"arm\"");
-  s.weight_min = r.number("weight_min", s.weight_min);
-  s.weight_max = r.number("weight_max", s.weight_max);
-  s.feasible_epsilon = r.number("feasible_epsilon", s.feasible_epsilon);
-  if (const json* pj = r.optional("planner")) {
-    ObjectReader pr(*pj, r.path("planner"));
-    PlannerOptions& p = s.planner;
-    std::string method = pr.string("method", "sco");
-    if (method != "nlp" && method != "sco") throw InputError(pr.path("method") + ": expected \"nlp\" or \"sco\"");
-    if (method == "nlp" && !IRD_HAVE_IPOPT)
-      throw InputError(pr.path("method") + ": \"nlp\" needs Ipopt, and this ird was built without it "
-                       "(IRD_WITH_IPOPT); use \"sco\"");
-    p.method = method == "nlp" ? PlannerOptions::Method::kNlp : PlannerOptions::Method::kSco;
-    p.waypoints = static_cast<int>(pr.integer("waypoints", p.waypoints, 2, 1000));
-    p.smoothness_weight = pr.number("smoothness_weight", p.smoothness_weight);
-    p.margin = pr.number("margin", p.margin);
-    p.solver_tolerance = pr.number("solver_tolerance", p.solver_tolerance);
-    p.restarts = static_cast<int>(pr.integer("restarts", p.restarts, 0, 1000));
-    p.infeasible_restarts = static_cast<int>(pr.integer("infeasible_restarts", p.infeasible_restarts, 0, 100));
-    p.collision_substeps = static_cast<int>(pr.integer("collision_substeps", p.collision_substeps, 1, 100));
-    p.exploration_starts = static_cast<int>(pr.integer("exploration_starts", p.exploration_starts, 0, 100));
-    p.restart_noise = pr.number("restart_noise", p.restart_noise);
-    p.seed = static_cast<std::uint64_t>(pr.integer("seed", static_cast<long>(p.seed), 0, std::numeric_limits<long>::max()));
-    p.max_convexify_iterations = static_cast<int>(pr.integer("max_convexify_iterations", p.max_convexify_iterations, 1, 100000));
-    p.max_penalty_iterations = static_cast<int>(pr.integer("max_penalty_iterations", p.max_penalty_iterations, 1, 100));
-    p.features.sigma_head = pr.number("sigma_head", p.features.sigma_head);
-    p.features.sigma_torso = pr.number("sigma_torso", p.features.sigma_torso);
-    p.features.sigma_vase = pr.number("sigma_vase", p.features.sigma_vase);
-    pr.finish();
-  }
+  read_fields(r, s);
   r.finish();
   s.validate(where);
   return s;

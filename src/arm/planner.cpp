@@ -22,28 +22,13 @@ bool PlannerOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (waypoints < 2 || waypoints > 1000) return fail("waypoints: expected 2..1000");
-  if (!(smoothness_weight > 0) || !std::isfinite(smoothness_weight)) return fail("smoothness_weight: expected > 0");
-  if (!(margin >= 0) || !std::isfinite(margin)) return fail("margin: expected >= 0");
-  if (!(constraint_tolerance > 0)) return fail("constraint_tolerance: expected > 0");
-  if (!(check_distance >= 0) || !std::isfinite(check_distance)) return fail("check_distance: expected >= 0");
-  if (!(initial_penalty > 0) || !(penalty_growth > 1)) return fail("initial_penalty > 0 and penalty_growth > 1 expected");
-  if (max_penalty_iterations < 1 || max_convexify_iterations < 1) return fail("iteration limits: expected >= 1");
-  if (!(initial_trust > min_trust) || !(min_trust > 0)) return fail("initial_trust > min_trust > 0 expected");
-  if (!(improve_ratio > 0 && improve_ratio < 1)) return fail("improve_ratio: expected in (0, 1)");
-  if (!(tolerance > 0)) return fail("tolerance: expected > 0");
-  if (!(solver_tolerance > 0) || !std::isfinite(solver_tolerance)) return fail("solver_tolerance: expected > 0");
-  if (restarts < 0 || restarts > 1000) return fail("restarts: expected 0..1000");
-  if (exploration_starts < 0 || exploration_starts > 10) return fail("exploration_starts: expected 0..10");
-  if (!(restart_noise >= 0) || !std::isfinite(restart_noise)) return fail("restart_noise: expected >= 0");
-  if (infeasible_restarts < 0 || infeasible_restarts > 100) return fail("infeasible_restarts: expected 0..100");
-  if (collision_substeps < 1 || collision_substeps > 100) return fail("collision_substeps: expected 1..100");
-  if (!(features.sigma_head > 0 && features.sigma_torso > 0 && features.sigma_vase > 0))
-    return fail("features.sigma_*: expected > 0");
+  std::string field_error;
+  if (!check_fields(*this, &field_error)) return fail(field_error.c_str());
+  if (!(initial_trust > min_trust)) return fail("initial_trust: expected > min_trust");
   if (!IRD_HAVE_IPOPT && method == Method::kNlp)
     return fail("method: \"nlp\" needs Ipopt, and this ird was built without it (IRD_WITH_IPOPT); use \"sco\"");
   if (!IRD_HAVE_IPOPT && qp_solver == QpSolver::kIpopt)
-    return fail("qp_solver: kIpopt needs Ipopt, and this ird was built without it (IRD_WITH_IPOPT)");
+    return fail("qp_solver: \"ipopt\" needs Ipopt, and this ird was built without it (IRD_WITH_IPOPT)");
   return true;
 }
 

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "ird/io/json_reader.hpp"
+#include "ird/io/settings_json.hpp"
 
 namespace ird::grid {
 
@@ -92,8 +93,8 @@ void GridSpec::validate(const std::string& where) const {
   }
   if (std::set<std::string>(terrains.begin(), terrains.end()).size() != terrains.size())
     throw InputError(where + ": terrains: names must be distinct");
-  if (!std::isfinite(weight_min) || !std::isfinite(weight_max))
-    throw InputError(where + ": weight_min, weight_max: expected finite numbers");
+  std::string error;
+  if (!check_fields(*this, &error)) throw InputError(where + ": " + error);
   if (!(weight_min < weight_max) || !(weight_max < 0))
     throw InputError(where + ": weight_min < weight_max < 0 is required (every step must cost)");
   if (weight_min < -1e100)
@@ -105,8 +106,6 @@ void GridSpec::validate(const std::string& where) const {
     throw InputError(where + ": weight_max: " + json(weight_max).dump() + " is too close to 0 for weight_min " +
                      json(weight_min).dump() + " (steps that cheap cannot be told from rounding); expected at most " +
                      json(-min_step_cost(weight_min)).dump());
-  if (rows < 2 || cols < 2 || rows > 200 || cols > 200)
-    throw InputError(where + ": random.rows/cols: expected 2..200");
   int k = static_cast<int>(terrains.size());
   if (min_present < 1 || max_present < min_present || max_present > k)
     throw InputError(where + ": random: expected 1 <= min_present <= max_present <= " +
@@ -114,10 +113,6 @@ void GridSpec::validate(const std::string& where) const {
   // Drawing costs cells × patches; 1000 keeps a 200×200 environment well under a second.
   if (patches < max_present || patches > std::min(rows * cols, 1000))
     throw InputError(where + ": random.patches: expected max_present..min(rows*cols, 1000)");
-  if (!(wall_fraction >= 0 && wall_fraction < 0.5))
-    throw InputError(where + ": random.wall_fraction: expected a number in [0, 0.5)");
-  if (!(min_start_goal_distance >= 0 && min_start_goal_distance <= 1))
-    throw InputError(where + ": random.min_start_goal_distance: expected a number in [0, 1]");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -430,18 +425,9 @@ json GridDomain::to_json() const {
   json terrains = json::array();
   for (std::size_t i = 0; i < s.terrains.size(); ++i)
     terrains.push_back({{"name", s.terrains[i]}, {"letter", std::string(1, s.letters[i])}});
-  return {{"kind", "grid"},
-          {"terrains", terrains},
-          {"weight_min", s.weight_min},
-          {"weight_max", s.weight_max},
-          {"random",
-           {{"rows", s.rows},
-            {"cols", s.cols},
-            {"min_present", s.min_present},
-            {"max_present", s.max_present},
-            {"patches", s.patches},
-            {"wall_fraction", s.wall_fraction},
-            {"min_start_goal_distance", s.min_start_goal_distance}}}};
+  json j = {{"kind", "grid"}, {"terrains", terrains}};
+  write_fields(j, s);
+  return j;
 }
 
 GridSpec GridDomain::parse_spec(const json& j, const std::string& where) {
@@ -461,19 +447,7 @@ GridSpec GridDomain::parse_spec(const json& j, const std::string& where) {
       tr.finish();
     }
   }
-  s.weight_min = r.number("weight_min", s.weight_min);
-  s.weight_max = r.number("weight_max", s.weight_max);
-  if (const json* rnd = r.optional("random")) {
-    ObjectReader rr(*rnd, r.path("random"));
-    s.rows = static_cast<int>(rr.integer("rows", s.rows, 2, 200));
-    s.cols = static_cast<int>(rr.integer("cols", s.cols, 2, 200));
-    s.min_present = static_cast<int>(rr.integer("min_present", s.min_present, 1, 127));
-    s.max_present = static_cast<int>(rr.integer("max_present", s.max_present, 1, 127));
-    s.patches = static_cast<int>(rr.integer("patches", s.patches, 1, 1000));
-    s.wall_fraction = rr.number("wall_fraction", s.wall_fraction);
-    s.min_start_goal_distance = rr.number("min_start_goal_distance", s.min_start_goal_distance);
-    rr.finish();
-  }
+  read_fields(r, s);
   r.finish();
   s.validate(where);
   return s;

@@ -26,53 +26,21 @@ ExperimentFile read_experiment(const std::string& path) {
   ExperimentConfig& c = f.config;
   c.truth = require_named_vector(r.required("truth"), r.path("truth"), names);
   check_in_box(c.truth, domain.proxy_space(), r.path("truth"));
-  c.beta = r.number("beta", c.beta);
-  if (!(c.beta > 0)) throw InputError(r.path("beta") + ": expected a positive number");
-  c.joint_normaliser =
-      parse_joint_normaliser(r.string("joint_normaliser", joint_normaliser_name(c.joint_normaliser)), r.path("joint_normaliser"));
-  if (const json* d = r.optional("designer")) {
-    ObjectReader dr(*d, r.path("designer"));
-    c.designer.beta = dr.number("beta", c.designer.beta);
-    c.designer.joint_beta = dr.number("joint_beta", c.designer.joint_beta);
-    if (c.designer.joint_beta < 0) throw InputError(dr.path("joint_beta") + ": expected >= 0 (0: same as beta)");
-    c.designer.candidates = static_cast<int>(dr.integer("candidates", c.designer.candidates, 1, 10000000));
-    c.designers = static_cast<int>(dr.integer("count", c.designers, 1, 100000));
-    if (!(c.designer.beta > 0)) throw InputError(dr.path("beta") + ": expected a positive number");
-    dr.finish();
-  }
-  c.proxies = static_cast<int>(r.integer("proxies", c.proxies, 1, 10000000));
-  c.test_count = static_cast<int>(r.integer("test_count", c.test_count, 1, 1000000));
   c.prior = Prior::uniform(domain.proxy_space());
   if (const json* pr = r.optional("prior")) c.prior = parse_prior(*pr, r.path("prior"), domain.proxy_space(), names);
-  if (const json* s = r.optional("sampler")) c.sampler = read_settings(*s, r.path("sampler"), c.sampler);
-  if (const json* ra = r.optional("risk_averse")) {
-    ObjectReader rr(*ra, r.path("risk_averse"));
-    c.risk.samples = static_cast<int>(rr.integer("samples", c.risk.samples, 1, 100000));
-    c.risk.quantile = rr.number("quantile", c.risk.quantile);
-    if (!(c.risk.quantile >= 0 && c.risk.quantile <= 1)) throw InputError(rr.path("quantile") + ": expected in [0, 1]");
-    rr.finish();
-  }
-  if (const json* s = r.optional("seed")) {
-    if (!s->is_number_unsigned()) throw InputError(r.path("seed") + ": expected a non-negative integer");
-    c.seed = s->get<std::uint64_t>();
-  }
+  read_fields(r, c);
   r.finish();
+  validate_settings(c, r);
   return f;
 }
 
 json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& names, const std::string& training) {
-  return {{"format", "ird.experiment"},
-          {"training", training},
-          {"truth", named_vector(c.truth, names)},
-          {"beta", c.beta},
-          {"joint_normaliser", joint_normaliser_name(c.joint_normaliser)},
-          {"designer", {{"count", c.designers}, {"beta", c.designer.beta}, {"joint_beta", c.designer.joint_beta}, {"candidates", c.designer.candidates}}},
-          {"proxies", c.proxies},
-          {"test_count", c.test_count},
-          {"prior", prior_json(c.prior, names)},
-          {"sampler", settings_json(c.sampler)},
-          {"risk_averse", {{"samples", c.risk.samples}, {"quantile", c.risk.quantile}}},
-          {"seed", c.seed}};
+  json j = {{"format", "ird.experiment"},
+            {"training", training},
+            {"truth", named_vector(c.truth, names)},
+            {"prior", prior_json(c.prior, names)}};
+  write_fields(j, c);
+  return j;
 }
 
 // --- the study ------------------------------------------------------------------------------

@@ -563,11 +563,11 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
       t.features_present = f;
       t.allow_all_features = f == k;
       // Fewer feature sets of this size than environments: they cannot all differ.
-      t.distinct_terrain_sets = distinct_feature_sets(k, f, true) >= n_main;
+      t.allow_alike = distinct_feature_sets(k, f, true) < n_main;
       t.seed = derive_seed(c.seed, 40 + v.index);
       envs = generated(c, t, cell_names, nullptr, training);
       training["from"] = "generator, " + std::to_string(f) + " features in every environment" +
-                         (t.distinct_terrain_sets ? "" : " (feature sets may repeat)");
+                         (t.allow_alike ? " (feature sets may repeat)" : "");
     } else {
       sample_factorial();
       const int q = static_cast<int>(v.index);

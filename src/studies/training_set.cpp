@@ -7,13 +7,25 @@
 
 namespace ird {
 
+bool TrainingSetOptions::IsValid(std::string* error) const {
+  if (!check_fields(*this, error)) return false;
+  // Contradictory bounds would reject every set, slowly, for max_attempts sets.
+  auto ordered = [error](double lo, double hi, const char* lo_name, const char* hi_name) {
+    if (lo <= hi) return true;
+    if (error) *error = std::string(lo_name) + ": expected at most " + hi_name + " (" + json(hi).dump() + "), got " + json(lo).dump();
+    return false;
+  };
+  return ordered(min_feasible, max_feasible, "min_feasible", "max_feasible") &&
+         ordered(min_intersection, max_intersection, "min_intersection", "max_intersection");
+}
+
 std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain,
                                                                     const Vector& truth,
                                                                     const TrainingSetOptions& o,
                                                                     const EnvironmentSet* base) {
-  if (o.count < 1 || o.proxies < 1 || o.max_attempts < 1)
-    throw InputError("training set: count, proxies and max_attempts must be >= 1");
-  if (o.features_present < 0 || o.features_present > domain.num_features())
+  std::string error;
+  if (!o.IsValid(&error)) throw InputError("training set: " + error);
+  if (o.features_present > domain.num_features())
     throw InputError("training set: features_present: expected 0 (any) or 1.." + std::to_string(domain.num_features()));
   const int fixed = base ? static_cast<int>(base->size()) : 0;
   if (fixed > o.count) throw InputError("training set: count: expected at least the " + std::to_string(fixed) + " given environments");
@@ -74,7 +86,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
       }
       disallowed_in_a_row = 0;
       // Only accepted environments claim their feature set: a rejected one must not block it.
-      if (o.distinct_terrain_sets && !present.empty() && shown.count(present)) {
+      if (!o.allow_alike && !present.empty() && shown.count(present)) {
         // Every draw repeats a feature set already shown: there are not enough distinct ones.
         if (++alike_in_a_row >= 1000) {
           summary.message = "could not find " + std::to_string(o.count) +

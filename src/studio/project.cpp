@@ -63,20 +63,6 @@ json absent_features(const Domain& d, const Environment& e) {
 
 }  // namespace
 
-bool InferenceSettings::IsValid(std::string* error) const {
-  if (!check_fields(*this, error)) return false;
-  if (sampler.IsValid(error)) return true;
-  if (error) error->insert(0, "sampler.");
-  return false;
-}
-
-bool ProjectSettings::IsValid(std::string* error) const {
-  if (!check_fields(*this, error)) return false;
-  if (inference.IsValid(error)) return true;
-  if (error) error->insert(0, "inference.");
-  return false;
-}
-
 int Project::environment_index(const std::string& name) const {
   for (std::size_t i = 0; i < world.environments.size(); ++i)
     if (world.environments[i]->name() == name) return static_cast<int>(i);

@@ -336,6 +336,31 @@ TEST_F(Cli, FlagRangesAreTheFieldListsAndReadAsTheJsonErrors) {
   Result file = run("demo --config exp.json --out-dir out");
   EXPECT_EQ(file.code, 2);
   EXPECT_NE(file.err.find("exp.json: sampler.chains: " + range), std::string::npos) << file.err;
+  // A number field and a nested one: the flag is the JSON path with '-' for '_' and '.'.
+  struct Case {
+    std::string flag_args, flag, json_field, path, value, range;
+  };
+  const Case cases[] = {
+      {"evaluate -w world.json --truth weights.json --weights weights.json -n 1", "--risk-averse-quantile",
+       R"("risk_averse": {"quantile": 1.5})", "risk_averse.quantile", "1.5", "expected a number in [0, 1], got 1.5"},
+      {"design -w world.json --truth weights.json", "--candidates", R"("designer": {"candidates": 0})",
+       "designer.candidates", "0", "expected an integer in [1, 10000000], got 0"},
+      {"design -w world.json --truth weights.json", "--joint-beta", R"("designer": {"joint_beta": -1})",
+       "designer.joint_beta", "-1", "expected a number >= 0, got -1"},
+  };
+  int compared = 0;
+  for (const Case& c : cases) {
+    Result by_flag = run(c.flag_args + " " + c.flag + " " + c.value);
+    EXPECT_EQ(by_flag.code, 2) << c.flag;
+    EXPECT_NE(by_flag.err.find(c.flag + ": " + c.range), std::string::npos) << by_flag.err;
+    write("exp2.json", R"({"format": "ird.experiment", "training": "train5.json",
+      "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}, )" + c.json_field + "}");
+    Result by_file = run("demo --config exp2.json --out-dir out");
+    EXPECT_EQ(by_file.code, 2) << c.path;
+    EXPECT_NE(by_file.err.find("exp2.json: " + c.path + ": " + c.range), std::string::npos) << by_file.err;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3);
   // Fields that only files could set before are flags now, with their ranges.
   expect_input_error("infer -w world.json -p p.json --max-rhat 0.5", {"--max-rhat: expected a number >= 1, got 0.5"});
   expect_input_error("infer -w world.json -p p.json --min-acceptance 1",
@@ -348,12 +373,12 @@ TEST_F(Cli, FlagRangesAreTheFieldListsAndReadAsTheJsonErrors) {
 
 TEST_F(Cli, NotANumberInDoubleFlags) {
   // CLI::Range lets NaN through (every comparison with NaN is false); each double flag must not.
-  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-quantile nan",
-                     {"--risk-quantile", "nan"});
-  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-quantile inf",
-                     {"--risk-quantile", "inf"});
-  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-quantile 1.5",
-                     {"--risk-quantile", "[0, 1]"});
+  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile nan",
+                     {"--risk-averse-quantile", "nan"});
+  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile inf",
+                     {"--risk-averse-quantile", "inf"});
+  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile 1.5",
+                     {"--risk-averse-quantile", "[0, 1]"});
   for (const char* flag : {"--min-feasible", "--max-feasible", "--min-intersection", "--max-intersection"})
     expect_input_error(std::string("generate --training --truth weights.json ") + flag + " nan", {flag, "nan"});
   expect_input_error("infer -w world.json -p p.json --beta nan", {"--beta", "nan"});

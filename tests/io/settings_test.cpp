@@ -4,8 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include "ird/arm/arm_domain.hpp"
 #include "ird/evaluation/posterior_planning.hpp"
+#include "ird/grid/grid_domain.hpp"
 #include "ird/inference/metropolis.hpp"
+#include "ird/studies/designer.hpp"
+#include "ird/studies/experiment.hpp"
+#include "ird/studies/training_set.hpp"
 #include "ird/io/settings_json.hpp"
 #include "support/settings_checks.hpp"
 
@@ -17,6 +22,42 @@ using testing::error_of;
 TEST(Settings, EveryStructRoundTripsAndEnforcesEveryBound) {
   testing::check_settings_struct<SamplerOptions>();
   testing::check_settings_struct<RiskAverseOptions>();
+  testing::check_settings_struct<DesignerOptions>();
+  testing::check_settings_struct<TrainingSetOptions>();
+  testing::check_settings_struct<ExperimentConfig>();
+  testing::check_settings_struct<grid::GridSpec>();
+  testing::check_settings_struct<arm::PlannerOptions>();
+  testing::check_settings_struct<arm::ArmSpec>();
+}
+
+TEST(Settings, NestedStructsKeepTheirOwnChecks) {
+  // ExperimentConfig has no IsValid of its own; its sampler's (chains x samples) still applies.
+  const json j = {{"sampler", {{"chains", 1024}, {"samples", 100000}}}};
+  EXPECT_EQ(error_of([&] { read_settings<ExperimentConfig>(j, "e.json"); }).rfind("e.json: sampler.samples: chains x samples", 0), 0u);
+  arm::ArmSpec spec;
+  spec.planner.min_trust = 1;
+  std::string error;
+  EXPECT_FALSE(check_fields(spec, &error));
+  EXPECT_EQ(error, "planner.initial_trust: expected > min_trust");
+  // Choices read and write by name.
+  const json nlp = {{"planner", {{"method", "nlp"}, {"qp_solver", "ipopt"}}}};
+  arm::ArmSpec read = read_settings<arm::ArmSpec>(nlp, "w.json: domain");
+  EXPECT_EQ(read.planner.method, arm::PlannerOptions::Method::kNlp);
+  EXPECT_EQ(read.planner.qp_solver, arm::PlannerOptions::QpSolver::kIpopt);
+  EXPECT_EQ(settings_json(read)["planner"]["method"], "nlp");
+  EXPECT_EQ(error_of([] { read_settings<arm::ArmSpec>(json{{"planner", {{"method", "fast"}}}}, "w.json: domain"); }),
+            "w.json: domain.planner.method: expected \"sco\" or \"nlp\", got \"fast\"");
+  // Bounds between two fields are the struct's own check, naming the first.
+  TrainingSetOptions t;
+  t.min_feasible = 0.6;
+  EXPECT_FALSE(t.IsValid(&error));
+  EXPECT_EQ(error, "min_feasible: expected at most max_feasible (0.5), got 0.6");
+}
+
+TEST(Settings, ExperimentsOldSpellingsAreGone) {
+  const json old = {{"designer", {{"count", 3}}}};
+  EXPECT_EQ(error_of([&] { read_settings<ExperimentConfig>(old, "e.json"); }), "e.json: designer.count: unknown field");
+  EXPECT_EQ(read_settings<ExperimentConfig>(json{{"designers", 3}}, "e.json").designers, 3);
 }
 
 TEST(Settings, DescribeGivesNameTypeDefaultRangeAndDoc) {

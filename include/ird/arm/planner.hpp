@@ -15,10 +15,12 @@
 #include <vector>
 
 #include "ird/arm/features.hpp"
+#include "ird/core/settings.hpp"
 
 namespace ird::arm {
 
 struct PlannerOptions {
+  static constexpr const char* kSettingsName = "PlannerOptions";
   /// kSco: TrajOpt's sequential convex optimisation with a second-order model (above).
   /// kNlp: the whole non-convex problem handed to Ipopt at once (exact gradients,
   /// limited-memory Hessian); same objective and constraints. docs/arm.md compares them.
@@ -63,6 +65,67 @@ struct PlannerOptions {
   std::uint64_t seed = 1;             ///< of the restarts' perturbations
   FeatureParams features;
 
+  /// The field list (ird/core/settings.hpp): an arm domain's "planner" object. The feature
+  /// scales (features.sigma_*) are listed here, flat, as the planner's.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(field("method", method).choices({{"sco", Method::kSco}, {"nlp", Method::kNlp}})
+                 .doc("sco: sequential convex optimisation; nlp: the whole problem to Ipopt")
+                 .why("sco measured 40× faster than nlp at 47 vs 48/50 converged, and thread-safe (arm.md, Planner)"));
+    a->Visit(field("waypoints", waypoints).range(2, 1000).doc("T, waypoints including both fixed endpoints")
+                 .why("23 free waypoints (161 variables), about 5 ms a plan (arm.md)"));
+    a->Visit(field("smoothness_weight", smoothness_weight).above(0).doc("c_s, weight of Σ|q_{t+1} − q_t|²")
+                 .why("the unit the feature weights in [−1, 1] trade against (not tuned)"));
+    a->Visit(field("margin", margin).at_least(0).doc("m: required clearance of every link from every object, the base and the other links")
+                 .why("3 cm of clearance from every object (not tuned)"));
+    a->Visit(field("collision_substeps", collision_substeps).range(1, 100)
+                 .doc("K: the swept constraints hold at K sub-steps of every segment between waypoints")
+                 .why("with the final dense check at 40 sub-steps, 0 of 200 random scenes × weights collide (arm.md, Continuous collision)"));
+    a->Visit(field("constraint_tolerance", constraint_tolerance).above(0).doc("m: a violation below this counts as satisfied")
+                 .why("1 mm, far below the margin (not tuned)"));
+    a->Visit(field("initial_penalty", initial_penalty).above(0).doc("μ at the start (ℓ1 penalty of violations)")
+                 .why("TrajOpt's initial_merit_error_coeff"));
+    a->Visit(field("penalty_growth", penalty_growth).above(1).doc("μ ← μ·growth while constraints are violated")
+                 .why("TrajOpt's merit_coeff_increase_ratio"));
+    a->Visit(field("qp_solver", qp_solver).choices({{"interior_point", QpSolver::kInteriorPoint}, {"ipopt", QpSolver::kIpopt}})
+                 .doc("solver of SCO's convex subproblems")
+                 .why("our block-tridiagonal interior point: 140× faster than Ipopt on identical QPs, equal objectives"));
+    a->Visit(field("check_distance", check_distance).at_least(0)
+                 .doc("m: SCO linearises a (waypoint, capsule, object) pair while its clearance is below margin + this")
+                 .why("TrajOpt's d_check; farther pairs rarely become violated within one step"));
+    a->Visit(field("max_penalty_iterations", max_penalty_iterations).range(1, 100).doc("penalty increases before giving up")
+                 .why("TrajOpt's max_merit_coeff_increases: μ reaches 10⁵ × its start"));
+    a->Visit(field("max_convexify_iterations", max_convexify_iterations).range(1, 100000).doc("convex subproblems per penalty value")
+                 .why("a bound on the time per penalty value (not tuned)"));
+    a->Visit(field("initial_trust", initial_trust).above(0).doc("rad: trust-region half-width per joint at the start")
+                 .why("about 11° per joint; the trust region then adapts (not tuned)"));
+    a->Visit(field("min_trust", min_trust).above(0).doc("rad: stop shrinking the trust region below this")
+                 .why("TrajOpt's min_trust_box_size"));
+    a->Visit(field("improve_ratio", improve_ratio).above(0).below(1).doc("accept a step when true/predicted improvement exceeds this")
+                 .why("TrajOpt's improve_ratio_threshold"));
+    a->Visit(field("solver_tolerance", solver_tolerance).above(0).doc("Ipopt's tolerance for the nlp method")
+                 .why("on 6 random scenes 1e-3 gave objectives within 1e-4 of those at 1e-6 in about half the time (arm.md)"));
+    a->Visit(field("tolerance", tolerance).above(0).doc("stop when the model promises less merit improvement than this")
+                 .why("TrajOpt's min_approx_improve"));
+    a->Visit(field("restarts", restarts).range(0, 1000).doc("extra starts from perturbed straight lines; the best is kept")
+                 .why("one start by default: each restart costs a whole plan"));
+    a->Visit(field("exploration_starts", exploration_starts).range(0, 10)
+                 .doc("SCO: extra starts along the reward gradient from the straight line")
+                 .why("off: better optima where the reward pulls far from the line, but a 1,000-plan table took 93 s instead of 13 s"));
+    a->Visit(field("infeasible_restarts", infeasible_restarts).range(0, 100)
+                 .doc("while the best plan is infeasible, up to this many more starts from noisy straight lines")
+                 .why("without them 5 of 50 survey plans stayed stuck inside the vase, with them 0; they cost nothing when the first start is feasible"));
+    a->Visit(field("restart_noise", restart_noise).at_least(0).doc("rad: sd of the restarts' perturbation of interior waypoints")
+                 .why("used only with restarts (not tuned)"));
+    a->Visit(field("seed", seed).doc("seed of the restarts' perturbations").why("reproducible"));
+    a->Visit(field("sigma_head", features.sigma_head).above(0).doc("m: length scale of the head feature")
+                 .why("the head is felt from about an arm's reach away"));
+    a->Visit(field("sigma_torso", features.sigma_torso).above(0).doc("m: length scale of the torso feature").why("as the head"));
+    a->Visit(field("sigma_vase", features.sigma_vase).above(0).doc("m: length scale of the vase feature")
+                 .why("the vase matters only when the hand passes close"));
+  }
+
+  /// False (with a message naming the field) on invalid settings.
   bool IsValid(std::string* error) const;
 };
 

@@ -31,6 +31,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -156,19 +157,23 @@ struct Section {
   const char* summary;
   bool is_nested;
   const char* type_name;  ///< nested struct: its name, for the docs ("SamplerOptions")
+  /// Nested struct: its own IsValid (relations between its fields), if it has one.
+  std::function<bool(std::string*)> check;
 };
 
 /// A group of the struct's own fields under a key: `visit` is a generic lambda `[](auto* a)`.
 template <class F>
 Section<F> group(const char* name, F visit, const char* doc) {
-  return {name, std::move(visit), doc, false, ""};
+  return {name, std::move(visit), doc, false, "", nullptr};
 }
 
 /// A struct with its own Serialize, under a key.
 template <class S>
 auto nested(const char* name, S& s, const char* doc) {
   auto visit = [&s](auto* a) { s.Serialize(a); };
-  return Section<decltype(visit)>{name, visit, doc, true, S::kSettingsName};
+  std::function<bool(std::string*)> check;
+  if constexpr (requires(std::string* e) { s.IsValid(e); }) check = [&s](std::string* e) { return s.IsValid(e); };
+  return Section<decltype(visit)>{name, visit, doc, true, S::kSettingsName, std::move(check)};
 }
 
 /// What a field list says about one field, for generic use (docs, bindings, forms).
@@ -249,6 +254,8 @@ class CheckArchive {
     CheckArchive sub(prefix_ + s.name + ".");
     s.visit(&sub);
     error = sub.error;
+    std::string e;
+    if (error.empty() && s.check && !s.check(&e)) error = prefix_ + s.name + "." + e;
   }
   std::string error;
 
@@ -268,7 +275,8 @@ std::vector<FieldInfo> describe_fields(const T& s = T{}, bool expand = true) {
   return out;
 }
 
-/// False (with "name: expected ..., got ..." in *error) when a field is outside its range.
+/// False (with "name: expected ..., got ..." in *error) when a field is outside its range or a
+/// nested struct's IsValid fails ("sampler.samples: ...").
 template <class T>
 bool check_fields(const T& s, std::string* error) {
   detail::CheckArchive a("");

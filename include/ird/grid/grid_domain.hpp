@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ird/core/domain.hpp"
+#include "ird/core/settings.hpp"
 
 namespace ird::grid {
 
@@ -27,6 +28,8 @@ struct Cell {
 
 /// Settings of the grid domain: its terrains and how random environments are drawn.
 struct GridSpec {
+  static constexpr const char* kSettingsName = "GridSpec";
+  /// Read and written by hand (a list of {"name", "letter"}), not in the field list.
   std::vector<std::string> terrains{"road", "grass", "sand", "water", "lava"};
   std::string letters{"rgswl"};  ///< one letter per terrain, used in environment rows
   double weight_min = -1.0;      ///< proxy space: every weight in [weight_min, weight_max]
@@ -39,6 +42,32 @@ struct GridSpec {
   int patches = 10;      ///< terrain patches (Voronoi regions) per random environment
   double wall_fraction = 0.0;
   double min_start_goal_distance = 0.5;  ///< as a fraction of the grid's diagonal
+
+  /// The field list (ird/core/settings.hpp): a world's "domain" object besides "kind" and
+  /// "terrains".
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(field("weight_min", weight_min).doc("proxy space: every weight in [weight_min, weight_max]")
+                 .why("with weight_max, a box of side 0.95, close to the paper's unit hypercube"));
+    a->Visit(field("weight_max", weight_max).below(0).doc("the proxy space's upper end; below 0, so every step costs")
+                 .why("strictly negative: every step costs, no loop pays, Dijkstra is exact"));
+    a->Visit(group("random", [this](auto* g) {
+      g->Visit(field("rows", rows).range(2, 200).doc("rows of a random environment")
+                   .why("small enough to plan in microseconds, large enough for real detours"));
+      g->Visit(field("cols", cols).range(2, 200).doc("columns of a random environment").why("as rows"));
+      g->Visit(field("min_present", min_present).range(1, 100).doc("fewest terrains a random environment shows")
+                   .why("the paper's environments show 2/5 to 5/5 of the features"));
+      g->Visit(field("max_present", max_present).range(1, 100).doc("most terrains a random environment shows (at most the terrains)")
+                   .why("as above (all terrains)"));
+      g->Visit(field("patches", patches).range(1, 1000).doc("terrain patches (Voronoi regions) per random environment, at least max_present")
+                   .why("a few regions per environment, at least one per present terrain"));
+      g->Visit(field("wall_fraction", wall_fraction).at_least(0).below(0.5).doc("share of wall cells in a random environment")
+                   .why("the paper's grids have terrains only"));
+      g->Visit(field("min_start_goal_distance", min_start_goal_distance).range(0, 1)
+                   .doc("start and goal at least this fraction of the grid's diagonal apart")
+                   .why("half the diagonal, so paths cross several terrains"));
+    }, "how random environments are drawn (test sets, training-set generation)"));
+  }
 
   /// Throws InputError naming `where` and the field on an invalid spec.
   void validate(const std::string& where) const;

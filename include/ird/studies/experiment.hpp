@@ -10,11 +10,13 @@
 #include "ird/inference/posterior.hpp"
 #include "ird/io/world_file.hpp"
 #include "ird/evaluation/posterior_planning.hpp"
+#include "ird/core/settings.hpp"
 
 namespace ird {
 
 struct ExperimentConfig {
-  Vector truth;               ///< θ*, inside the proxy space
+  static constexpr const char* kSettingsName = "ExperimentConfig";
+  Vector truth;               ///< θ*, inside the proxy space (read by hand: keyed by the domain's features)
   double beta = 20.0;         ///< the observation model's β (inference)
   /// Augmented joint's normaliser (docs/algorithms.md, "Likelihood").
   JointNormaliser joint_normaliser = JointNormaliser::kProduct;
@@ -22,12 +24,35 @@ struct ExperimentConfig {
   int designers = 10;         ///< simulated participants; regret is pooled over them
   int proxies = 10000;        ///< M, Monte Carlo proxies per environment for Ẑ
   int test_count = 100;       ///< T random test environments
-  Prior prior;                ///< default: uniform on the proxy space
+  Prior prior;                ///< default: uniform on the proxy space (read by hand, as truth)
   SamplerOptions sampler;
-  RiskAverseOptions risk;
+  RiskAverseOptions risk;     ///< the file's "risk_averse"
   std::uint64_t seed = 1;     ///< master seed; every stage derives its own from it
   int threads = 0;
   bool progress = true;
+
+  /// The field list (ird/core/settings.hpp): every field of an ird.experiment file but its
+  /// format, training, truth and prior.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(field("beta", beta).above(0).doc("the observation model's rationality β (inference)")
+                 .why("a fairly rational designer"));
+    a->Visit(field("joint_normaliser", joint_normaliser)
+                 .choices({{"product", JointNormaliser::kProduct}, {"joint", JointNormaliser::kJoint}})
+                 .doc("augmented joint's normaliser: the product of the environments' Ẑᵢ, or one Ẑ over the summed features")
+                 .why("product: the paper's Πᵢ P(θ̃ | θ, Mᵢ) taken literally, what ird always did (docs/algorithms.md, Likelihood)"));
+    a->Visit(field("designers", designers).range(1, 100000).doc("simulated participants; regret is pooled over them")
+                 .why("one designer's draw makes the comparison noisy across seeds (algorithms.md, Simulated designer); "
+                      "the paper averaged 30 participants, 10 keep the demo at about 2 s"));
+    a->Visit(nested("designer", designer, "the simulated designer"));
+    a->Visit(field("proxies", proxies).range(1, 10000000).doc("M, Monte Carlo proxies per environment for Ẑ")
+                 .why("Ẑ's Monte Carlo error small, and tables cost only seconds"));
+    a->Visit(field("test_count", test_count).range(1, 1000000).doc("random test environments for regret")
+                 .why("the paper's 100 random test environments"));
+    a->Visit(nested("sampler", sampler, "the Metropolis sampler"));
+    a->Visit(nested("risk_averse", risk, "risk-averse planning with the posterior"));
+    a->Visit(field("seed", seed).doc("master seed; every stage derives its own seed from it").why("reproducible"));
+  }
 };
 
 /// An experiment file {"format": "ird.experiment", "training": "world.json", ...}: the

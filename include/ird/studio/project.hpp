@@ -29,15 +29,13 @@ struct InferenceSettings {
     a->Visit(field("beta", beta).above(0).doc("the observation model's rationality β")
                  .why("as the experiments: a fairly rational designer"));
     a->Visit(field("proxies", proxies).range(1, 10000000).doc("proxies M of the tables behind the normaliser Ẑ")
-                 .why("tables are built when the studio starts: 2000 grid plans take well under a second "
-                      "(the bundled arm project sets 200: 600 trajectory optimisations, about 12 s)"));
+                 .why("the grid's 5 environments: 10,000 plans in about 0.5 s on 2 cores (studio.md); "
+                      "the bundled arm project sets 200: 600 trajectory optimisations, about 12 s"));
     a->Visit(field("proxy_seed", proxy_seed).doc("seed of the proxy sample, part of the tables' cache key").why("reproducible"));
     a->Visit(field("seed", sampler.seed).doc("seed of the sampler's chains").why("reproducible"));
     a->Visit(nested("sampler", sampler, "the sampler's settings"));
     a->Visit(nested("risk_averse", risk, "the risk-averse previews"));
   }
-  /// Ranges, and the sampler's own checks (chains × samples).
-  bool IsValid(std::string* error) const;
 };
 
 /// The held-out environments previewed after Combine.
@@ -48,7 +46,7 @@ struct PreviewSettings {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(field("count", count).range(0, 20).doc("held-out environments drawn at random from the domain")
-                 .why("a few plans under the posterior show how it generalises without slowing Combine"));
+                 .why("a few held-out environments, planned again on every Combine (not tuned)"));
     a->Visit(field("seed", seed).doc("seed of the draw").why("the same previews for every designer"));
   }
 };
@@ -61,7 +59,7 @@ struct StudySettings {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(field("test_count", test_count).range(1, 100000).doc("random test environments on which regret is computed")
-                 .why("scoring runs while the study goes on: 30 grid environments take a second (the paper used 100)"));
+                 .why("fewer than the paper's 100, to keep scoring short (not measured; the arm project sets 10)"));
     a->Visit(field("seed", seed).doc("seed of those test environments").why("the same test set for every participant"));
   }
 };
@@ -78,8 +76,6 @@ struct ProjectSettings {
     a->Visit(nested("inference", inference, "how Combine infers the posterior"));
     a->Visit(nested("study", study, "study mode: how a participant's result is scored"));
   }
-  /// The inference settings' checks, the field named by its path ("inference.sampler.samples").
-  bool IsValid(std::string* error) const;
 };
 
 struct Project {
