@@ -11,10 +11,8 @@ namespace {
 void BM_Demo(benchmark::State& state) {
   const ExperimentFile& f = demo();
   ExperimentConfig c = f.config;
-  c.threads = 0;
-  c.progress = false;
   for (auto _ : state) {
-    ExperimentResult r = run_experiment(f.training, c);
+    ExperimentResult r = run_experiment(f.training, c, {0, false});
     benchmark::DoNotOptimize(r);
   }
   state.counters["designers"] = c.designers;

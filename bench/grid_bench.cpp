@@ -1,5 +1,6 @@
 // Item 1: one grid planner call (Dijkstra) on a 12×12 random environment.
-//   BM_GridPlan          GridEnvironment::plan: shortest path + features + GridPath (its key)
+//   BM_GridPlan          GridEnvironment::plan with a reused workspace (as tables plan): shortest
+//                        path + features + GridPath (its key)
 //   BM_GridShortestPath  the bare shortest_path, no features and no trajectory object
 // θ cycles over kBoxPoints points of the proxy box. Target: plan ≤ 10 µs median.
 #include <benchmark/benchmark.h>
@@ -23,8 +24,9 @@ void BM_GridPlan(benchmark::State& state) {
   const auto& env = random_12x12();
   const auto& thetas = box_points();
   std::size_t i = 0;
+  auto workspace = env.make_workspace();
   for (auto _ : state) {
-    Plan p = env.plan(thetas[i++ % thetas.size()]);
+    Plan p = env.plan(thetas[i++ % thetas.size()], workspace.get());
     benchmark::DoNotOptimize(p);
   }
   state.SetItemsProcessed(state.iterations());
@@ -37,8 +39,9 @@ void BM_GridShortestPath(benchmark::State& state) {
   const auto& thetas = box_points();
   std::size_t i = 0;
   double length = 0;
+  grid::GridWorkspace workspace;
   for (auto _ : state) {
-    const auto& path = grid::shortest_path(env, thetas[i++ % thetas.size()]);  // no copy
+    const auto& path = grid::shortest_path(env, thetas[i++ % thetas.size()], workspace);  // no copy
     length += static_cast<double>(path.size());
     benchmark::DoNotOptimize(path);
   }

@@ -19,7 +19,6 @@ SamplerOptions measured_options() {
   o.samples = 10000;
   o.thin = 2;
   o.seed = 7;
-  o.progress = false;
   return o;
 }
 
@@ -27,10 +26,10 @@ void BM_SamplePosterior(benchmark::State& state) {
   const LogLikelihood& ll = loglik();
   const Prior prior = Prior::uniform(train5().domain->proxy_space());
   SamplerOptions o = measured_options();
-  o.threads = static_cast<int>(state.range(0));
+  const Execution execution{static_cast<int>(state.range(0)), false};
   double acceptance = 0;
   for (auto _ : state) {
-    SamplerResult r = sample_posterior(ll, prior, o);
+    SamplerResult r = sample_posterior(ll, prior, o, execution);
     acceptance = r.summary.mean_acceptance();
     benchmark::DoNotOptimize(r);
   }

@@ -163,7 +163,7 @@ LoadReport run_load(const LoadOptions& o, const std::vector<std::string>& tokens
   std::vector<std::thread> threads;
   for (int i = 0; i < o.participants; ++i) {
     threads.emplace_back([&, i] {
-      Simulant sim(o, derive_seed(o.seed, static_cast<std::uint64_t>(i)), features, environments, lo, hi, end);
+      Simulant sim(o, derive_seed(o.seed, "participant", static_cast<std::uint64_t>(i)), features, environments, lo, hi, end);
       // Participants arrive spread over ramp_seconds, as people opening links do (and since
       // cpp-httplib listens with a backlog of 5, 50 connections in the same millisecond can
       // overflow the accept queue).

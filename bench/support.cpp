@@ -16,13 +16,13 @@ const World& train5() {
 
 const ProxySamples& proxies() {
   static const ProxySamples p =
-      sample_proxies(train5().domain->proxy_space(), kProxies, derive_seed(demo().config.seed, 10));
+      sample_proxies(train5().domain->proxy_space(), kProxies, derive_seed(demo().config.seed, "proxies"));
   return p;
 }
 
 const std::vector<ProxyTable>& tables() {
   static const std::vector<ProxyTable> t =
-      build_tables(train5().environments, proxies(), TableOptions{0, false});
+      build_tables(train5().environments, proxies(), Execution{0, false});
   return t;
 }
 

@@ -10,7 +10,7 @@ namespace {
 void BM_BuildTables(benchmark::State& state) {
   const World& w = train5();
   const ProxySamples& p = proxies();
-  const TableOptions options{static_cast<int>(state.range(0)), false};
+  const Execution options{static_cast<int>(state.range(0)), false};
   long distinct = 0;
   for (auto _ : state) {
     std::vector<ProxyTable> t = build_tables(w.environments, p, options);

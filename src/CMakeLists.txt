@@ -35,6 +35,7 @@ endfunction()
 ird_add_layer(ird_core core
   core/common.cpp
   core/data_dir.cpp
+  core/domain.cpp
   core/parallel.cpp
   core/progress.cpp
   core/settings.cpp

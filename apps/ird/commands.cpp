@@ -72,6 +72,8 @@ void add_threads(CLI::App& app, Common& c) {
 std::string out_path(const Common& c) { return c.out.empty() ? "-" : c.out; }
 void expect_out(OutputFiles& out, const Common& c) { out.expect(out_path(c), "--out"); }
 void emit(OutputFiles& out, const Common& c, const json& j) { out.add(out_path(c), j.dump(1) + "\n", "--out"); }
+// How a command runs: its --threads, progress on stderr when that is a terminal.
+Execution execution(const Common& c) { return {c.threads, true}; }
 
 Vector read_weights(const std::string& path, const Domain& d) {
   return parse_weights(read_json_file(path), path, d.feature_names(), d.proxy_space());
@@ -121,12 +123,21 @@ void add_table_flags(CLI::App& app, TableFlags& t) {
 }
 
 std::vector<ProxyTable> load_or_build_tables(const TableFlags& t, const World& w, std::uint64_t seed, int threads) {
-  if (!t.file.empty()) return parse_tables(read_json_file(t.file), t.file, *w.domain, w.environments).second;
-  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), t.size, seed);
-  if (t.no_cache) return build_tables(w.environments, proxies, {threads, true});
-  bool hit = false;
-  auto tables = cached_tables(*w.domain, w.environments, proxies, {threads, true}, t.cache_dir, &hit);
-  std::cerr << "proxy tables: " << (hit ? "loaded from the cache in " : "built and cached in ") << t.cache_dir << "\n";
+  std::vector<ProxyTable> tables;
+  if (!t.file.empty()) {
+    tables = parse_tables(read_json_file(t.file), t.file, *w.domain, w.environments).second;
+  } else {
+    ProxySamples proxies = sample_proxies(w.domain->proxy_space(), t.size, seed);
+    if (t.no_cache) {
+      tables = build_tables(w.environments, proxies, {threads, true});
+    } else {
+      bool hit = false;
+      tables = cached_tables(*w.domain, w.environments, proxies, {threads, true}, t.cache_dir, &hit);
+      std::cerr << "proxy tables: " << (hit ? "loaded from the cache in " : "built and cached in ") << t.cache_dir << "\n";
+    }
+  }
+  // A table with plans that did not converge or are infeasible says so.
+  std::cerr << tables_status_note(tables);
   return tables;
 }
 
@@ -162,8 +173,7 @@ Command add_generate(CLI::App& app) {
       s->t.count = app.count("--count") ? s->count : TrainingSetOptions{}.count;
       check_flags(s->t, "generate");
       s->t.seed = s->seed;
-      s->t.threads = s->threads;
-      auto [set, summary] = generate_training_set(*domain, read_weights(s->truth, *domain), s->t);
+      auto [set, summary] = generate_training_set(*domain, read_weights(s->truth, *domain), s->t, nullptr, execution(*s));
       if (!summary.success)
         throw InputError("generate: " + summary.message +
                          "; widen --min/--max-feasible or --min/--max-intersection, lower --count, or --allow-alike");
@@ -193,17 +203,28 @@ Command add_plan(CLI::App& app) {
     World w = read_world(s->world);
     Vector theta = read_weights(s->weights, *w.domain);
     json plans = json::array();
+    PlanCounts counts;
     for (const auto& env : w.environments) {
       Plan p = env->plan(theta);
+      counts.add(p.status);
+      if (!p.message.empty()) std::cerr << env->name() << ": " << plan_status_name(p.status) << ": " << p.message << "\n";
       // The environment's own JSON travels with its plan, so a viewer needs nothing else
       // (grid rows; the arm's scene primitives next to every frame's pose per waypoint).
-      plans.push_back({{"environment", env->name()},
-                       {"layout", env->to_json()},
-                       {"trajectory", p.trajectory->to_json()},
-                       {"features", named_vector(p.features, w.domain->feature_names())},
-                       {"reward", reward(theta, p.features)}});
+      json plan = {{"environment", env->name()},
+                   {"layout", env->to_json()},
+                   {"status", plan_status_name(p.status)},
+                   {"message", p.message},
+                   {"trajectory", p.trajectory ? p.trajectory->to_json() : json(nullptr)},
+                   {"features", named_vector(p.features, w.domain->feature_names())},
+                   {"reward", reward(theta, p.features)}};
+      if (!p.trajectory) plan["reward"] = nullptr;
+      plans.push_back(std::move(plan));
     }
-    emit(out, *s, {{"format", "ird.plans"}, {"weights", named_vector(theta, w.domain->feature_names())}, {"plans", plans}});
+    if (!counts.all_converged()) std::cerr << "plan: " << counts.brief() << "\n";
+    emit(out, *s, {{"format", "ird.plans"},
+                   {"weights", named_vector(theta, w.domain->feature_names())},
+                   {"plan_status", counts.to_json()},
+                   {"plans", plans}});
     out.commit();
   };
 }
@@ -227,6 +248,7 @@ Command add_tables(CLI::App& app) {
     auto tables = build_tables(w.environments, proxies, {s->threads, true});
     for (const auto& t : tables)
       std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies() << " proxies\n";
+    std::cerr << tables_status_note(tables);
     emit(out, *s, tables_json(proxies, tables));
     out.commit();
   };
@@ -251,9 +273,8 @@ Command add_design(CLI::App& app) {
     expect_out(out, *s);
     World w = read_world(s->world);
     s->d.seed = s->seed;
-    s->d.threads = s->threads;
     ProxySet p{parse_mode(s->mode, "--mode"), {}};
-    p.proxies = simulate_designer(*w.domain, w.environments, read_weights(s->truth, *w.domain), p.mode, s->d);
+    p.proxies = simulate_designer(*w.domain, w.environments, read_weights(s->truth, *w.domain), p.mode, s->d, execution(*s));
     emit(out, *s, proxies_json(p, env_names(w), w.domain->feature_names()));
     out.commit();
   };
@@ -286,7 +307,6 @@ Command add_infer(CLI::App& app) {
     expect_out(out, *s);
     if (!s->plot.empty()) out.expect(s->plot, "--plot");
     s->so.seed = s->seed;
-    s->so.threads = s->threads;
     check_flags(s->so, "infer");
     const JointNormaliser normaliser = parse_joint_normaliser(s->joint_normaliser, "infer: --joint-normaliser");
     World w = read_world(s->world);
@@ -295,7 +315,8 @@ Command add_infer(CLI::App& app) {
     auto tables = load_or_build_tables(s->tables, w, s->seed, s->threads);
     Prior prior = s->prior.empty() ? Prior::uniform(d.proxy_space())
                                    : parse_prior(read_json_file(s->prior), s->prior, d.proxy_space(), d.feature_names());
-    SamplerResult r = infer_posterior(d, w.environments, tables, p.proxies, p.mode, s->beta, prior, s->so, normaliser);
+    SamplerResult r =
+        infer_posterior(d, w.environments, tables, p.proxies, p.mode, s->beta, prior, s->so, normaliser, execution(*s));
     std::cerr << r.summary.BriefReport() << "\n";
     if (!s->plot.empty()) {
       Vector none = Vector::Constant(d.num_features(), NAN);
@@ -373,9 +394,11 @@ Command add_evaluate(CLI::App& app) {
                             return plan_risk_averse(e, post->posterior.draws, *mean, risk);
                           }});
     }
-    RegretReport r = evaluate_regret(tests, truth, policies, s->threads, true);
+    RegretReport r = evaluate_regret(tests, truth, policies, execution(*s));
     const bool json_to_stdout = s->out == "-";
     (json_to_stdout ? std::cerr : std::cout) << regret_table(r);
+    std::vector<std::string> test_names;
+    for (const auto& t : tests) test_names.push_back(t->name());
     if (!s->plot.empty())
       out.add(s->plot, regret_svg(r, "regret on " + std::to_string(tests.size()) + " test environments"), "--plot");
     json rows = json::array();
@@ -385,7 +408,8 @@ Command add_evaluate(CLI::App& app) {
                       {"sd", sd[static_cast<Eigen::Index>(p)]},
                       {"per_environment", to_json_array(r.regret.col(static_cast<Eigen::Index>(p)))}});
     if (!s->out.empty()) emit(out, *s, {{"format", "ird.regret"}, {"test_count", tests.size()}, {"regret", rows},
-                                       {"reference", regret_reference_json(r)}});
+                                       {"reference", regret_reference_json(r)},
+                                       {"plan_status", regret_status_json(r, test_names)}});
     out.commit();
   };
 }
@@ -451,18 +475,20 @@ Command add_demo(CLI::App& app) {
     for (const char* name : {"/results.json", "/regret.svg", "/posterior.svg"}) out.expect(s->out_dir + name, "--out-dir");
     ExperimentConfig& c = f.config;
     apply_given_flags(app, s->overrides, c, overridable);
-    c.threads = s->threads;
     const Domain& d = *f.training.domain;
     std::cout << "ird demo: " << f.training.environments.size() << " training environments (" << f.training_path
               << "), " << c.proxies << " proxies, " << c.test_count << " test environments, seed " << c.seed << "\n";
-    ExperimentResult r = run_experiment(f.training, c);
+    ExperimentResult r = run_experiment(f.training, c, {s->threads, true});
     int poor = 0;
     for (const auto& run : r.designers) poor += !run.independent.is_success() + !run.augmented.is_success();
     const DesignerRun& first = r.designers[0];
     std::cout << "designer 1, independent posterior:     " << first.independent.summary.BriefReport() << "\n"
               << "designer 1, augmented joint posterior: " << first.augmented.summary.BriefReport() << "\n"
               << "posteriors whose sampler reported a problem: " << poor << " of " << 2 * r.designers.size() << "\n"
-              << "feasible-set intersection of the training set: " << r.feasible.intersection << "\n\n"
+              << "feasible-set intersection of the training set: " << r.feasible.intersection << "\n";
+    for (const auto& [env, counts] : r.table_status)
+      if (!counts.all_converged()) std::cout << "proxy table of " << env << ": " << counts.brief() << "\n";
+    std::cout << "\n"
               << "regret over " << r.designers.size() << " simulated designers x " << c.test_count
               << " test environments:\n"
               << regret_table(r.regret);

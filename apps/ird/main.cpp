@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
   } catch (const ird::InputError& e) {
     std::cerr << "ird: error: " << e.what() << "\n";
     return 2;
+  } catch (const ird::SystemError& e) {
+    std::cerr << "ird: system error: " << e.what() << "\n";
+    return 3;  // the input was fine; the system failed (a full disk, a closed pipe)
   } catch (const std::exception& e) {
     std::cerr << "ird: internal error: " << e.what() << "\n";
     return 1;

@@ -30,9 +30,8 @@ Command add_study(CLI::App& app) {
       if (p == p.parent_path()) break;
     }
     StudyConfig c = read_study_config(s->config);
-    c.threads = s->threads < 0 ? 0 : s->threads;
-    c.progress = !s->quiet;
-    StudySummary r = run_study(c, s->out_dir, {{"--config", s->config}});
+    StudySummary r = run_study(c, s->out_dir, Execution{s->threads < 0 ? 0 : s->threads, !s->quiet},
+                               {{"--config", s->config}});
     int resumed = 0;
     for (const auto& cell : r.cells) resumed += cell.resumed ? 1 : 0;
     std::cerr << "study " << study_kind_name(c.kind) << ": " << r.cells.size() << " cells (" << resumed

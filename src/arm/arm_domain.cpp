@@ -58,12 +58,26 @@ ArmEnvironment::ArmEnvironment(std::shared_ptr<const JacoKinematics> kin, std::s
                                Scene scene)
     : kin_(std::move(kin)), spec_(std::move(spec)), scene_(std::move(scene)) {}
 
-Plan ArmEnvironment::plan(const Vector& theta) const {
+Plan ArmEnvironment::plan(const Vector& theta, PlannerWorkspace*) const {
   check_in_box(theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
                "arm plan: weights");
   ArmPlan p = plan_trajectory(*kin_, scene_, theta, spec_->planner);
-  Vector phi = p.features;
-  return {std::make_shared<ArmTrajectory>(std::move(p.waypoints), *kin_, p.summary), phi};
+  Plan out{nullptr, Vector(p.features), PlanStatus::kLocallyOptimal, {}};
+  switch (p.summary.status) {
+    case PlannerSummary::Status::kConverged: break;
+    case PlannerSummary::Status::kIterationLimit:
+      out.status = PlanStatus::kNotConverged;
+      out.message = "stopped at an iteration limit after " + std::to_string(p.summary.iterations) +
+                    " convex subproblems (constraints satisfied)";
+      break;
+    case PlannerSummary::Status::kInfeasible:
+      out.status = PlanStatus::kInfeasible;
+      out.message = "a clearance is violated by " + std::to_string(p.summary.max_violation) + " m (tolerance " +
+                    std::to_string(spec_->planner.constraint_tolerance) + " m)";
+      break;
+  }
+  out.trajectory = std::make_shared<ArmTrajectory>(std::move(p.waypoints), *kin_, p.summary);
+  return out;
 }
 
 double ArmEnvironment::fixed_reward(const Trajectory& t) const {

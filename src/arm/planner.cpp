@@ -691,13 +691,15 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
       a.dense = min_swept_clearance(kin, scene, w, kDenseSubsteps);
       a.clearance = a.dense.clearance;
     }
+    // What ran, not what was asked: restarts and rescue starts, exploration starts.
+    if (r >= planned || (r > 0 && r <= options.restarts)) ++out.summary.restarts_run;
+    else if (r > options.restarts && r < total_starts) ++out.summary.exploration_starts_run;
     // Keep the best: feasible before infeasible, then the lower objective.
     auto key = [&](const Attempt& t) {
       return std::make_pair(!feasible(t), options.smoothness_weight * t.eval.smooth - t.eval.reward);
     };
     if (!have || key(a) < key(best)) best = std::move(a), have = true;
   }
-  out.summary.restarts_run = options.restarts + rescues;
   for (int t = 0; t < T; ++t) out.waypoints.push_back(problem.waypoint(best.x, t));
   out.features = best.eval.phi;
   out.summary.objective = options.smoothness_weight * best.eval.smooth - best.eval.reward;

@@ -14,12 +14,22 @@ Vector Box::sample(Rng& rng) const {
   return theta;
 }
 
-std::uint64_t derive_seed(std::uint64_t master, std::uint64_t index) {
-  // SplitMix64 finaliser over (master, index): well-mixed, cheap, and platform-independent.
-  std::uint64_t z = master + 0x9E3779B97F4A7C15ULL * (index + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+std::uint64_t derive_seed(std::uint64_t parent, std::string_view name, std::uint64_t index) {
+  // An injective encoding of (parent, index, name) as 32-bit words (the length keeps "ab" + "c"
+  // apart from "a" + "bc"), mixed by seed_seq into two words.
+  std::vector<std::uint32_t> words{static_cast<std::uint32_t>(parent), static_cast<std::uint32_t>(parent >> 32),
+                                   static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(index >> 32),
+                                   static_cast<std::uint32_t>(name.size())};
+  for (std::size_t i = 0; i < name.size(); i += 4) {
+    std::uint32_t w = 0;
+    for (std::size_t b = 0; b < 4 && i + b < name.size(); ++b)
+      w |= static_cast<std::uint32_t>(static_cast<unsigned char>(name[i + b])) << (8 * b);
+    words.push_back(w);
+  }
+  std::seed_seq seq(words.begin(), words.end());
+  std::uint32_t out[2];
+  seq.generate(out, out + 2);
+  return (static_cast<std::uint64_t>(out[1]) << 32) | out[0];
 }
 
 void check_finite(const Vector& v, const std::string& what) {

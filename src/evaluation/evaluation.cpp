@@ -1,41 +1,92 @@
 #include "ird/evaluation/evaluation.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "ird/core/parallel.hpp"
 #include "ird/core/progress.hpp"
 
 namespace ird {
 
+double mean_of_finite(const Eigen::Ref<const Vector>& v) {
+  double sum = 0;
+  int n = 0;
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (std::isfinite(v[i])) sum += v[i], ++n;
+  return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+Vector RegretReport::mean() const {
+  Vector m(regret.cols());
+  for (Eigen::Index p = 0; p < regret.cols(); ++p) m[p] = mean_of_finite(regret.col(p));
+  return m;
+}
+
 Vector RegretReport::sd() const {
-  Vector m = mean();
-  const double n = std::max<double>(1.0, static_cast<double>(regret.rows() - 1));
-  return ((regret.rowwise() - m.transpose()).array().square().colwise().sum() / n).sqrt().transpose();
+  Vector m = mean(), out(regret.cols());
+  for (Eigen::Index p = 0; p < regret.cols(); ++p) {
+    double ss = 0;
+    int n = 0;
+    for (Eigen::Index t = 0; t < regret.rows(); ++t)
+      if (std::isfinite(regret(t, p))) ss += (regret(t, p) - m[p]) * (regret(t, p) - m[p]), ++n;
+    out[p] = n ? std::sqrt(ss / std::max(1, n - 1)) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
+}
+
+std::vector<PlanCounts> RegretReport::plan_counts() const {
+  std::vector<PlanCounts> c(policies.size());
+  for (const auto& row : status)
+    for (std::size_t p = 0; p < row.size(); ++p) c[p].add(row[p]);
+  return c;
+}
+
+PlanCounts RegretReport::planned_counts() const {
+  PlanCounts c;
+  for (PlanStatus s : planned_status) c.add(s);
+  return c;
 }
 
 int RegretReport::reference_improved() const {
-  return static_cast<int>(((reference - planned).array() > 1e-9).count());
+  return static_cast<int>(((reference - planned).array() > 1e-9).count());  // NaN compares false
 }
 
 RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth,
-                             const std::vector<Policy>& policies, int threads, bool progress) {
+                             const std::vector<Policy>& policies, const Execution& execution) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   RegretReport report;
   for (const auto& p : policies) report.policies.push_back(p.name);
   const auto rows = static_cast<Eigen::Index>(tests.size()), cols = static_cast<Eigen::Index>(policies.size());
   report.planned.resize(rows);
   report.reference.resize(rows);
   report.regret.resize(rows, cols);
-  Progress bar("evaluating regret", static_cast<long>(tests.size()), progress);
-  parallel_for(static_cast<int>(tests.size()), threads, [&](int t) {
+  report.status.assign(tests.size(), std::vector<PlanStatus>(policies.size()));
+  report.planned_status.assign(tests.size(), PlanStatus::kOptimal);
+  Progress bar("evaluating regret", static_cast<long>(tests.size()), execution.progress);
+  bool concurrent = true;
+  for (const auto& e : tests) concurrent = concurrent && e->concurrent_planning();
+  parallel_for(static_cast<int>(tests.size()), concurrent ? execution : execution.serial(), [&](int t) {
     const Environment& env = *tests[t];
-    // Rewards first; the reference is the best of the planner's plan under θ* and the policies'.
-    // A trajectory is judged by θ*·φ plus the reward terms not under design (the arm's
-    // smoothness), the objective the planner maximises under θ*.
-    auto judge = [&](const Plan& p) { return reward(truth, p.features) + env.fixed_reward(*p.trajectory); };
+    // Rewards first; the reference is the best feasible plan, the planner's under θ* or a
+    // policy's. A trajectory is judged by θ*·φ plus the reward terms not under design (the
+    // arm's smoothness), the objective the planner maximises under θ*. An infeasible plan has
+    // no reward to compare (NaN).
+    auto judge = [&](const Plan& p) {
+      return p.feasible() ? reward(truth, p.features) + env.fixed_reward(*p.trajectory) : kNaN;
+    };
     Vector achieved(cols);
-    for (Eigen::Index p = 0; p < cols; ++p) achieved[p] = judge(policies[static_cast<std::size_t>(p)].plan(env));
-    const double planned = judge(env.plan(truth));
-    const double best = cols > 0 ? std::max(planned, achieved.maxCoeff()) : planned;
+    for (Eigen::Index p = 0; p < cols; ++p) {
+      Plan plan = policies[static_cast<std::size_t>(p)].plan(env);
+      report.status[t][static_cast<std::size_t>(p)] = plan.status;
+      achieved[p] = judge(plan);
+    }
+    Plan own = env.plan(truth);
+    report.planned_status[t] = own.status;
+    const double planned = judge(own);
+    double best = planned;
+    for (Eigen::Index p = 0; p < cols; ++p)
+      if (std::isfinite(achieved[p]) && !(achieved[p] <= best)) best = achieved[p];  // also replaces a NaN best
     report.planned[t] = planned;
     report.reference[t] = best;
     report.regret.row(t) = (best - achieved.array()).matrix().transpose();
@@ -43,6 +94,42 @@ RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth,
   });
   bar.finish();
   return report;
+}
+
+json regret_status_json(const RegretReport& r, const std::vector<std::string>& rows) {
+  IRD_CHECK(rows.size() == r.status.size(), "one name per row");
+  json per = json::array();
+  const auto counts = r.plan_counts();
+  for (std::size_t p = 0; p < r.policies.size(); ++p) {
+    json c = counts[p].to_json();
+    json row = {{"policy", r.policies[p]}};
+    row.update(c);
+    per.push_back(row);
+  }
+  json plans = json::array();
+  auto note = [&](std::size_t t, const json& policy, PlanStatus s) {
+    if (s == PlanStatus::kNotConverged || s == PlanStatus::kInfeasible)
+      plans.push_back({{"environment", rows[t]}, {"policy", policy}, {"status", plan_status_name(s)}});
+  };
+  for (std::size_t t = 0; t < r.status.size(); ++t) {
+    note(t, nullptr, r.planned_status[t]);
+    for (std::size_t p = 0; p < r.policies.size(); ++p) note(t, r.policies[p], r.status[t][p]);
+  }
+  return {{"policies", per}, {"planned", r.planned_counts().to_json()}, {"plans", plans}};
+}
+
+std::string regret_status_note(const RegretReport& r) {
+  std::string out;
+  const auto counts = r.plan_counts();
+  for (std::size_t p = 0; p < r.policies.size(); ++p)
+    if (!counts[p].all_converged())
+      out += r.policies[p] + ": " + counts[p].brief() +
+             (counts[p].infeasible ? " (infeasible plans have no regret and are left out of its mean)" : "") + "\n";
+  const PlanCounts own = r.planned_counts();
+  if (!own.all_converged())
+    out += "planner under the true weights: " + own.brief() +
+           (own.infeasible ? " (regret there is measured against the best feasible policy plan)" : "") + "\n";
+  return out;
 }
 
 FeasibleSets feasible_sets(const EnvironmentSet& envs, const std::vector<ProxyTable>& tables,
@@ -53,6 +140,8 @@ FeasibleSets feasible_sets(const EnvironmentSet& envs, const std::vector<ProxyTa
   std::vector<bool> all(m, true);
   for (std::size_t e = 0; e < envs.size(); ++e) {
     Plan desired = envs[e]->plan(truth);
+    if (!desired.trajectory)
+      throw InputError("feasible sets: environment \"" + envs[e]->name() + "\": " + desired.message);
     std::vector<bool> ok_traj(tables[e].num_distinct());
     for (int i = 0; i < tables[e].num_distinct(); ++i)
       ok_traj[i] = envs[e]->distance(*desired.trajectory, *tables[e].trajectories[i]) <= epsilon;

@@ -28,20 +28,26 @@ Plan plan_risk_averse(const Environment& env, const FeatureMatrix& draws, const 
   FeatureMatrix scenarios(s, draws.cols());
   for (int i = 0; i < s; ++i) scenarios.row(i) = draws.row(static_cast<Eigen::Index>(i) * draws.rows() / s);
   // Candidates: the mean's plan first, then each scenario's optimum (deduplicated).
-  std::vector<Plan> candidates{env.plan(posterior_mean)};
-  std::set<std::string> seen{candidates[0].trajectory->key()};
+  // Plans without a trajectory (a walled-off goal) are no candidates.
+  std::unique_ptr<PlannerWorkspace> workspace = env.make_workspace();
+  std::vector<Plan> candidates{env.plan(posterior_mean, workspace.get())};
+  std::set<std::string> seen;
+  if (candidates[0].trajectory) seen.insert(candidates[0].trajectory->key());
   for (int i = 0; i < s; ++i) {
-    Plan p = env.plan(scenarios.row(i).transpose());
-    if (seen.insert(p.trajectory->key()).second) candidates.push_back(std::move(p));
+    Plan p = env.plan(scenarios.row(i).transpose(), workspace.get());
+    if (p.trajectory && seen.insert(p.trajectory->key()).second) candidates.push_back(std::move(p));
   }
-  // Score = lower quantile of reward over the scenarios.
+  // Score = lower quantile of reward over the scenarios; a feasible candidate beats every
+  // infeasible one (those compete only when no candidate is feasible).
   std::size_t best = 0;
-  double best_score = -INFINITY;
+  std::pair<bool, double> best_key{false, -INFINITY};
   for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (!candidates[c].trajectory) continue;
     Vector rewards = scenarios * candidates[c].features;
-    double score = lower_quantile(std::vector<double>(rewards.data(), rewards.data() + rewards.size()),
-                                  options.quantile);
-    if (score > best_score) best_score = score, best = c;
+    std::pair<bool, double> key{candidates[c].feasible(),
+                                lower_quantile(std::vector<double>(rewards.data(), rewards.data() + rewards.size()),
+                                               options.quantile)};
+    if (key > best_key) best_key = key, best = c;
   }
   return std::move(candidates[best]);
 }

@@ -38,21 +38,15 @@ Cell parse_cell(const json& j, const std::string& where) {
 
 json cell_json(Cell c) { return json::array({c.row, c.col}); }
 
-// Dijkstra's reusable workspace, one per thread, so a planner call allocates nothing once warm
-// (vectors keep their capacity across calls).
-struct Workspace {
-  std::vector<double> cost;
-  std::vector<char> settled;
-  std::vector<std::pair<double, int>> heap;
-  std::vector<Cell> path;  ///< the last shortest path, start to goal
-  void reset(int n) {
-    cost.assign(n, std::numeric_limits<double>::infinity());
-    settled.assign(n, 0);
-    heap.clear();
-    path.clear();
-    path.reserve(n);  // a shortest path visits each cell at most once
-  }
-};
+// Readies a workspace for a grid of n cells (no allocation once it has held n cells).
+void reset(GridWorkspace& ws, int n) {
+  ws.cost.assign(n, std::numeric_limits<double>::infinity());
+  ws.settled.assign(n, 0);
+  ws.heap.clear();
+  ws.heap.reserve(static_cast<std::size_t>(n));
+  ws.path.clear();
+  ws.path.reserve(n);  // a shortest path visits each cell at most once
+}
 
 // Costs within a relative kTieTolerance of each other count as equal: equal-cost paths summed
 // in different orders differ in their last bits, and rounding must not decide ties.
@@ -180,7 +174,7 @@ Vector GridEnvironment::path_features(const std::vector<Cell>& path) const {
   return phi;
 }
 
-const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta) {
+const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws) {
   // Validate without building temporaries: this is the hot path of every proxy table.
   const GridSpec& spec = env.spec();
   if (theta.size() != static_cast<Eigen::Index>(spec.terrains.size()))
@@ -191,9 +185,8 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
       check_in_box(theta, Box{Vector::Constant(theta.size(), spec.weight_min),
                               Vector::Constant(theta.size(), spec.weight_max)},
                    "grid plan: weights");
-  thread_local Workspace ws;
   const int n = env.rows() * env.cols(), cols = env.cols();
-  ws.reset(n);
+  reset(ws, n);
   const int source = env.index(env.start()), target = env.index(env.goal());
   auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) {
     return a > b;  // min-heap on (cost, cell index): deterministic settling order
@@ -225,8 +218,7 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
       }
     }
   }
-  if (!ws.settled[target])
-    throw InputError("grid plan: environment '" + env.name() + "': the goal is unreachable");
+  if (!ws.settled[target]) return ws.path;  // empty: walls cut the goal off
 
   // Walk back from the goal: each cell's predecessor is its first neighbour, in the order N, NE,
   // E, SE, S, SW, W, NW, that is settled, costs strictly less, and reaches it at its cost
@@ -254,11 +246,18 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
   return ws.path;
 }
 
-Plan GridEnvironment::plan(const Vector& theta) const {
-  const std::vector<Cell>& path = shortest_path(*this, theta);
+Plan GridEnvironment::plan(const Vector& theta, PlannerWorkspace* workspace) const {
+  GridWorkspace local;
+  GridWorkspace& ws = workspace ? dynamic_cast<GridWorkspace&>(*workspace) : local;
+  const std::vector<Cell>& path = shortest_path(*this, theta, ws);
+  if (path.empty())
+    return {nullptr, Vector::Zero(static_cast<Eigen::Index>(spec_->terrains.size())), PlanStatus::kInfeasible,
+            "the goal is unreachable from the start (walls block every path)"};
   Vector phi = path_features(path);
-  return {std::make_shared<GridPath>(path), std::move(phi)};  // the one copy of the cells
+  return {std::make_shared<GridPath>(path), std::move(phi), PlanStatus::kOptimal, {}};  // the one copy of the cells
 }
+
+std::unique_ptr<PlannerWorkspace> GridEnvironment::make_workspace() const { return std::make_unique<GridWorkspace>(); }
 
 Vector GridEnvironment::features(const Trajectory& t) const {
   return path_features(dynamic_cast<const GridPath&>(t).cells());
@@ -363,13 +362,8 @@ std::unique_ptr<Environment> GridDomain::random_environment(Rng& rng, const std:
     if (a == b || std::hypot(a.row - b.row, a.col - b.col) < min_d) continue;
     auto env = std::make_unique<GridEnvironment>(spec_, name, s.rows, s.cols, std::move(terrain),
                                                  a, b, "random environment");
-    if (s.wall_fraction > 0) {
-      try {
-        shortest_path(*env, box_.upper);
-      } catch (const InputError&) {
-        continue;
-      }
-    }
+    GridWorkspace ws;
+    if (s.wall_fraction > 0 && shortest_path(*env, box_.upper, ws).empty()) continue;
     return env;
   }
   throw InputError("grid spec: random: could not draw a valid environment in 1000 attempts");
@@ -412,11 +406,9 @@ std::unique_ptr<Environment> GridDomain::parse_environment(const json& j,
   auto env = std::make_unique<GridEnvironment>(spec_, name, nrows, ncols, std::move(terrain),
                                                start, goal, where);
   // Reject unreachable goals here, where the file can be named, not at planning time.
-  try {
-    shortest_path(*env, box_.upper);
-  } catch (const InputError&) {
+  GridWorkspace ws;
+  if (shortest_path(*env, box_.upper, ws).empty())
     throw InputError(where + ".goal: unreachable from start (walls block every path)");
-  }
   return env;
 }
 

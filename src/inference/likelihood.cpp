@@ -17,8 +17,13 @@ void require_finite_scaled(bool finite, double beta, const std::string& what) {
   throw InputError(m.str());
 }
 
-// Ẑ_joint's sample: per proxy m, Σ_t φ_t(ξ*_θ_m), merged into distinct rows with counts.
-std::map<std::vector<double>, long> summed_features(const std::vector<ProxyTable>& tables, Eigen::Index k) {
+bool infeasible_row(const ProxyTable& t, int row) {
+  return !t.status.empty() && t.status[static_cast<std::size_t>(row)] == PlanStatus::kInfeasible;
+}
+
+// Ẑ_joint's sample: per proxy m, Σ_t φ_t(ξ*_θ_m), merged into distinct rows with counts. A
+// proxy whose plan is infeasible in any environment is left out; *used counts the others.
+std::map<std::vector<double>, long> summed_features(const std::vector<ProxyTable>& tables, Eigen::Index k, long* used) {
   const int m_count = tables[0].num_proxies();
   for (std::size_t t = 0; t < tables.size(); ++t)
     if (tables[t].num_proxies() != m_count)
@@ -27,11 +32,16 @@ std::map<std::vector<double>, long> summed_features(const std::vector<ProxyTable
                        std::to_string(m_count));
   std::map<std::vector<double>, long> merged;
   std::vector<double> sum(static_cast<std::size_t>(k));
+  *used = 0;
   for (int m = 0; m < m_count; ++m) {
+    bool feasible = true;
+    for (const auto& t : tables) feasible = feasible && !infeasible_row(t, t.assignment[m]);
+    if (!feasible) continue;
     std::fill(sum.begin(), sum.end(), 0.0);
     for (const auto& t : tables)
       for (Eigen::Index d = 0; d < k; ++d) sum[static_cast<std::size_t>(d)] += t.features(t.assignment[m], d);
     ++merged[sum];
+    ++*used;
   }
   return merged;
 }
@@ -56,24 +66,41 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
   std::vector<std::vector<double>> rows;
   std::vector<double> logw;
   offsets_.push_back(0);
-  auto add_block = [&](const std::map<std::vector<double>, long>& merged, int m_count) {
+  // Infeasible plans are left out: Ẑ averages over the proxies whose plan is feasible
+  // (docs/algorithms.md, "Infeasible plans"); excluded() reports how many per table.
+  auto add_block = [&](const std::map<std::vector<double>, long>& merged, long feasible, const std::string& what) {
+    if (feasible == 0) throw InputError("likelihood: " + what + ", so the normaliser has no sample");
     for (const auto& [f, count] : merged) {
       rows.push_back(f);
-      logw.push_back(std::log(static_cast<double>(count) / m_count));
+      logw.push_back(std::log(static_cast<double>(count) / static_cast<double>(feasible)));
     }
     offsets_.push_back(static_cast<int>(rows.size()));
   };
+  for (const auto& t : tables) {
+    IRD_CHECK(t.status.empty() || static_cast<int>(t.status.size()) == t.num_distinct(), "one status per trajectory");
+    long infeasible = 0;
+    for (int i = 0; i < t.num_distinct(); ++i)
+      if (infeasible_row(t, i)) infeasible += t.counts[i];
+    excluded_.push_back(static_cast<int>(infeasible));
+  }
   const bool joint = normaliser == JointNormaliser::kJoint;
   if (joint) {
-    add_block(summed_features(tables, k), tables[0].num_proxies());
+    long used = 0;
+    const auto merged = summed_features(tables, k, &used);
+    add_block(merged, used, "joint_normaliser \"joint\": all " + std::to_string(tables[0].num_proxies()) +
+                                " proxies plan infeasibly in some environment");
   } else {
     for (const auto& t : tables) {
       std::map<std::vector<double>, long> merged;
+      long feasible = 0;
       for (int i = 0; i < t.num_distinct(); ++i) {
+        if (infeasible_row(t, i)) continue;
         std::vector<double> f(t.features.row(i).data(), t.features.row(i).data() + k);
         merged[f] += t.counts[i];
+        feasible += t.counts[i];
       }
-      add_block(merged, t.num_proxies());
+      add_block(merged, feasible, "proxy table of environment \"" + t.environment + "\": all " +
+                                      std::to_string(t.num_proxies()) + " proxies plan infeasibly");
     }
   }
   atoms_.resize(static_cast<Eigen::Index>(rows.size()), k);

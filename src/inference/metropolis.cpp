@@ -23,7 +23,6 @@ bool SamplerOptions::IsValid(std::string* error) const {
   };
   std::string field_error;
   if (!check_fields(*this, &field_error)) return fail(field_error);
-  if (threads < 0) return fail("threads: expected >= 0");
   if (static_cast<double>(samples) * chains > kMaxKeptDraws) {
     std::ostringstream m;
     m << "samples: chains x samples = " << static_cast<long long>(samples) * chains
@@ -79,7 +78,7 @@ struct ChainOutput {
 ChainOutput run_chain(const LogLikelihood& loglik, const Prior& prior, const SamplerOptions& o,
                       int chain, Progress& progress) {
   const int k = prior.support.dim();
-  Rng rng(derive_seed(o.seed, static_cast<std::uint64_t>(chain)));
+  Rng rng(derive_seed(o.seed, "chain", static_cast<std::uint64_t>(chain)));
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto ws = loglik.workspace();
@@ -147,7 +146,7 @@ ChainOutput run_chain(const LogLikelihood& loglik, const Prior& prior, const Sam
 }  // namespace
 
 SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
-                               const SamplerOptions& o) {
+                               const SamplerOptions& o, const Execution& execution) {
   std::string error;
   if (!o.IsValid(&error)) throw InputError("sampler options: " + error);
   if (loglik.dim() != prior.support.dim()) throw InputError("sampler: prior and likelihood dimensions differ");
@@ -157,8 +156,8 @@ SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
 
   // Chains in parallel, each with its own derived seed: identical for any thread count.
   std::vector<ChainOutput> chains(o.chains);
-  Progress progress("sampling", steps_per_chain * o.chains, o.progress);
-  parallel_for(o.chains, o.threads, [&](int c) { chains[c] = run_chain(loglik, prior, o, c, progress); });
+  Progress progress("sampling", steps_per_chain * o.chains, execution.progress);
+  parallel_for(o.chains, execution, [&](int c) { chains[c] = run_chain(loglik, prior, o, c, progress); });
   progress.finish();
 
   SamplerResult r;
@@ -176,7 +175,7 @@ SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
   s.rhat.resize(k);
   s.ess.resize(k);
   // Diagnostics per dimension in parallel (each writes its own slot): ESS is O(draws × lags).
-  parallel_for(k, o.threads, [&](int d) {
+  parallel_for(k, execution, [&](int d) {
     std::vector<std::vector<double>> per_chain(o.chains);
     for (int c = 0; c < o.chains; ++c)
       for (int i = 0; i < o.samples; ++i) per_chain[c].push_back(chains[c].draws(i, d));

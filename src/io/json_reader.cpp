@@ -3,8 +3,10 @@
 
 #include "ird/io/output_files.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fcntl.h>

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -17,6 +19,13 @@ namespace {
 // "--out: cannot write PATH: WHY" (no flag: "cannot write PATH: WHY").
 InputError cannot_write(const std::string& flag, const std::string& path, const std::string& why) {
   return InputError((flag.empty() ? "" : flag + ": ") + "cannot write " + path + ": " + why);
+}
+
+// The path was fine (it opened) but the system failed, e.g. a full disk: not bad input
+// (SystemError, exit 3), with the system's reason.
+SystemError write_failed(const std::string& flag, const std::string& path, int reason) {
+  return SystemError((flag.empty() ? "" : flag + ": ") + "cannot write " + path + ": write failed: " +
+                     (reason ? std::strerror(reason) : "unknown reason"));
 }
 
 }  // namespace
@@ -101,30 +110,40 @@ void OutputFiles::commit() {
       remove_temporaries();
       throw cannot_write(o.flag, o.path, "cannot open a file there for writing");
     }
+    errno = 0;
     out << o.text;
     out.close();
     if (!out) {
+      const int reason = errno;
       remove_temporaries();
-      throw cannot_write(o.flag, o.path, "write failed (disk full?)");
+      throw write_failed(o.flag, o.path, reason);
     }
   }
   // 2. Devices and standard output, written in place: a failure here still replaces nothing.
   for (Output& o : outputs_) {
     if (!o.added || !o.device) continue;
     if (o.path == "-") {
+      errno = 0;
       std::cout << o.text << std::flush;
       if (!std::cout) {
+        const int reason = errno;
         remove_temporaries();
-        throw cannot_write(o.flag, "standard output", "write failed");
+        throw write_failed(o.flag, "standard output", reason);
       }
       continue;
     }
     std::ofstream out(o.target, std::ios::binary);
+    if (!out) {
+      remove_temporaries();
+      throw cannot_write(o.flag, o.path, "cannot open it for writing");
+    }
+    errno = 0;
     out << o.text;
     out.flush();
     if (!out) {
+      const int reason = errno;
       remove_temporaries();
-      throw cannot_write(o.flag, o.path, "write failed");
+      throw write_failed(o.flag, o.path, reason);
     }
   }
   // 3. Rename the temporaries into place.

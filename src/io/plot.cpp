@@ -25,10 +25,17 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
   const double width = 120.0 * n + 120, height = 380, left = 70, bottom = 300, top = 50;
   Vector mean = report.mean(), sd = report.sd();
   // Whiskers span ±1 sd, clipped to the observed range (regret is often ≥ 0 by construction).
+  // Infeasible plans have no regret (NaN): left out, as in the mean; a policy without any
+  // feasible plan draws an empty bar at 0.
   Vector lo(n), hi(n);
   for (int p = 0; p < n; ++p) {
-    lo[p] = std::max(mean[p] - sd[p], report.regret.col(p).minCoeff());
-    hi[p] = std::min(mean[p] + sd[p], report.regret.col(p).maxCoeff());
+    double col_min = INFINITY, col_max = -INFINITY;
+    for (Eigen::Index t = 0; t < report.regret.rows(); ++t)
+      if (std::isfinite(report.regret(t, p))) col_min = std::min(col_min, report.regret(t, p)), col_max = std::max(col_max, report.regret(t, p));
+    if (!std::isfinite(mean[p])) mean[p] = 0, sd[p] = 0, col_min = col_max = 0;
+    if (!std::isfinite(sd[p])) sd[p] = 0;
+    lo[p] = std::max(mean[p] - sd[p], col_min);
+    hi[p] = std::min(mean[p] + sd[p], col_max);
   }
   // Axis from a "nice" step (1, 2 or 5 × 10^k) covering [min(0, lo), hi].
   double raw_min = std::min(0.0, n ? lo.minCoeff() : 0.0), raw_max = std::max(1e-9, n ? hi.maxCoeff() : 1.0);

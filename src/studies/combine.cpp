@@ -35,7 +35,7 @@ Combined combine_proxies(const CombineSetup& setup, const std::vector<Vector>& p
   c.proxies = proxies;
   c.risk = setup.risk;
   c.posterior = infer_posterior(domain, *setup.training, *setup.tables, proxies, mode, setup.beta, prior, setup.sampler,
-                                setup.joint_normaliser);
+                                setup.joint_normaliser, setup.execution);
   c.mean = c.posterior.posterior.mean();
   return c;
 }

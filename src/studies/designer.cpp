@@ -5,7 +5,7 @@
 namespace ird {
 
 SimulatedDesigner::SimulatedDesigner(const Domain& domain, const EnvironmentSet& envs, const Vector& truth,
-                                     const DesignerOptions& o)
+                                     const DesignerOptions& o, const Execution& execution)
     : options_(o) {
   if (!(o.beta > 0) || !std::isfinite(o.beta)) throw InputError("designer: beta: expected a positive number");
   if (!(o.joint_beta >= 0) || !std::isfinite(o.joint_beta))
@@ -14,7 +14,7 @@ SimulatedDesigner::SimulatedDesigner(const Domain& domain, const EnvironmentSet&
   check_in_box(truth, domain.proxy_space(), "designer: true weights");
   // Plan the candidates in every environment once; keep each one's true reward.
   pool_ = sample_proxies(domain.proxy_space(), o.candidates, o.seed);
-  auto tables = build_tables(envs, pool_, {o.threads, o.progress});
+  auto tables = build_tables(envs, pool_, execution);
   true_reward_.resize(static_cast<Eigen::Index>(envs.size()), o.candidates);
   for (std::size_t e = 0; e < envs.size(); ++e)
     for (int m = 0; m < o.candidates; ++m)
@@ -41,9 +41,9 @@ std::vector<Vector> SimulatedDesigner::design(DesignMode mode, Rng& rng) const {
 }
 
 std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet& envs, const Vector& truth,
-                                      DesignMode mode, const DesignerOptions& options) {
-  Rng rng(derive_seed(options.seed, 1));
-  return SimulatedDesigner(domain, envs, truth, options).design(mode, rng);
+                                      DesignMode mode, const DesignerOptions& options, const Execution& execution) {
+  Rng rng(derive_seed(options.seed, "choices"));
+  return SimulatedDesigner(domain, envs, truth, options, execution).design(mode, rng);
 }
 
 }  // namespace ird

@@ -44,7 +44,7 @@ json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& 
 }
 
 // --- the study ------------------------------------------------------------------------------
-ExperimentResult run_experiment(const World& training, const ExperimentConfig& c) {
+ExperimentResult run_experiment(const World& training, const ExperimentConfig& c, const Execution& execution) {
   auto start = std::chrono::steady_clock::now();
   const Domain& domain = *training.domain;
   const EnvironmentSet& envs = training.environments;
@@ -55,33 +55,33 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
 
   // Shared by every designer: the candidate pool, the proxy tables (common random numbers),
   // and the random test environments.
+  // Every random stream is derived by name from the master seed (docs/algorithms.md).
   DesignerOptions d = c.designer;
-  d.threads = c.threads;
-  d.progress = c.progress;
-  d.seed = derive_seed(c.seed, 11);
-  SimulatedDesigner designer(domain, envs, c.truth, d);
-  ProxySamples proxies = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, 10));
-  auto tables = build_tables(envs, proxies, {c.threads, c.progress});
+  d.seed = derive_seed(c.seed, "candidates");
+  SimulatedDesigner designer(domain, envs, c.truth, d, execution);
+  ProxySamples proxies = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, "proxies"));
+  auto tables = build_tables(envs, proxies, execution);
+  for (const auto& t : tables) r.table_status.emplace_back(t.environment, t.plan_counts);
   r.feasible = feasible_sets(envs, tables, c.truth, domain.feasible_epsilon());
-  Rng test_rng(derive_seed(c.seed, 15));
+  Rng test_rng(derive_seed(c.seed, "tests"));
   EnvironmentSet tests;
   for (int t = 0; t < c.test_count; ++t) tests.push_back(domain.random_environment(test_rng, "test-" + std::to_string(t + 1)));
 
   for (int i = 0; i < c.designers; ++i) {
     // 1. One participant designs independently and jointly.
     DesignerRun run;
-    Rng rng(derive_seed(c.seed, 100 + static_cast<std::uint64_t>(i)));
+    const std::uint64_t seed_i = derive_seed(c.seed, "designer", static_cast<std::uint64_t>(i));
+    Rng rng(derive_seed(seed_i, "choices"));
     run.independent_proxies = designer.design(DesignMode::kIndependent, rng);
     run.joint_proxy = designer.design(DesignMode::kJoint, rng)[0];
     // 2. The two posteriors.
     SamplerOptions so = c.sampler;
-    so.threads = c.threads;
-    so.progress = c.progress;
-    so.seed = derive_seed(c.seed, 1000 + 2 * static_cast<std::uint64_t>(i));
-    run.independent = infer_posterior(domain, envs, tables, run.independent_proxies, DesignMode::kIndependent, c.beta, prior, so);
-    so.seed = derive_seed(c.seed, 1001 + 2 * static_cast<std::uint64_t>(i));
+    so.seed = derive_seed(seed_i, "posterior.independent");
+    run.independent = infer_posterior(domain, envs, tables, run.independent_proxies, DesignMode::kIndependent, c.beta,
+                                      prior, so, execution);
+    so.seed = derive_seed(seed_i, "posterior.augmented");
     run.augmented = infer_posterior(domain, envs, tables, {run.joint_proxy}, DesignMode::kJoint, c.beta, prior, so,
-                                    c.joint_normaliser);
+                                    c.joint_normaliser, execution);
     r.designers.push_back(std::move(run));
   }
   // 3. Regret of every designer's five ways of planning, in one evaluation, so that each test
@@ -101,16 +101,26 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
     policies.push_back({"independent, risk-averse",
                         [ind, ind_mean, risk](const Environment& e) { return plan_risk_averse(e, *ind, ind_mean, risk); }});
   }
-  RegretReport all = evaluate_regret(tests, c.truth, policies, c.threads, c.progress);
+  RegretReport all = evaluate_regret(tests, c.truth, policies, execution);
   // Rows (designer, test environment), designer-major; columns the five methods.
   constexpr Eigen::Index kMethods = 5;
   r.regret.policies.assign(all.policies.begin(), all.policies.begin() + kMethods);
   r.regret.planned = all.planned.replicate(c.designers, 1);
   r.regret.reference = all.reference.replicate(c.designers, 1);
   r.regret.regret.resize(static_cast<Eigen::Index>(c.designers) * c.test_count, kMethods);
-  for (int i = 0; i < c.designers; ++i)
+  r.regret.status.assign(static_cast<std::size_t>(c.designers) * c.test_count, {});
+  r.regret.planned_status.clear();
+  for (int i = 0; i < c.designers; ++i) {
     r.regret.regret.middleRows(static_cast<Eigen::Index>(i) * c.test_count, c.test_count) =
         all.regret.middleCols(static_cast<Eigen::Index>(i) * kMethods, kMethods);
+    for (int t = 0; t < c.test_count; ++t) {
+      const auto& row = all.status[static_cast<std::size_t>(t)];
+      r.regret.status[static_cast<std::size_t>(i) * c.test_count + t].assign(row.begin() + i * kMethods,
+                                                                             row.begin() + (i + 1) * kMethods);
+    }
+    r.regret.planned_status.insert(r.regret.planned_status.end(), all.planned_status.begin(), all.planned_status.end());
+  }
+  for (const auto& t : tests) r.test_names.push_back(t->name());
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -141,7 +151,8 @@ json experiment_result_json(const ExperimentResult& r, const World& training, co
   for (std::size_t p = 0; p < r.regret.policies.size(); ++p) {
     const auto col = r.regret.regret.col(static_cast<Eigen::Index>(p));
     json per_designer = json::array();
-    for (std::size_t i = 0; i < r.designers.size(); ++i) per_designer.push_back(col.segment(static_cast<Eigen::Index>(i) * per, per).mean());
+    for (std::size_t i = 0; i < r.designers.size(); ++i)
+      per_designer.push_back(mean_of_finite(col.segment(static_cast<Eigen::Index>(i) * per, per)));
     regret.push_back({{"policy", r.regret.policies[p]},
                       {"mean", mean[static_cast<Eigen::Index>(p)]},
                       {"sd", sd[static_cast<Eigen::Index>(p)]},
@@ -150,6 +161,12 @@ json experiment_result_json(const ExperimentResult& r, const World& training, co
   json feasible = json::object();
   for (std::size_t e = 0; e < training.environments.size(); ++e)
     feasible[training.environments[e]->name()] = r.feasible.fraction[e];
+  // Rows of the regret report are (designer, test environment), designer-major.
+  std::vector<std::string> rows;
+  for (std::size_t i = 0; i < r.designers.size(); ++i)
+    for (const auto& name : r.test_names) rows.push_back("designer " + std::to_string(i + 1) + ", " + name);
+  json tables_status = json::object();
+  for (const auto& t : r.table_status) tables_status[t.first] = t.second.to_json();
   return {{"format", "ird.experiment_result"},
           {"seed", c.seed},
           {"truth", named_vector(c.truth, names)},
@@ -157,14 +174,15 @@ json experiment_result_json(const ExperimentResult& r, const World& training, co
           {"feasible_sets", {{"per_environment", feasible}, {"intersection", r.feasible.intersection}}},
           {"regret", regret},
           {"reference", regret_reference_json(r.regret)},
+          {"plan_status", {{"proxy_tables", tables_status}, {"regret", regret_status_json(r.regret, rows)}}},
           {"test_count", c.test_count},
           {"wall_seconds", r.wall_seconds}};
 }
 
 json regret_reference_json(const RegretReport& r) {
   const double n = std::max<double>(1.0, static_cast<double>(r.planned.size()));
-  return {{"beaten_fraction", r.reference_improved() / n},
-          {"mean_shortfall", r.planned.size() ? (r.reference - r.planned).mean() : 0.0}};
+  const double shortfall = mean_of_finite(r.reference - r.planned);  // NaN where the plan under θ* is infeasible
+  return {{"beaten_fraction", r.reference_improved() / n}, {"mean_shortfall", std::isfinite(shortfall) ? shortfall : 0.0}};
 }
 
 std::string regret_table(const RegretReport& r) {
@@ -178,6 +196,7 @@ std::string regret_table(const RegretReport& r) {
                   mean[static_cast<Eigen::Index>(p)], sd[static_cast<Eigen::Index>(p)]);
     os << line;
   }
+  os << regret_status_note(r);
   if (r.reference_improved() > 0) {
     const json ref = regret_reference_json(r);
     os << "(the planner's own plan under the true weights was beaten by another plan in "

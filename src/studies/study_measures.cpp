@@ -189,17 +189,16 @@ SubmissionScore score_submission(const ScoringSetup& setup, const Vector& truth,
   cs.beta = setup.beta;
   cs.prior = setup.prior;
   cs.sampler = setup.sampler;
-  cs.sampler.progress = false;
-  cs.sampler.threads = setup.threads;
   cs.risk = setup.risk;
   cs.joint_normaliser = setup.joint_normaliser;
+  cs.execution = setup.execution.quiet();
   const Combined combined = combine_proxies(cs, proxies, condition);
   SubmissionScore score;
   score.posterior_mean = combined.mean;
   score.sampler_status = SamplerSummary::status_name(combined.posterior.summary.status);
 
   // 2. Regret of the condition's policies on the test environments.
-  RegretReport report = evaluate_regret(*setup.tests, truth, combined.policies(), setup.threads, false);
+  RegretReport report = evaluate_regret(*setup.tests, truth, combined.policies(), setup.execution.quiet());
   const Vector r = report.mean();
   score.nominal = r[0];
   score.augmented = condition == DesignMode::kJoint ? r[1] : kNaN;

@@ -344,10 +344,8 @@ std::string fixed(double x, int digits) {
 
 // Draws the sweep's training sets (the generator's rules; names train-1...).
 EnvironmentSet generated(const StudyConfig& c, TrainingSetOptions t, const std::string& cell, const EnvironmentSet* base,
-                         json& summary) {
-  t.threads = c.threads;
-  t.progress = false;
-  auto [set, s] = generate_training_set(*c.training.domain, c.truth, t, base);
+                         json& summary, const Execution& execution) {
+  auto [set, s] = generate_training_set(*c.training.domain, c.truth, t, base, execution.quiet());
   if (!s.success)
     throw InputError("study: cell " + cell + ": no training set: " + s.message +
                      " (widen the generator's bounds or raise generator.max_attempts)");
@@ -382,7 +380,7 @@ struct ParticipantResult {
 
 }  // namespace
 
-StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
+StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const Execution& execution,
                        std::vector<std::pair<std::string, std::string>> inputs) {
   const auto start = std::chrono::steady_clock::now();
   const Domain& domain = *c.training.domain;
@@ -442,13 +440,14 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
   }
   EnvironmentSet tests;
   {
-    Rng rng(derive_seed(c.seed, 15));
+    Rng rng(derive_seed(c.seed, "tests"));
     for (int t = 0; t < c.test_count; ++t) tests.push_back(domain.random_environment(rng, "test-" + std::to_string(t + 1)));
   }
-  const ProxySamples proxy_sample = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, 10));
+  const ProxySamples proxy_sample = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, "proxies"));
   bool concurrent = true;
   for (const auto& e : main_set) concurrent = concurrent && e->concurrent_planning();
-  const int threads = concurrent ? resolve_threads(c.threads) : 1;
+  // Designers and sampled sets run in parallel only where the planner gains from threads.
+  const Execution parallel = concurrent ? execution : execution.serial();
 
   // The factorial study's sampled sets, split at the medians (drawn only if a cell needs them).
   std::vector<int> quadrant_pick(4, -1);
@@ -459,14 +458,12 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
     const int s_count = c.factorial_samples;
     std::vector<EnvironmentSet> sets(s_count);
     std::vector<TrainingSetSummary> sums(s_count);
-    Progress progress("study: sampling training sets", s_count, c.progress);
-    parallel_for(s_count, threads, [&](int s) {
+    Progress progress("study: sampling training sets", s_count, execution.progress);
+    parallel_for(s_count, parallel, [&](int s) {
       TrainingSetOptions t = c.generator;
       t.count = n_main;
-      t.seed = derive_seed(c.seed, 5000 + static_cast<std::uint64_t>(s));
-      t.threads = 1;
-      t.progress = false;
-      auto [set, sum] = generate_training_set(domain, c.truth, t);
+      t.seed = derive_seed(c.seed, "training sample", static_cast<std::uint64_t>(s));
+      auto [set, sum] = generate_training_set(domain, c.truth, t, nullptr, Execution{1, false, execution.pool});
       sets[s] = std::move(set);
       sums[s] = sum;
       progress.advance();
@@ -492,7 +489,7 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
     std::vector<std::vector<int>> quadrant(4);  // small/large feasible × small/large intersection
     for (std::size_t i = 0; i < ok.size(); ++i)
       quadrant[(mean_feasible[i] > mf ? 2 : 0) + (intersection[i] > mi ? 1 : 0)].push_back(static_cast<int>(i));
-    Rng rng(derive_seed(c.seed, 50));
+    Rng rng(derive_seed(c.seed, "quadrant choice"));
     for (int q = 0; q < 4; ++q) {
       if (quadrant[q].empty()) continue;
       const int pick = quadrant[q][std::uniform_int_distribution<int>(0, static_cast<int>(quadrant[q].size()) - 1)(rng)];
@@ -508,7 +505,7 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
   };
 
   StudySummary summary;
-  Progress progress("study: designers", static_cast<long>(variants.size() * c.models.size()) * c.designers, c.progress);
+  Progress progress("study: designers", static_cast<long>(variants.size() * c.models.size()) * c.designers, execution.progress);
   for (const Variant& v : variants) {
     // 3. Cells of this variant already on disk are kept; the rest run now.
     std::vector<DesignerModel> todo;
@@ -543,7 +540,7 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
         // Environments removed at random from the main set (order kept).
         std::vector<int> index(n_main);
         for (int i = 0; i < n_main; ++i) index[i] = i;
-        Rng rng(derive_seed(c.seed, 20 + v.index));
+        Rng rng(derive_seed(c.seed, "environment subset", static_cast<std::uint64_t>(v.index)));
         std::shuffle(index.begin(), index.end(), rng);
         index.resize(n);
         std::sort(index.begin(), index.end());
@@ -552,8 +549,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
       } else {
         TrainingSetOptions t = c.generator;
         t.count = n;
-        t.seed = derive_seed(c.seed, 30 + v.index);
-        envs = generated(c, t, cell_names, &main_set, training);
+        t.seed = derive_seed(c.seed, "training", static_cast<std::uint64_t>(v.index));
+        envs = generated(c, t, cell_names, &main_set, training, execution);
         training["from"] = "main set, environments added by the generator";
       }
     } else if (c.kind == StudyKind::kFeatures) {
@@ -564,8 +561,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
       t.allow_all_features = f == k;
       // Fewer feature sets of this size than environments: they cannot all differ.
       t.allow_alike = distinct_feature_sets(k, f, true) < n_main;
-      t.seed = derive_seed(c.seed, 40 + v.index);
-      envs = generated(c, t, cell_names, nullptr, training);
+      t.seed = derive_seed(c.seed, "training by features", static_cast<std::uint64_t>(v.index));
+      envs = generated(c, t, cell_names, nullptr, training, execution);
       training["from"] = "generator, " + std::to_string(f) + " features in every environment" +
                          (t.allow_alike ? " (feature sets may repeat)" : "");
     } else {
@@ -580,7 +577,7 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
     }
     std::vector<std::string> env_names;
     for (const auto& e : envs) env_names.push_back(e->name());
-    const auto tables = build_tables(envs, proxy_sample, {c.threads, c.progress});
+    const auto tables = build_tables(envs, proxy_sample, execution);
     training = set_summary(envs, tables, c.truth, domain.feasible_epsilon(), training);
 
     // 5. The designers of every remaining cell, in parallel (cell-major), each cell written as
@@ -591,10 +588,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
       if (m == DesignerModel::kSlider) slider = std::make_unique<SliderDesigner>(domain, envs, c.truth, c.slider);
       if (m == DesignerModel::kBoltzmann) {
         DesignerOptions d = c.boltzmann;
-        d.seed = derive_seed(c.seed, 11);
-        d.threads = c.threads;
-        d.progress = false;
-        boltzmann = std::make_unique<SimulatedDesigner>(domain, envs, c.truth, d);
+        d.seed = derive_seed(c.seed, "candidates");
+        boltzmann = std::make_unique<SimulatedDesigner>(domain, envs, c.truth, d, execution.quiet());
       }
     }
     const Vector initial = (domain.proxy_space().lower + domain.proxy_space().upper) / 2;
@@ -636,12 +631,13 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
                        {"training_set", world_json(domain, envs)}});
     };
 
-    const std::uint64_t variant_seed = derive_seed(c.seed, 1000 + v.index);
-    parallel_for(cells * c.designers, threads, [&](int item) {
+    const std::uint64_t variant_seed = derive_seed(c.seed, "variant", static_cast<std::uint64_t>(v.index));
+    parallel_for(cells * c.designers, parallel, [&](int item) {
       const int ci = item / c.designers, i = item % c.designers;
       const DesignerModel m = todo[ci];
       // Every designer is its own person: its own generator, the same in every cell model.
-      Rng rng(derive_seed(variant_seed, static_cast<std::uint64_t>(i)));
+      const std::uint64_t seed_i = derive_seed(variant_seed, "designer", static_cast<std::uint64_t>(i));
+      Rng rng(derive_seed(seed_i, "choices"));
       ParticipantResult& pr = results[ci][i];
       const auto order = condition_order(c.order, i);
       std::vector<StudyEvent> log;
@@ -676,10 +672,10 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir,
       setup.prior = c.prior;
       setup.sampler = c.sampler;
       setup.risk = c.risk;
-      setup.threads = 1;
-      setup.sampler.seed = derive_seed(variant_seed, 1000000 + 2 * static_cast<std::uint64_t>(i));
+      setup.execution = {1, false};
+      setup.sampler.seed = derive_seed(seed_i, "posterior.independent");
       pr.independent = score_submission(setup, c.truth, DesignMode::kIndependent, pr.proxies[0]);
-      setup.sampler.seed = derive_seed(variant_seed, 1000001 + 2 * static_cast<std::uint64_t>(i));
+      setup.sampler.seed = derive_seed(seed_i, "posterior.augmented");
       for (JointNormaliser n : c.joint_normalisers) {
         setup.joint_normaliser = n;
         pr.joint.push_back(score_submission(setup, c.truth, DesignMode::kJoint, pr.proxies[1]));

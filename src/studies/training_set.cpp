@@ -22,7 +22,8 @@ bool TrainingSetOptions::IsValid(std::string* error) const {
 std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain,
                                                                     const Vector& truth,
                                                                     const TrainingSetOptions& o,
-                                                                    const EnvironmentSet* base) {
+                                                                    const EnvironmentSet* base,
+                                                                    const Execution& execution) {
   std::string error;
   if (!o.IsValid(&error)) throw InputError("training set: " + error);
   if (o.features_present > domain.num_features())
@@ -46,8 +47,8 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
     while (taken.count(name)) name += "b";
     return name;
   };
-  ProxySamples proxies = sample_proxies(domain.proxy_space(), o.proxies, derive_seed(o.seed, 0));
-  Rng rng(derive_seed(o.seed, 1));
+  ProxySamples proxies = sample_proxies(domain.proxy_space(), o.proxies, derive_seed(o.seed, "proxies"));
+  Rng rng(derive_seed(o.seed, "environments"));
   TrainingSetSummary summary;
   EnvironmentSet envs;
   for (summary.attempts = 1; summary.attempts <= o.max_attempts; ++summary.attempts) {
@@ -98,7 +99,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
       alike_in_a_row = 0;
       EnvironmentSet one;
       one.push_back(std::move(env));
-      auto table = build_tables(one, proxies, {o.threads, false});
+      auto table = build_tables(one, proxies, execution.quiet());
       const FeasibleSets one_fs = feasible_sets(one, table, truth, domain.feasible_epsilon());
       const double f = one_fs.fraction[0];
       if (f < o.min_feasible || f > o.max_feasible) continue;
@@ -114,7 +115,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
     }
     if (static_cast<int>(envs.size()) < o.count) continue;
     // ... then the set as a whole, on its intersection.
-    auto tables = build_tables(envs, proxies, {o.threads, o.progress});
+    auto tables = build_tables(envs, proxies, execution);
     FeasibleSets fs = feasible_sets(envs, tables, truth, domain.feasible_epsilon());
     summary.feasible = fs.fraction;
     summary.intersection = fs.intersection;

@@ -27,7 +27,10 @@ json session_json(const SessionRow& s) {
 }
 
 json plan_json(const Project& p, const Plan& plan) {
-  return {{"trajectory", plan.trajectory->to_json()}, {"features", p.weights_json(plan.features)}};
+  return {{"trajectory", plan.trajectory ? plan.trajectory->to_json() : json(nullptr)},
+          {"features", p.weights_json(plan.features)},
+          {"status", plan_status_name(plan.status)},
+          {"message", plan.message}};
 }
 
 // Per-feature histogram of posterior draws over the proxy space (20 equal bins).
@@ -60,7 +63,9 @@ json DesignerService::projects() const {
 }
 
 json DesignerService::plan_goal(const std::string& project, const Vector& weights) const {
-  return {{"plans", studio_.project(project).plan_runs(weights, -1, false)}};
+  json plans = studio_.project(project).plan_runs(weights, -1, false, studio_.execution());
+  json counts = plan_counts_json(plans);
+  return {{"plans", std::move(plans)}, {"plan_status", std::move(counts)}};
 }
 
 json DesignerService::create_session(const std::string& project) {
@@ -99,7 +104,7 @@ json DesignerService::run(const std::string& id, int e, const std::optional<Vect
   const Project& p = *session.project;
   const Vector w = weights ? *weights : e < 0 ? session.joint : session.proxies[static_cast<std::size_t>(e)];
   // Plan outside the store's lock (an arm plan takes milliseconds to tens of them).
-  json plans = p.plan_runs(w, e, true);
+  json plans = p.plan_runs(w, e, true, studio_.execution());
   const int runs = store.transaction([&](Store& s) {
     SessionRow now = load_session(studio_, s, id);
     const int n = count_run(s, now, e, w);
@@ -107,7 +112,8 @@ json DesignerService::run(const std::string& id, int e, const std::optional<Vect
                       p.weights_json(w).dump());
     return n;
   });
-  return {{"runs", runs}, {"plans", plans}};
+  json counts = plan_counts_json(plans);
+  return {{"runs", runs}, {"plans", std::move(plans)}, {"plan_status", std::move(counts)}};
 }
 
 std::string DesignerService::combine(const std::string& id, DesignMode mode) {
@@ -137,26 +143,36 @@ std::string DesignerService::combine(const std::string& id, DesignMode mode) {
         setup.beta = p->inference.beta;
         setup.sampler = p->inference.sampler;
         setup.risk = p->inference.risk;
+        setup.execution = studio->execution();
         const Combined combined = combine_proxies(setup, proxies, mode);
         json posterior = posterior_json(combined.posterior, mode, p->inference.beta, p->features());
         // 3. Plans under the posterior mean and risk-averse plans in the held-out previews.
         json previews = json::array();
+        PlanCounts preview_counts;
         for (std::size_t i = 0; i < p->previews.size(); ++i) {
           progress.set(0.7 + 0.3 * static_cast<double>(i) / static_cast<double>(p->previews.size()),
                        "planning previews");
           const Environment& env = *p->previews[i];
+          const Plan with_mean = combined.plan_mean(env);
+          const Plan risk_averse = combined.plan_risk_averse(env);
+          preview_counts.add(with_mean.status);
+          preview_counts.add(risk_averse.status);
           previews.push_back({{"environment", env.name()},
                               {"layout", env.to_json()},
-                              {"mean", plan_json(*p, combined.plan_mean(env))},
-                              {"risk_averse", plan_json(*p, combined.plan_risk_averse(env))}});
+                              {"mean", plan_json(*p, with_mean)},
+                              {"risk_averse", plan_json(*p, risk_averse)}});
         }
+        // How the planner fared: the proxy tables per training environment, the previews.
+        json table_status = json::object();
+        for (const auto& t : *tables) table_status[t.environment] = t.plan_counts.to_json();
+        json plan_status = {{"proxy_tables", table_status}, {"previews", preview_counts.to_json()}};
         studio->store().transaction([&](Store& s) { save_posterior(s, id, posterior.dump()); });
         // The reply leaves out the draws (the bulk of the document; export has them).
         json brief = posterior;
         brief["draw_count"] = brief.contains("draws") ? brief["draws"].size() : 0;
         brief.erase("draws");
         return json{{"posterior", brief}, {"marginals", marginals_json(*p, combined.posterior.posterior)},
-                    {"previews", previews}};
+                    {"previews", previews}, {"plan_status", plan_status}};
       },
       id);
 }

@@ -136,7 +136,7 @@ SliderEvent parse_slider_event(const Project& p, const json& j, const std::strin
 
 json Project::weights_json(const Vector& w) const { return named_vector(w, features()); }
 
-json Project::plan_runs(const Vector& w, int e, bool with_reward) const {
+json Project::plan_runs(const Vector& w, int e, bool with_reward, const Execution& execution) const {
   std::vector<const Environment*> which;
   bool concurrent = true;
   for (int i = 0; i < static_cast<int>(world.environments.size()); ++i)
@@ -148,8 +148,11 @@ json Project::plan_runs(const Vector& w, int e, bool with_reward) const {
   auto plan_one = [&](int k) {
     const Environment& env = *which[static_cast<std::size_t>(k)];
     Plan plan = env.plan(w);
-    json j = {{"environment", env.name()}, {"trajectory", plan.trajectory->to_json()},
-              {"features", weights_json(plan.features)}};
+    json j = {{"environment", env.name()},
+              {"trajectory", plan.trajectory ? plan.trajectory->to_json() : json(nullptr)},
+              {"features", weights_json(plan.features)},
+              {"status", plan_status_name(plan.status)},
+              {"message", plan.message}};
     if (with_reward) j["reward"] = reward(w, plan.features);
     planned[static_cast<std::size_t>(k)] = std::move(j);  // each plan in its own slot
   };
@@ -157,10 +160,16 @@ json Project::plan_runs(const Vector& w, int e, bool with_reward) const {
   const auto t0 = std::chrono::steady_clock::now();
   if (n > 0) plan_one(0);
   const bool slow = std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(2);
-  if (n > 1) parallel_for(n - 1, concurrent && slow ? n - 1 : 1, [&](int k) { plan_one(k + 1); });
+  if (n > 1) parallel_for(n - 1, concurrent && slow ? execution : execution.serial(), [&](int k) { plan_one(k + 1); });
   json plans = json::array();
   for (auto& x : planned) plans.push_back(std::move(x));
   return plans;
+}
+
+json plan_counts_json(const json& plans) {
+  PlanCounts c;
+  for (const auto& plan : plans) c.add(parse_plan_status(plan.at("status").get<std::string>(), "plan"));
+  return c.to_json();
 }
 
 Vector Project::default_weights() const {
@@ -210,9 +219,8 @@ std::unique_ptr<Project> read_project(const std::string& path) {
   p->world = read_world(world.lexically_normal().string());
   if (p->world.environments.empty()) throw InputError(path + ": world: has no environments");
 
-  // Every other field comes from ProjectSettings' list; the sampler reports no progress.
+  // Every other field comes from ProjectSettings' list.
   ProjectSettings settings;
-  settings.inference.sampler.progress = false;
   read_fields(r, settings);
   r.finish();
   validate_settings(settings, r);

@@ -150,20 +150,15 @@ void ProjectTables::start(const Project& project, const std::string& cache_dir, 
   state_ = State::kBuilding;
   auto promise = std::make_shared<std::promise<std::shared_ptr<const std::vector<ProxyTable>>>>();
   future_ = promise->get_future().share();
-  thread_ = std::thread([this, &project, cache_dir, quiet, promise] {
+  thread_ = std::thread([this, &project, cache_dir, quiet, promise, execution = execution_] {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       const ProxySamples proxies =
           sample_proxies(project.domain().proxy_space(), project.inference.proxies, project.inference.proxy_seed);
-      // A domain whose planner is not thread-safe builds its tables in forked worker
-      // processes; forking a multi-threaded server could copy a lock held by another thread
-      // (a solver's global lock during a Run, e.g. the arm with Ipopt) into the child, so such
-      // tables are planned on this thread only. Thread-safe planners use every core.
-      bool concurrent = true;
-      for (const auto& e : project.world.environments) concurrent = concurrent && e->concurrent_planning();
+      // On the studio's pool (every core; one thread when the planner is not thread-safe).
       bool hit = false;
       auto tables = std::make_shared<const std::vector<ProxyTable>>(cached_tables(
-          project.domain(), project.world.environments, proxies, {concurrent ? 0 : 1, false}, cache_dir, &hit));
+          project.domain(), project.world.environments, proxies, execution, cache_dir, &hit));
       seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!quiet)
         std::cerr << "ird studio: project " << project.id << ": proxy tables (" << project.inference.proxies
@@ -328,7 +323,7 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)), http_(std:
     auto p = read_project(path);
     for (const auto& q : projects_)
       if (q->id == p->id) throw InputError(path + ": id: \"" + p->id + "\" is also the id of " + q->path);
-    tables_[p->id] = std::make_unique<ProjectTables>();
+    tables_[p->id] = std::make_unique<ProjectTables>(execution());
     projects_.push_back(std::move(p));
   }
   // The admin token: given, from the environment, or generated (and printed by the command).

@@ -269,7 +269,8 @@ json StudyService::desired(const StudyRow& study, const Project& p) {
   for (const auto& e : p.world.environments) {
     Plan plan = e->plan(study.truth);
     out.push_back({{"environment", e->name()},
-                   {"trajectory", plan.trajectory->to_json()},
+                   {"trajectory", plan.trajectory ? plan.trajectory->to_json() : json(nullptr)},
+                   {"status", plan_status_name(plan.status)},
                    {"features", p.weights_json(plan.features)}});
   }
   std::lock_guard<std::mutex> lock(m.mutex);
@@ -408,7 +409,7 @@ json StudyService::run(const std::string& token, const StudyRun& request) {
     weights_text = p.weights_json(w).dump();
   }
   // One environment, or (joint) all of them; a participant's reply carries no reward.
-  json plans = p.plan_runs(w, env.empty() ? -1 : e, false);
+  json plans = p.plan_runs(w, env.empty() ? -1 : e, false, studio_.execution());
   const int current = pr.current;
   const int runs = store.transaction([&](Store& s) {
     const ParticipantRow now = load_participant(studio_, s, token).first;
@@ -422,7 +423,8 @@ json StudyService::run(const std::string& token, const StudyRun& request) {
     log_event(s, token, ev, true, weights_text);
     return count_runs(s, token, c, env);
   });
-  return {{"runs", runs}, {"plans", plans}};
+  json counts = plan_counts_json(plans);
+  return {{"runs", runs}, {"plans", std::move(plans)}, {"plan_status", std::move(counts)}};
 }
 
 json StudyService::submit(const std::string& token, const StudySubmission& sub) {
@@ -532,7 +534,7 @@ void StudyService::queue_scoring(const std::string& token, DesignMode c) {
           setup.sampler = p.inference.sampler;
           setup.risk = p.inference.risk;
           // One thread: scoring is never urgent, and the other cores serve participants' Runs.
-          setup.threads = 1;
+          setup.execution = {1, false};
           progress.set(0.2, "inference and regret");
           const SubmissionScore score = score_submission(setup, study.truth, c, ps.proxies);
           set_state("done", score_json(score, p));

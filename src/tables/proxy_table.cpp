@@ -1,10 +1,5 @@
 #include "ird/tables/proxy_table.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdio>
-#include <fstream>
 #include <mutex>
 #include <optional>
 #include <unordered_map>
@@ -27,82 +22,6 @@ ProxySamples sample_proxies(const Box& box, int count, std::uint64_t seed) {
 
 namespace {
 
-// Plans slots [lo, hi) of the (environment, proxy) grid.
-void plan_slots(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<Plan>& plans, int lo, int hi,
-                Progress* progress) {
-  const int m = proxies.size();
-  for (int idx = lo; idx < hi; ++idx) {
-    plans[idx] = envs[idx / m]->plan(proxies.weights.row(idx % m).transpose());
-    if (progress) progress->advance();
-  }
-}
-
-// For planners that are not thread-safe: workers-1 forked processes each plan a contiguous
-// share and write it to a temporary file as JSON; this process plans the first share, then
-// reads the others back through Environment::parse_trajectory. Same results as one process.
-void plan_in_processes(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<Plan>& plans,
-                       int workers, Progress& progress) {
-  const int total = static_cast<int>(plans.size()), m = proxies.size();
-  workers = std::max(1, std::min(workers, total));
-  auto share = [&](int w) { return std::make_pair(total * w / workers, total * (w + 1) / workers); };
-  std::vector<std::pair<pid_t, std::string>> children;
-  for (int w = 1; w < workers; ++w) {
-    char name[] = "/tmp/ird-plans-XXXXXX";
-    int fd = mkstemp(name);
-    if (fd < 0) throw InputError("proxy tables: cannot create a temporary file for a worker process");
-    close(fd);
-    std::fflush(nullptr);
-    pid_t pid = fork();
-    if (pid == 0) {  // child: plan its share, write it, leave without running destructors
-      int status = 0;
-      try {
-        auto [lo, hi] = share(w);
-        plan_slots(envs, proxies, plans, lo, hi, nullptr);
-        json out = json::array();
-        for (int i = lo; i < hi; ++i) out.push_back({{"t", plans[i].trajectory->to_json()}, {"f", to_json_array(plans[i].features)}});
-        std::ofstream(name) << out.dump();
-      } catch (const std::exception& e) {
-        std::ofstream(name) << json{{"error", e.what()}}.dump();
-        status = 2;
-      }
-      _exit(status);
-    }
-    if (pid < 0) throw InputError("proxy tables: cannot start a worker process");
-    children.emplace_back(pid, name);
-  }
-  std::exception_ptr error;
-  try {
-    auto [lo, hi] = share(0);
-    plan_slots(envs, proxies, plans, lo, hi, &progress);
-  } catch (...) {
-    error = std::current_exception();
-  }
-  // Collect every child (always, so none is left behind), then read their shares.
-  for (std::size_t c = 0; c < children.size(); ++c) {
-    int status = 0;
-    waitpid(children[c].first, &status, 0);
-    const std::string& file = children[c].second;
-    if (!error) {
-      try {
-        json in = read_json_file(file);
-        if (in.is_object()) throw InputError(in.value("error", std::string("worker process failed")));
-        auto [lo, hi] = share(static_cast<int>(c) + 1);
-        for (int i = lo; i < hi; ++i) {
-          const Environment& env = *envs[i / m];
-          const json& item = in.at(i - lo);
-          plans[i].trajectory = env.parse_trajectory(item.at("t"), "worker plan");
-          plans[i].features = require_vector(item.at("f"), "worker plan", static_cast<int>(proxies.weights.cols()));
-        }
-        progress.advance(hi - lo);
-      } catch (...) {
-        error = std::current_exception();
-      }
-    }
-    std::remove(file.c_str());
-  }
-  if (error) std::rethrow_exception(error);
-}
-
 // Distinct trajectories of one environment over a run of consecutive proxies, in first-seen
 // order, with counts and each proxy's (local) index: planning keeps only distinct plans.
 struct RunTable {
@@ -110,7 +29,10 @@ struct RunTable {
   std::vector<Plan> distinct;
   std::vector<int> counts;
   std::vector<int> assignment;  ///< per proxy of the run, in order
-  void add(Plan plan) {
+  void add(Plan plan, const Environment& env) {
+    // A plan without any trajectory (a walled-off goal) has nothing a table could hold.
+    if (!plan.trajectory)
+      throw InputError("proxy tables: environment \"" + env.name() + "\": " + plan.message);
     auto [it, inserted] = index.try_emplace(plan.trajectory->key(), static_cast<int>(distinct.size()));
     if (inserted) {
       distinct.push_back(std::move(plan));
@@ -135,10 +57,12 @@ struct TableBuilder {
       auto [it, inserted] = index.try_emplace(plan.trajectory->key(), table.num_distinct());
       if (inserted) {
         table.trajectories.push_back(std::move(plan.trajectory));
+        table.status.push_back(plan.status);
         table.counts.push_back(0);
         features.push_back(std::move(plan.features));
       }
       table.counts[it->second] += run.counts[i];
+      table.plan_counts.add(table.status[it->second], run.counts[i]);
       global[i] = it->second;
     }
     for (int local : run.assignment) table.assignment.push_back(global[local]);
@@ -155,7 +79,7 @@ struct TableBuilder {
 }  // namespace
 
 std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
-                                     const TableOptions& options) {
+                                     const Execution& execution) {
   const int n_env = static_cast<int>(envs.size()), m = proxies.size();
   const Eigen::Index k = proxies.weights.cols();
   std::vector<TableBuilder> builders(n_env);
@@ -164,51 +88,52 @@ std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamp
     builders[e].table.fingerprint = fingerprint(*envs[e]);
     builders[e].table.assignment.reserve(m);
   }
-  Progress progress("planning proxies", static_cast<long>(n_env) * m, options.progress);
-  bool threads_ok = true;
-  for (const auto& e : envs) threads_ok = threads_ok && e->concurrent_planning();
-  if (threads_ok) {
-    // Chunks of one environment's consecutive proxies, planned in parallel and deduplicated as
-    // they go; finished chunks are appended strictly in chunk order (a chunk that finishes
-    // early waits in `pending`), so the tables do not depend on the thread count and only
-    // distinct trajectories are ever kept.
-    const int chunk = 256;  // amortise scheduling over a few hundred fast planner calls
-    const int per_env = (m + chunk - 1) / chunk, n_chunks = n_env * per_env;
-    std::vector<std::optional<RunTable>> pending(n_chunks);
-    std::mutex merge_mutex;
-    int next_to_append = 0;
-    parallel_for(n_chunks, options.threads, [&](int c) {
-      const int e = c / per_env, lo = (c % per_env) * chunk, hi = std::min(lo + chunk, m);
-      RunTable run;
-      for (int p = lo; p < hi; ++p) {
-        run.add(envs[e]->plan(proxies.weights.row(p).transpose()));
-        progress.advance();
-      }
-      std::lock_guard<std::mutex> lock(merge_mutex);
-      pending[c] = std::move(run);
-      for (; next_to_append < n_chunks && pending[next_to_append]; ++next_to_append) {
-        builders[next_to_append / per_env].append(*pending[next_to_append]);
-        pending[next_to_append].reset();
-      }
-    });
-    IRD_CHECK(next_to_append == n_chunks, "proxy tables: a chunk was never appended");
-  } else {
-    // Worker processes hand back every plan (their planners are slow, so M is small there);
-    // deduplicate them per environment in proxy order.
-    std::vector<Plan> plans(static_cast<std::size_t>(n_env) * m);
-    plan_in_processes(envs, proxies, plans, resolve_threads(options.threads), progress);
-    for (int e = 0; e < n_env; ++e) {
-      RunTable run;
-      for (int p = 0; p < m; ++p) run.add(std::move(plans[static_cast<std::size_t>(e) * m + p]));
-      builders[e].append(run);
+  Progress progress("planning proxies", static_cast<long>(n_env) * m, execution.progress);
+  // A planner serialised by a global lock (Ipopt) plans on this thread only: threads would
+  // wait for each other, and worker processes are not worth a fork() (docs/algorithms.md).
+  bool concurrent = true;
+  for (const auto& e : envs) concurrent = concurrent && e->concurrent_planning();
+  // Chunks of one environment's consecutive proxies, planned in parallel and deduplicated as
+  // they go; finished chunks are appended strictly in chunk order (a chunk that finishes
+  // early waits in `pending`), so the tables do not depend on the thread count and only
+  // distinct trajectories are ever kept.
+  const int chunk = 256;  // amortise scheduling over a few hundred fast planner calls
+  const int per_env = (m + chunk - 1) / chunk, n_chunks = n_env * per_env;
+  std::vector<std::optional<RunTable>> pending(n_chunks);
+  std::mutex merge_mutex;
+  int next_to_append = 0;
+  parallel_for(n_chunks, concurrent ? execution : execution.serial(), [&](int c) {
+    const int e = c / per_env, lo = (c % per_env) * chunk, hi = std::min(lo + chunk, m);
+    const Environment& env = *envs[e];
+    std::unique_ptr<PlannerWorkspace> workspace = env.make_workspace();  // reused by the chunk's plans
+    RunTable run;
+    for (int p = lo; p < hi; ++p) {
+      run.add(env.plan(proxies.weights.row(p).transpose(), workspace.get()), env);
+      progress.advance();
     }
-  }
+    std::lock_guard<std::mutex> lock(merge_mutex);
+    pending[c] = std::move(run);
+    for (; next_to_append < n_chunks && pending[next_to_append]; ++next_to_append) {
+      builders[next_to_append / per_env].append(*pending[next_to_append]);
+      pending[next_to_append].reset();
+    }
+  });
+  IRD_CHECK(next_to_append == n_chunks, "proxy tables: a chunk was never appended");
   progress.finish();
 
   std::vector<ProxyTable> tables;
   tables.reserve(n_env);
   for (auto& b : builders) tables.push_back(b.finish(k));
   return tables;
+}
+
+std::string tables_status_note(const std::vector<ProxyTable>& tables) {
+  std::string out;
+  for (const auto& t : tables)
+    if (!t.plan_counts.all_converged())
+      out += t.environment + ": " + t.plan_counts.brief() +
+             (t.plan_counts.infeasible ? " (infeasible ones are left out of the normaliser)" : "") + "\n";
+  return out;
 }
 
 json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tables) {
@@ -220,9 +145,11 @@ json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tab
     for (int i = 0; i < t.num_distinct(); ++i)
       trajs.push_back({{"trajectory", t.trajectories[i]->to_json()},
                        {"features", to_json_array(t.features.row(i).transpose())},
-                       {"count", t.counts[i]}});
+                       {"count", t.counts[i]},
+                       {"status", plan_status_name(t.status[i])}});
     ts.push_back({{"environment", t.environment},
                   {"fingerprint", t.fingerprint},
+                  {"plan_status", t.plan_counts.to_json()},
                   {"trajectories", trajs},
                   {"assignment", t.assignment}});
   }
@@ -279,6 +206,8 @@ std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, con
                          envs[e]->name() + "\"");
       t.features.row(static_cast<Eigen::Index>(i)) = phi.transpose();
       t.counts.push_back(static_cast<int>(rr.integer("count", 1, m)));
+      t.status.push_back(parse_plan_status(rr.string("status"), rr.path("status")));
+      t.plan_counts.add(t.status.back(), t.counts.back());
       total += t.counts.back();
       rr.finish();
     }
@@ -295,6 +224,10 @@ std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, con
     }
     if (recount != t.counts || total != m)
       throw InputError(tr.path("trajectories") + ": counts do not match the assignment");
+    // The summary is redundant (for readers of the file); it must agree with the trajectories.
+    if (tr.required("plan_status") != t.plan_counts.to_json())
+      throw InputError(tr.path("plan_status") + ": expected " + t.plan_counts.to_json().dump() +
+                       ", the tally of the trajectories' statuses and counts");
     tr.finish();
   }
   r.finish();

@@ -42,7 +42,7 @@ std::string default_table_cache_dir() {
 }
 
 std::vector<ProxyTable> cached_tables(const Domain& domain, const EnvironmentSet& envs, const ProxySamples& proxies,
-                                      const TableOptions& options, const std::string& dir, bool* hit) {
+                                      const Execution& execution, const std::string& dir, bool* hit) {
   const std::string path = dir + "/tables-" + table_cache_key(domain, envs, proxies) + ".json";
   if (std::filesystem::exists(path)) {
     try {
@@ -56,7 +56,7 @@ std::vector<ProxyTable> cached_tables(const Domain& domain, const EnvironmentSet
     }
   }
   if (hit) *hit = false;
-  auto tables = build_tables(envs, proxies, options);
+  auto tables = build_tables(envs, proxies, execution);
   write_json_file(path, tables_json(proxies, tables));
   return tables;
 }

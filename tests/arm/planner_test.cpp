@@ -222,6 +222,67 @@ TEST(ArmPlanner, DeterministicForTheSameInput) {
   ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
   for (std::size_t t = 0; t < a.waypoints.size(); ++t) EXPECT_TRUE(a.waypoints[t] == b.waypoints[t]);
   EXPECT_EQ(a.summary.restarts_run, 1);
+  EXPECT_EQ(a.summary.exploration_starts_run, 0);
+}
+
+TEST(ArmPlanner, SummaryCountsTheStartsThatRanNotThoseAsked) {
+  JacoKinematics kin;
+  World w = bundled();
+  const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[1]).scene();
+  Vector theta(4);
+  theta << -0.5, 0.4, -0.3, 0.2;
+  PlannerOptions o;
+  o.restarts = 2;
+  o.exploration_starts = 1;
+  ArmPlan sco = plan_trajectory(kin, s, theta, o);
+  EXPECT_EQ(sco.summary.restarts_run, 2);
+  EXPECT_EQ(sco.summary.exploration_starts_run, 1);
+  // Whole-problem Ipopt has no exploration starts: asked for, none ran.
+  o.method = PlannerOptions::Method::kNlp;
+  o.restarts = 0;
+  o.waypoints = 6;
+  ArmPlan nlp = plan_trajectory(kin, s, theta, o);
+  EXPECT_EQ(nlp.summary.restarts_run, 0);
+  EXPECT_EQ(nlp.summary.exploration_starts_run, 0);
+  // Two waypoints: nothing is optimised, nothing restarts.
+  o = {};
+  o.waypoints = 2;
+  o.restarts = 3;
+  EXPECT_EQ(plan_trajectory(kin, s, theta, o).summary.restarts_run, 0);
+}
+
+TEST(ArmDomain, PlanStatusIsThePlannerSummarysStatus) {
+  // Starved of iterations the optimiser stops early; each plan's status says how it stopped.
+  World w = bundled();
+  ArmSpec spec;
+  spec.planner.max_convexify_iterations = 1;
+  spec.planner.max_penalty_iterations = 1;
+  ArmDomain starved(spec);
+  Rng rng(4);
+  int poor = 0, total = 0;
+  for (const auto& env : w.environments) {
+    auto e = starved.parse_environment(env->to_json(), "copy");
+    for (int i = 0; i < 4; ++i) {
+      Plan p = e->plan(starved.proxy_space().sample(rng));
+      const auto& summary = dynamic_cast<const ArmTrajectory&>(*p.trajectory).summary();
+      switch (summary.status) {
+        case PlannerSummary::Status::kConverged: EXPECT_EQ(p.status, PlanStatus::kLocallyOptimal); break;
+        case PlannerSummary::Status::kIterationLimit: EXPECT_EQ(p.status, PlanStatus::kNotConverged); break;
+        case PlannerSummary::Status::kInfeasible:
+          EXPECT_EQ(p.status, PlanStatus::kInfeasible);
+          EXPECT_GT(summary.max_violation, spec.planner.constraint_tolerance);
+          break;
+      }
+      EXPECT_EQ(p.message.empty(), p.status == PlanStatus::kLocallyOptimal) << p.message;
+      poor += p.status != PlanStatus::kLocallyOptimal;
+      ++total;
+    }
+  }
+  EXPECT_GT(poor, 0);  // else the starved planner showed nothing
+  // With the default settings the bundled scenes' plans under the truth converge.
+  Vector truth(4);
+  truth << -0.8, -0.4, -0.6, -0.2;
+  for (const auto& env : w.environments) EXPECT_EQ(env->plan(truth).status, PlanStatus::kLocallyOptimal) << env->name();
 }
 
 TEST(ArmPlanner, BadInputIsAnError) {
@@ -242,14 +303,14 @@ TEST(ArmPlanner, BadInputIsAnError) {
 }
 
 TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
-  // The default planner is thread-safe: 2 threads; the Ipopt method: 2 worker processes.
+  // The default planner is thread-safe: 1 and 2 threads give the same tables.
   World w = bundled();
   EXPECT_TRUE(w.environments[0]->concurrent_planning());
   ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 6, 3);
   EnvironmentSet one;
   one.push_back(w.domain->parse_environment(w.environments[0]->to_json(), "copy"));
   auto a = build_tables(one, proxies, {1, false});
-  auto b = build_tables(one, proxies, {2, false});  // worker processes
+  auto b = build_tables(one, proxies, {2, false});
   EXPECT_EQ(tables_json(proxies, a), tables_json(proxies, b));
   // Loaded back, the trajectories' features are recomputed and match.
   auto [p2, t2] = parse_tables(tables_json(proxies, b), "tables.json", *w.domain, one);
@@ -276,14 +337,14 @@ TEST(ArmDomain, FixedRewardIsTheSmoothnessThePlannerTradesAgainstTheWeights) {
   RegretReport r = evaluate_regret(w.environments, truth,
                                    {{"truth", [truth](const Environment& e) { return e.plan(truth); }},
                                     {"scaled", [scaled](const Environment& e) { return e.plan(scaled); }}},
-                                   2, false);
+                                   {2, false});
   EXPECT_EQ(r.reference_improved(), 0);
   EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT(r.regret.col(1).minCoeff(), 0.0);
 }
 
 #if IRD_HAVE_IPOPT  // compared with Ipopt: only in builds with it (ird/config.hpp)
-TEST(ArmDomain, IpoptMethodPlansInProcessesWithIdenticalTables) {
+TEST(ArmDomain, IpoptMethodPlansOnOneThreadWithIdenticalTables) {
   World w = bundled();
   ArmSpec spec;
   spec.planner.method = PlannerOptions::Method::kNlp;

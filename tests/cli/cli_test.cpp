@@ -2,6 +2,8 @@
 // and a message on stderr naming the file and the JSON field (or the flag), never a crash, a
 // hang or a half-written output file; and the happy paths must work and be reproducible.
 #include <gtest/gtest.h>
+
+#include <map>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -531,6 +533,26 @@ TEST_F(Cli, OutputPathThatIsADirectory) {
   EXPECT_EQ(read("file"), "x");
 }
 
+TEST_F(Cli, AFullDiskIsASystemErrorNotBadInput) {
+  // /dev/full accepts the open and fails every write with ENOSPC: exit 3, "system error".
+  ASSERT_TRUE(fs::exists("/dev/full"));
+  for (const std::string& args : {std::string("plan -w world.json --weights weights.json -o /dev/full"),
+                                  std::string("tables -w world.json -m 20 -o /dev/full")}) {
+    SCOPED_TRACE(args);
+    Result r = run(args);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find("ird: system error: /dev/full: write failed: No space left on device"), std::string::npos) << r.err;
+  }
+  // Standard output on a full disk: the same.
+  const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(IRD_CLI) +
+                          "' plan -w world.json --weights weights.json >/dev/full 2>stderr.txt";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(status != -1 && WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  EXPECT_NE(read("stderr.txt").find("ird: system error: standard output: write failed"), std::string::npos)
+      << read("stderr.txt");
+}
+
 TEST_F(Cli, PlotPathThatCannotBeWritten) {
   ASSERT_EQ(run("tables -w world.json -m 20 -o tables.json").code, 0);
   write("p.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
@@ -644,6 +666,13 @@ TEST_F(Cli, PlanRewardIsWeightsDotFeatures) {
     }
     EXPECT_NEAR(length, walked, 1e-9);
   }
+  // The grid's planner is exact: every plan optimal, counted in the summary, nothing on stderr.
+  for (const auto& p : plans) {
+    EXPECT_EQ(p["status"], "optimal");
+    EXPECT_EQ(p["message"], "");
+  }
+  EXPECT_EQ(out["plan_status"], (ird::json{{"optimal", 5}, {"locally_optimal", 0}, {"not_converged", 0}, {"infeasible", 0}}));
+  EXPECT_EQ(r.err, "");
   // Without -o the same plans go to standard output.
   Result s = run("plan -w '" + kTrain5 + "' --weights truth.json");
   ASSERT_EQ(s.code, 0) << s.err;
@@ -737,6 +766,34 @@ TEST_F(Cli, ArmPlanExportsEverythingAViewerNeeds) {
     for (int i = 0; i < 4; ++i) r_check += w[i] * p["features"][names[i]].get<double>();
     EXPECT_NEAR(p["reward"].get<double>(), r_check, 1e-9);
   }
+}
+
+TEST_F(Cli, ArmPlanReportsHowEachPlanWent) {
+  // Starved of iterations, the optimiser stops early: each plan says so, the summary counts it,
+  // and stderr names it.
+  ird::json w = ird::json::parse(slurp(kArm3));
+  w["domain"]["planner"] = {{"max_convexify_iterations", 1}, {"max_penalty_iterations", 1}};
+  write("starved.json", w.dump());
+  write("arm_weights.json", R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": -0.5, "table": -0.1}})");
+  Result r = run("plan -w starved.json --weights arm_weights.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ird::json out = ird::json::parse(r.out);
+  std::map<std::string, int> tally;
+  int poor = 0;
+  for (const auto& p : out["plans"]) {
+    const std::string status = p["status"];
+    tally[status] += 1;
+    EXPECT_TRUE(status == "locally_optimal" || status == "not_converged" || status == "infeasible") << status;
+    if (status == "locally_optimal") continue;
+    ++poor;
+    EXPECT_NE(p["message"], "");
+    const std::string line = p["environment"].get<std::string>() + ": " + status + ": ";
+    EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
+  }
+  EXPECT_GT(poor, 0) << "the starved planner converged everywhere; the test shows nothing";
+  for (const char* s : {"optimal", "locally_optimal", "not_converged", "infeasible"})
+    EXPECT_EQ(out["plan_status"][s], tally[s]) << s;
+  EXPECT_NE(r.err.find("plan: " + std::to_string(poor) + " of 3 plans:"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, ArmBadInputIsNamed) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 
 #include "ird/studies/designer.hpp"
@@ -30,7 +31,7 @@ TEST(Regret, ZeroForTheTruthAndNonNegativeForAnyWeights) {
   Vector other = w.domain->proxy_space().sample(rng);
   RegretReport r = evaluate_regret(tests, truth(), {{"truth", [](const Environment& e) { return e.plan(truth()); }},
                                                     {"other", [other](const Environment& e) { return e.plan(other); }}},
-                                   2, false);
+                                   {2, false});
   EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GE(r.regret.col(1).minCoeff(), -1e-12);  // exact planner: never better than optimal
   EXPECT_GT(r.regret.col(1).maxCoeff(), 0.0);
@@ -45,7 +46,7 @@ class PoorPlanner final : public Environment {
  public:
   PoorPlanner(std::unique_ptr<Environment> inner, Vector bias) : inner_(std::move(inner)), bias_(std::move(bias)) {}
   const std::string& name() const override { return inner_->name(); }
-  Plan plan(const Vector& theta) const override { return inner_->plan(0.5 * (theta + bias_)); }
+  Plan plan(const Vector& theta, PlannerWorkspace* ws = nullptr) const override { return inner_->plan(0.5 * (theta + bias_), ws); }
   Vector features(const Trajectory& t) const override { return inner_->features(t); }
   double distance(const Trajectory& a, const Trajectory& b) const override { return inner_->distance(a, b); }
   std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override {
@@ -71,7 +72,7 @@ TEST(Regret, MeasuredAgainstTheBestPlanKnownWhenThePlannerIsNotExact) {
   RegretReport r = evaluate_regret(tests, truth(), {{"exact", exact}, {"other", [other](const Environment& e) {
                                                       return static_cast<const PoorPlanner&>(e).exact(other);
                                                     }}},
-                                   2, false);
+                                   {2, false});
   // The exact optimum is the best plan known, so its regret is 0 and nothing is negative.
   EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GE(r.regret.minCoeff(), 0.0);
@@ -82,6 +83,94 @@ TEST(Regret, MeasuredAgainstTheBestPlanKnownWhenThePlannerIsNotExact) {
     EXPECT_LE(r.planned[t], r.reference[t]);
   }
   EXPECT_GT(r.reference_improved(), 0);  // the biased planner lost somewhere (else the test shows nothing)
+}
+
+// A grid environment whose plans count as infeasible when `infeasible(θ)` holds (a stand-in
+// for a local planner that violates a constraint), keeping their trajectory and features.
+class Unreliable final : public Environment {
+ public:
+  Unreliable(std::unique_ptr<Environment> inner, std::function<bool(const Vector&)> infeasible)
+      : inner_(std::move(inner)), infeasible_(std::move(infeasible)) {}
+  const std::string& name() const override { return inner_->name(); }
+  Plan plan(const Vector& theta, PlannerWorkspace* ws = nullptr) const override {
+    Plan p = inner_->plan(theta, ws);
+    if (infeasible_(theta)) p.status = PlanStatus::kInfeasible, p.message = "stand-in violation";
+    return p;
+  }
+  Vector features(const Trajectory& t) const override { return inner_->features(t); }
+  double distance(const Trajectory& a, const Trajectory& b) const override { return inner_->distance(a, b); }
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override {
+    return inner_->parse_trajectory(j, where);
+  }
+  json to_json() const override { return inner_->to_json(); }
+
+ private:
+  std::unique_ptr<Environment> inner_;
+  std::function<bool(const Vector&)> infeasible_;
+};
+
+TEST(Regret, InfeasiblePlansHaveNoRegretAndAreCounted) {
+  World w = bundled();
+  Rng rng(21);
+  const int n = 12;
+  Vector never = w.domain->proxy_space().sample(rng), sometimes = w.domain->proxy_space().sample(rng);
+  never[0] = -0.99;  // the marker of an always infeasible policy
+  EnvironmentSet plain, tests;
+  for (int i = 0; i < n; ++i) {
+    auto env = w.domain->random_environment(rng, "test-" + std::to_string(i + 1));
+    plain.push_back(w.domain->parse_environment(env->to_json(), "copy"));
+    // `sometimes` fails in the odd environments; the truth's own plan fails in environment 0.
+    const bool odd = i % 2 == 1, first = i == 0;
+    tests.push_back(std::make_unique<Unreliable>(std::move(env), [odd, first, never, sometimes](const Vector& t) {
+      return t == never || (odd && t == sometimes) || (first && t == truth());
+    }));
+  }
+  std::vector<Policy> policies{{"never", [never](const Environment& e) { return e.plan(never); }},
+                               {"sometimes", [sometimes](const Environment& e) { return e.plan(sometimes); }}};
+  RegretReport r = evaluate_regret(tests, truth(), policies, {2, false});
+  RegretReport exact = evaluate_regret(plain, truth(), policies, {2, false});  // every plan feasible
+  const auto counts = r.plan_counts();
+  EXPECT_EQ(counts[0].infeasible, n);
+  EXPECT_EQ(counts[1].infeasible, n / 2);
+  EXPECT_EQ(counts[1].optimal, n / 2);
+  EXPECT_EQ(r.planned_counts().infeasible, 1);
+  EXPECT_TRUE(std::isnan(r.mean()[0]));
+  int compared = 0;
+  for (int t = 1; t < n; ++t) {
+    EXPECT_TRUE(std::isnan(r.regret(t, 0)));
+    if (t % 2 == 1) {
+      EXPECT_TRUE(std::isnan(r.regret(t, 1))) << t;
+    } else {  // feasible, with the truth's feasible plan as reference: as if nothing had failed
+      EXPECT_DOUBLE_EQ(r.regret(t, 1), exact.regret(t, 1)) << t;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, n / 2 - 1);
+  // The mean and sd are over the feasible entries only.
+  std::vector<double> kept;
+  for (int t = 0; t < n; ++t)
+    if (t % 2 == 0) kept.push_back(r.regret(t, 1));
+  double mean = 0, ss = 0;
+  for (double x : kept) mean += x / static_cast<double>(kept.size());
+  for (double x : kept) ss += (x - mean) * (x - mean);
+  EXPECT_NEAR(r.mean()[1], mean, 1e-12);
+  EXPECT_NEAR(r.sd()[1], std::sqrt(ss / static_cast<double>(kept.size() - 1)), 1e-12);
+  // Environment 0: the truth's plan is infeasible, so the reference is the best feasible policy plan.
+  EXPECT_TRUE(std::isnan(r.planned[0]));
+  EXPECT_DOUBLE_EQ(r.reference[0], reward(truth(), plain[0]->plan(sometimes).features));
+  EXPECT_EQ(r.regret(0, 1), 0.0);
+  // Reported: the note names both policies and the planner; the JSON lists every failed plan.
+  const std::string note = regret_status_note(r);
+  EXPECT_NE(note.find("never: 12 of 12 plans: 12 infeasible"), std::string::npos) << note;
+  EXPECT_NE(note.find("sometimes: 6 of 12 plans: 6 infeasible"), std::string::npos) << note;
+  EXPECT_NE(note.find("planner under the true weights: 1 of 12"), std::string::npos) << note;
+  std::vector<std::string> names;
+  for (const auto& e : tests) names.push_back(e->name());
+  json j = regret_status_json(r, names);
+  EXPECT_EQ(j["plans"].size(), static_cast<std::size_t>(n + n / 2 + 1));
+  EXPECT_EQ(j["plans"][0], (json{{"environment", "test-1"}, {"policy", nullptr}, {"status", "infeasible"}}));
+  EXPECT_EQ(j["policies"][1]["infeasible"], n / 2);
+  EXPECT_EQ(regret_status_note(exact), "");
 }
 
 TEST(FeasibleSets, MatchDirectReplanning) {
@@ -142,9 +231,8 @@ TEST(Designer, VeryRationalDesignerPicksTheBestCandidate) {
   DesignerOptions o;
   o.beta = 1e6;
   o.candidates = 300;
-  o.progress = false;
-  auto ind = simulate_designer(*w.domain, w.environments, truth(), DesignMode::kIndependent, o);
-  auto joint = simulate_designer(*w.domain, w.environments, truth(), DesignMode::kJoint, o);
+  auto ind = simulate_designer(*w.domain, w.environments, truth(), DesignMode::kIndependent, o, {0, false});
+  auto joint = simulate_designer(*w.domain, w.environments, truth(), DesignMode::kJoint, o, {0, false});
   ASSERT_EQ(ind.size(), w.environments.size());
   ASSERT_EQ(joint.size(), 1u);
   ProxySamples pool = sample_proxies(w.domain->proxy_space(), 300, o.seed);
@@ -191,16 +279,15 @@ TEST(TrainingSet, RejectionMeetsTheBounds) {
   o.proxies = 500;
   o.min_intersection = 0.002;
   o.seed = 3;
-  o.progress = false;
-  auto [envs, s] = generate_training_set(*w.domain, truth(), o);
+  auto [envs, s] = generate_training_set(*w.domain, truth(), o, {0, false});
   ASSERT_TRUE(s.success);
   ASSERT_EQ(envs.size(), 4u);
   std::set<std::vector<bool>> shown;
   for (const auto& e : envs) EXPECT_TRUE(shown.insert(e->features_present()).second);  // no two alike
 
   // The returned environments themselves, on the set's own proxy sample (drawn from the proxy
-  // space with seed derive_seed(seed, 0)), replanned here: the bounds hold exactly.
-  ProxySamples own = sample_proxies(w.domain->proxy_space(), o.proxies, derive_seed(o.seed, 0));
+  // space with seed derive_seed(seed, "proxies")), replanned here: the bounds hold exactly.
+  ProxySamples own = sample_proxies(w.domain->proxy_space(), o.proxies, derive_seed(o.seed, "proxies"));
   auto [fraction, intersection] = replanned_feasible(envs, own);
   for (std::size_t e = 0; e < envs.size(); ++e) {
     EXPECT_GE(fraction[e], o.min_feasible) << e;

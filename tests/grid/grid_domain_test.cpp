@@ -1,4 +1,5 @@
 #include "ird/grid/grid_domain.hpp"
+#include "ird/tables/proxy_table.hpp"
 
 #include <gtest/gtest.h>
 
@@ -187,26 +188,70 @@ TEST(GridPlanner, ScalingTheWeightsNeverChangesThePath) {
   EXPECT_EQ(compared, 2000);
 }
 
-TEST(GridPlanner, ShortestPathReusesItsBuffer) {
-  // The path lives in the calling thread's workspace: a second call overwrites it in place.
-  World w = test::grid_world(R"([{"name": "row", "rows": ["rgsrr"], "start": [0, 0], "goal": [0, 4]}])");
+TEST(GridPlanner, ShortestPathReusesItsWorkspace) {
+  // The path lives in the caller's workspace: a second call overwrites it in place, and a
+  // warm workspace is not reallocated (not for a smaller grid either).
+  World w = test::grid_world(R"([{"name": "row", "rows": ["rgsrr"], "start": [0, 0], "goal": [0, 4]},
+                                 {"name": "short", "rows": ["rg"], "start": [0, 0], "goal": [0, 1]}])");
   const auto& env = as_grid(w);
-  const std::vector<Cell>& first = shortest_path(env, Vector::Constant(5, -0.5));
+  GridWorkspace ws;
+  const std::vector<Cell>& first = shortest_path(env, Vector::Constant(5, -0.5), ws);
   const Cell* data = first.data();
+  const double* cost = ws.cost.data();
+  const auto* heap = ws.heap.data();
   EXPECT_EQ(first.size(), 5u);
-  const std::vector<Cell>& second = shortest_path(env, Vector::Constant(5, -0.2));
+  const std::vector<Cell>& second = shortest_path(env, Vector::Constant(5, -0.2), ws);
   EXPECT_EQ(&first, &second);
   EXPECT_EQ(second.data(), data);  // no reallocation once warm
   EXPECT_EQ(second.back(), env.goal());
+  const auto& small = dynamic_cast<const GridEnvironment&>(*w.environments[1]);
+  EXPECT_EQ(shortest_path(small, Vector::Constant(5, -0.5), ws).size(), 2u);
+  EXPECT_EQ(ws.path.data(), data);
+  EXPECT_EQ(ws.cost.data(), cost);
+  EXPECT_EQ(ws.heap.data(), heap);
+  // Through the seam: a workspace from the environment gives the same plan as none.
+  auto made = env.make_workspace();
+  ASSERT_NE(made, nullptr);
+  Plan with = env.plan(Vector::Constant(5, -0.3), made.get()), without = env.plan(Vector::Constant(5, -0.3));
+  EXPECT_EQ(with.trajectory->key(), without.trajectory->key());
+  EXPECT_EQ(with.status, PlanStatus::kOptimal);
+  EXPECT_TRUE(with.message.empty());
+}
+
+TEST(GridPlanner, UnreachableGoalIsAnInfeasiblePlanNotAnError) {
+  // parse_environment refuses a walled-off goal; a GridEnvironment built directly can have one.
+  auto spec = std::make_shared<const GridSpec>();
+  GridEnvironment env(spec, "walled", 1, 3, {0, -1, 0}, {0, 0}, {0, 2}, "test");
+  GridWorkspace ws;
+  EXPECT_TRUE(shortest_path(env, Vector::Constant(5, -0.5), ws).empty());
+  Plan p = env.plan(Vector::Constant(5, -0.5));
+  EXPECT_EQ(p.status, PlanStatus::kInfeasible);
+  EXPECT_FALSE(p.feasible());
+  EXPECT_EQ(p.trajectory, nullptr);
+  EXPECT_EQ(p.features, Vector::Zero(5));
+  EXPECT_NE(p.message.find("unreachable"), std::string::npos) << p.message;
+  // Bad weights still throw, before any planning.
+  EXPECT_THROW((void)env.plan(Vector::Constant(5, 0.5)), InputError);
+  // Tables cannot hold a plan without a trajectory: an error naming the environment.
+  EnvironmentSet one;
+  one.push_back(std::make_unique<GridEnvironment>(spec, "walled", 1, 3, std::vector<std::int8_t>{0, -1, 0}, Cell{0, 0},
+                                                  Cell{0, 2}, "test"));
+  GridDomain domain;
+  try {
+    (void)build_tables(one, sample_proxies(domain.proxy_space(), 3, 1), {1, false});
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("\"walled\""), std::string::npos) << e.what();
+  }
 }
 
 TEST(GridPlanner, RejectsWeightsOutsideTheProxySpace) {
   World w = test::grid_world(R"([{"name": "row", "rows": ["rgs"], "start": [0, 0], "goal": [0, 2]}])");
-  EXPECT_THROW(w.environments[0]->plan(Vector::Constant(5, 0.1)), InputError);   // loops would pay
-  EXPECT_THROW(w.environments[0]->plan(Vector::Constant(4, -0.5)), InputError);  // wrong size
+  EXPECT_THROW((void)w.environments[0]->plan(Vector::Constant(5, 0.1)), InputError);   // loops would pay
+  EXPECT_THROW((void)w.environments[0]->plan(Vector::Constant(4, -0.5)), InputError);  // wrong size
   Vector nan = Vector::Constant(5, -0.5);
   nan[2] = NAN;
-  EXPECT_THROW(w.environments[0]->plan(nan), InputError);
+  EXPECT_THROW((void)w.environments[0]->plan(nan), InputError);
 }
 
 TEST(GridEnvironmentFormat, ErrorsNameTheField) {

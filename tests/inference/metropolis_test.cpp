@@ -36,7 +36,6 @@ SamplerOptions test_options() {
   o.samples = 20000;
   o.thin = 2;
   o.seed = 123;
-  o.progress = false;
   return o;
 }
 
@@ -94,12 +93,15 @@ TEST(Metropolis, IdenticalForAnyThreadCount) {
   TinyPosterior t;
   SamplerOptions o = test_options();
   o.samples = 2000;
-  o.threads = 1;
-  SamplerResult one = sample_posterior(t.loglik, t.prior, o);
-  o.threads = 2;
-  SamplerResult two = sample_posterior(t.loglik, t.prior, o);
+  SamplerResult one = sample_posterior(t.loglik, t.prior, o, {1, false});
+  SamplerResult two = sample_posterior(t.loglik, t.prior, o, {2, false});
   EXPECT_TRUE(one.posterior.draws == two.posterior.draws);
   EXPECT_EQ(one.summary.acceptance, two.summary.acceptance);
+  // Borrowing a shared pool's workers (as the studio does) changes nothing either.
+  ThreadPool pool(2);
+  SamplerResult pooled = sample_posterior(t.loglik, t.prior, o, {0, false, &pool});
+  EXPECT_TRUE(pooled.posterior.draws == one.posterior.draws);
+  EXPECT_TRUE(pooled.summary.rhat == one.summary.rhat);
   o.seed = 124;
   EXPECT_FALSE(sample_posterior(t.loglik, t.prior, o).posterior.draws == one.posterior.draws);
 }

@@ -326,7 +326,7 @@ TEST(StudyScoring, MatchesDirectRegretAndTruthScoresZero) {
   setup.sampler.chains = 2;
   setup.sampler.warmup = 300;
   setup.sampler.samples = 400;
-  setup.sampler.threads = 1;
+  setup.execution = {1, false};
 
   Vector flat = Vector::Constant(5, -0.525);
   double direct = 0;

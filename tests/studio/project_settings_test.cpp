@@ -36,7 +36,6 @@ TEST(ProjectSettings, ProjectFilesUseTheExperimentsNamesAndDefaults) {
   EXPECT_EQ(p->inference.sampler.samples, SamplerOptions{}.samples);
   EXPECT_EQ(p->inference.risk.samples, RiskAverseOptions{}.samples);
   EXPECT_EQ(p->study.test_count, StudySettings{}.test_count);
-  EXPECT_FALSE(p->inference.sampler.progress);
   // Every sampler field is settable, with the same range as everywhere.
   p = read(R"(, "inference": {"seed": 7, "sampler": {"chains": 100, "initial_scale": 0.2, "max_rhat": 1.1,
               "min_acceptance": 0.01}, "risk_averse": {"samples": 8, "quantile": 0.2}}, "study": {"seed": 9})");

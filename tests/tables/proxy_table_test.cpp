@@ -11,6 +11,8 @@
 #include <atomic>
 #include <unordered_map>
 
+#include "ird/inference/likelihood.hpp"
+#include "ird/inference/posterior.hpp"
 #include "ird/io/world_file.hpp"
 
 namespace ird {
@@ -37,17 +39,21 @@ class CountedTrajectory final : public Trajectory {
 
 // A stand-in environment: the trajectory is the bucket of θ₀ among `buckets` equal parts of
 // [lo, hi], visited in a scrambled order, so distinct trajectories first appear at scattered
-// proxies; φ = (bucket, 1, 0, ...).
+// proxies; φ = (bucket, 1, 0, ...). Buckets below `infeasible` plan infeasibly, bucket
+// `infeasible` (if any) does not converge.
 class BucketEnvironment final : public Environment {
  public:
-  BucketEnvironment(std::string name, int buckets, int k, double lo, double hi, bool concurrent)
-      : name_(std::move(name)), buckets_(buckets), k_(k), lo_(lo), hi_(hi), concurrent_(concurrent) {}
+  BucketEnvironment(std::string name, int buckets, int k, double lo, double hi, bool concurrent, int infeasible = 0)
+      : name_(std::move(name)), buckets_(buckets), k_(k), lo_(lo), hi_(hi), concurrent_(concurrent), infeasible_(infeasible) {}
   const std::string& name() const override { return name_; }
-  Plan plan(const Vector& theta) const override {
+  Plan plan(const Vector& theta, PlannerWorkspace* = nullptr) const override {
     int b = std::min(buckets_ - 1, static_cast<int>((theta[0] - lo_) / (hi_ - lo_) * buckets_));
     b = (b * 7 + 3) % buckets_;
     auto t = std::make_shared<CountedTrajectory>("bucket-" + std::to_string(b));
-    return {t, features(*t)};
+    const PlanStatus status = b < infeasible_    ? PlanStatus::kInfeasible
+                              : b == infeasible_ && infeasible_ > 0 ? PlanStatus::kNotConverged
+                                                                    : PlanStatus::kOptimal;
+    return {t, features(*t), status, status == PlanStatus::kOptimal ? "" : "stand-in"};
   }
   Vector features(const Trajectory& t) const override {
     Vector phi = Vector::Zero(k_);
@@ -67,6 +73,7 @@ class BucketEnvironment final : public Environment {
   int buckets_, k_;
   double lo_, hi_;
   bool concurrent_;
+  int infeasible_;
 };
 
 // The tables of one sequential pass in proxy order: the reference build_tables must match.
@@ -83,10 +90,12 @@ std::vector<ProxyTable> sequential_tables(const EnvironmentSet& envs, const Prox
       auto [it, inserted] = index.emplace(p.trajectory->key(), t.num_distinct());
       if (inserted) {
         t.trajectories.push_back(p.trajectory);
+        t.status.push_back(p.status);
         t.counts.push_back(0);
         feats.push_back(p.features);
       }
       t.counts[it->second] += 1;
+      t.plan_counts.add(t.status[it->second]);
       t.assignment.push_back(it->second);
     }
     t.features.resize(static_cast<Eigen::Index>(feats.size()), proxies.weights.cols());
@@ -174,13 +183,104 @@ TEST(ProxyTables, OnlyDistinctTrajectoriesAreKeptWhilePlanning) {
   EXPECT_EQ(tables_json(proxies, again), tables_json(proxies, tables));
 }
 
-TEST(ProxyTables, WorkerProcessesGiveTheSameTables) {
-  // Environments that cannot plan on several threads are planned in forked processes.
+TEST(ProxyTables, PlannersWithoutConcurrencyPlanOnTheCallingThread) {
+  // Environments that cannot plan on several threads are planned on one (no threads, no
+  // processes), with the tables of a sequential pass whatever thread count is asked.
   World w = bundled();
   ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 700, 9);
   EnvironmentSet envs = bucket_world(false, w.domain->proxy_space());
   const json expected = tables_json(proxies, sequential_tables(envs, proxies));
-  for (int workers : {1, 3}) EXPECT_EQ(tables_json(proxies, build_tables(envs, proxies, {workers, false})), expected) << workers;
+  for (int threads : {1, 3}) EXPECT_EQ(tables_json(proxies, build_tables(envs, proxies, {threads, false})), expected) << threads;
+}
+
+TEST(ProxyTables, PlanStatusesAreKeptCountedAndRoundTripped) {
+  World w = bundled();
+  const Box& box = w.domain->proxy_space();
+  ProxySamples proxies = sample_proxies(box, 900, 4);
+  EnvironmentSet envs;
+  envs.push_back(std::make_unique<BucketEnvironment>("mixed", 10, box.dim(), box.lower[0], box.upper[0], true, 3));
+  auto tables = build_tables(envs, proxies, {3, false});
+  EXPECT_EQ(tables_json(proxies, tables), tables_json(proxies, build_tables(envs, proxies, {1, false})));
+  // Each proxy's status, tallied by planning it directly, is what the table counts.
+  PlanCounts direct;
+  for (int m = 0; m < proxies.size(); ++m) {
+    Plan p = envs[0]->plan(proxies.weights.row(m).transpose());
+    direct.add(p.status);
+    EXPECT_EQ(tables[0].status[tables[0].assignment[m]], p.status);
+  }
+  EXPECT_EQ(tables[0].plan_counts, direct);
+  EXPECT_GT(direct.infeasible, 0);
+  EXPECT_GT(direct.not_converged, 0);
+  EXPECT_GT(direct.optimal, 0);
+  EXPECT_NE(tables_status_note(tables).find("mixed: "), std::string::npos) << tables_status_note(tables);
+  EXPECT_NE(tables_status_note(tables).find("infeasible"), std::string::npos);
+  // The file keeps the statuses; a summary that disagrees with them is refused.
+  json j = tables_json(proxies, tables);
+  EXPECT_EQ(j["tables"][0]["plan_status"]["infeasible"], direct.infeasible);
+  auto [p2, t2] = parse_tables(j, "tables.json", *w.domain, envs);
+  EXPECT_EQ(t2[0].status, tables[0].status);
+  EXPECT_EQ(t2[0].plan_counts, direct);
+  json bad = j;
+  bad["tables"][0]["plan_status"]["infeasible"] = direct.infeasible + 1;
+  try {
+    parse_tables(bad, "tables.json", *w.domain, envs);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tables.json: tables[0].plan_status"), std::string::npos) << e.what();
+  }
+  bad = j;
+  bad["tables"][0]["trajectories"][0]["status"] = "fine";
+  EXPECT_THROW(parse_tables(bad, "tables.json", *w.domain, envs), InputError);
+  // A table of feasible plans only says nothing.
+  EXPECT_EQ(tables_status_note(build_tables(bucket_world(true, box), proxies, {1, false})), "");
+}
+
+// log P over the feasible proxies only, straight from the formula (long double, no merging).
+long double loglik_over_feasible(const ProxyTable& t, const Vector& observed, double beta, const Vector& theta) {
+  long double z = 0;
+  int feasible = 0;
+  for (int m = 0; m < t.num_proxies(); ++m) {
+    if (t.status[t.assignment[m]] == PlanStatus::kInfeasible) continue;
+    z += std::exp(static_cast<long double>(beta * theta.dot(t.features.row(t.assignment[m]).transpose())));
+    ++feasible;
+  }
+  return beta * theta.dot(observed) - std::log(z / feasible);
+}
+
+TEST(ProxyTables, InferenceLeavesInfeasibleRowsOutOfTheNormaliser) {
+  World w = bundled();
+  const Box& box = w.domain->proxy_space();
+  ProxySamples proxies = sample_proxies(box, 600, 6);
+  EnvironmentSet envs;
+  envs.push_back(std::make_unique<BucketEnvironment>("mixed", 10, box.dim(), box.lower[0], box.upper[0], true, 4));
+  auto tables = build_tables(envs, proxies, {1, false});
+  ASSERT_GT(tables[0].plan_counts.infeasible, 0);
+  // An observed feasible proxy: θ₀ at the top of the box lands in bucket (9·7 + 3) % 10 = 6.
+  Vector proxy = box.upper;
+  Plan observed = envs[0]->plan(proxy);
+  ASSERT_TRUE(observed.feasible());
+  auto obs = observe_proxies(*w.domain, envs, {proxy}, DesignMode::kIndependent);
+  LogLikelihood lik(tables, obs, 3.0);
+  EXPECT_EQ(lik.excluded(0), tables[0].plan_counts.infeasible);
+  auto ws = lik.workspace();
+  Rng rng(3);
+  for (int i = 0; i < 10; ++i) {
+    Vector theta = box.sample(rng);
+    EXPECT_NEAR(lik(theta, ws), static_cast<double>(loglik_over_feasible(tables[0], observed.features, 3.0, theta)), 1e-9);
+  }
+  // An infeasible designed proxy is no observation: θ₀ at the bottom lands in bucket 3.
+  try {
+    observe_proxies(*w.domain, envs, {Vector(box.lower)}, DesignMode::kIndependent);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("environment \"mixed\": its plan is infeasible"), std::string::npos) << e.what();
+  }
+  // A table whose every plan is infeasible leaves the normaliser without a sample.
+  EnvironmentSet broken;
+  broken.push_back(std::make_unique<BucketEnvironment>("broken", 10, box.dim(), box.lower[0], box.upper[0], true, 10));
+  auto none = build_tables(broken, proxies, {1, false});
+  EXPECT_EQ(none[0].plan_counts.infeasible, proxies.size());
+  EXPECT_THROW((LogLikelihood(none, {{0, observed.features}}, 3.0)), InputError);
 }
 
 TEST(ProxyTables, RoundTripAndFingerprintCheck) {

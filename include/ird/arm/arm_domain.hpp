@@ -54,7 +54,10 @@ class ArmEnvironment final : public Environment {
  public:
   ArmEnvironment(std::shared_ptr<const JacoKinematics> kin, std::shared_ptr<const ArmSpec> spec, Scene scene);
   const std::string& name() const override { return scene_.name; }
-  Plan plan(const Vector& theta) const override;
+  /// The optimiser's result with PlannerSummary's status mapped: converged → kLocallyOptimal,
+  /// iteration_limit → kNotConverged, infeasible (a clearance violated by more than
+  /// constraint_tolerance) → kInfeasible. The planner keeps its own memory (workspace unused).
+  Plan plan(const Vector& theta, PlannerWorkspace* workspace = nullptr) const override;
   Vector features(const Trajectory& t) const override;
   /// −c_s·Σ_t |q_{t+1} − q_t|²: the smoothness cost the planner trades against θ·φ.
   double fixed_reward(const Trajectory& t) const override;
@@ -62,7 +65,8 @@ class ArmEnvironment final : public Environment {
   std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override;
   json to_json() const override;
   /// True for the default SCO planner with its own QP solver (pure Eigen, thread-safe); false
-  /// when Ipopt is involved (MUMPS is not thread-safe: plan in processes, not threads).
+  /// when Ipopt is involved (MUMPS is not thread-safe: every Ipopt call holds one process-wide
+  /// lock, so threads would only wait for each other).
   bool concurrent_planning() const override;
   const Scene& scene() const { return scene_; }
 

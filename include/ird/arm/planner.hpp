@@ -140,7 +140,8 @@ struct PlannerSummary {
   double max_violation = 0;    ///< m: max(0, margin − clearance) over the swept constraints (segments × sub-steps × checks)
   double min_swept_clearance = 0;  ///< m: smallest clearance of the dense check (negative: a collision)
   double seconds = 0;
-  int restarts_run = 0;        ///< restarts plus the rescue starts that were needed
+  int restarts_run = 0;            ///< perturbed restarts and rescue starts that ran
+  int exploration_starts_run = 0;  ///< exploration starts that ran (SCO only: 0 for kNlp whatever was asked)
   std::string message;
   static const char* status_name(Status s);
 };

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ird {
@@ -26,6 +27,13 @@ using Rng = std::mt19937_64;
 
 /// Bad user input (a file, a JSON field, a flag): the message names where and what was expected.
 class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The system failed, not the input (a full disk, a failed write to standard output): the
+/// message names what failed and the system's reason. The CLI exits with code 3 (docs/cli.md).
+class SystemError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -55,9 +63,12 @@ struct Box {
   Vector sample(Rng& rng) const;
 };
 
-/// Seed of stream `index` derived from a master seed (SplitMix64), so parallel work is
-/// reproducible whatever the thread count.
-std::uint64_t derive_seed(std::uint64_t master, std::uint64_t index);
+/// Seed of the stream (`name`, `index`) below `parent`: std::seed_seq (whose algorithm the C++
+/// standard fixes, so every platform agrees) over the words of parent, index, the name's length
+/// and its bytes. Streams are named by what they drive ("designer" i, then its "choices"), so
+/// two different paths never share an input, and seeds are a tree that does not depend on the
+/// thread count (docs/algorithms.md, "Seeds").
+std::uint64_t derive_seed(std::uint64_t parent, std::string_view name, std::uint64_t index = 0);
 
 /// Throws InputError naming `what` unless every entry is finite.
 void check_finite(const Vector& v, const std::string& what);

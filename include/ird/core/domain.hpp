@@ -24,10 +24,52 @@ class Trajectory {
   virtual json to_json() const = 0;
 };
 
-/// Result of one planner call: ξ*_θ and φ(ξ*_θ).
-struct Plan {
+/// How a planner call went. Only invalid θ throws; everything else is one of these.
+enum class PlanStatus {
+  kOptimal,         ///< a global optimum (an exact planner: the grid's Dijkstra)
+  kLocallyOptimal,  ///< a local optimum satisfying every constraint (the arm's optimiser converged)
+  kNotConverged,    ///< constraints satisfied, stopped by an iteration limit before converging
+  kInfeasible,      ///< no trajectory satisfies the task's constraints (see Plan::trajectory)
+};
+/// "optimal", "locally_optimal", "not_converged", "infeasible" (the names in files).
+const char* plan_status_name(PlanStatus s);
+/// Inverse of plan_status_name; throws InputError naming `where` on an unknown name.
+PlanStatus parse_plan_status(const std::string& name, const std::string& where);
+
+/// Result of one planner call: ξ*_θ, φ(ξ*_θ), and how the call went (Drake's MathematicalProgramResult).
+struct [[nodiscard]] Plan {
+  /// The trajectory; for kInfeasible the least-violating one found, or null when the task has
+  /// no trajectory at all (a grid goal walled off from the start).
   std::shared_ptr<const Trajectory> trajectory;
-  Vector features;  ///< size k, in the domain's feature order
+  Vector features;  ///< size k, in the domain's feature order (zeros without a trajectory)
+  PlanStatus status = PlanStatus::kOptimal;
+  std::string message;  ///< why, when the status is not kOptimal or kLocallyOptimal; else empty
+
+  /// True unless kInfeasible: the trajectory does what the task asks (maybe not optimally).
+  bool feasible() const { return status != PlanStatus::kInfeasible; }
+};
+
+/// Tally of plan statuses (per environment in tables, per policy in regret, per Run).
+struct PlanCounts {
+  int optimal = 0, locally_optimal = 0, not_converged = 0, infeasible = 0;
+  void add(PlanStatus s, int n = 1);
+  int total() const { return optimal + locally_optimal + not_converged + infeasible; }
+  /// True when no plan was not converged or infeasible.
+  bool all_converged() const { return not_converged == 0 && infeasible == 0; }
+  PlanCounts& operator+=(const PlanCounts& o);
+  bool operator==(const PlanCounts&) const = default;
+  /// {"optimal", "locally_optimal", "not_converged", "infeasible"}: counts (docs/formats.md).
+  json to_json() const;
+  /// "2 of 30 plans not converged, 1 infeasible" (empty when all_converged()).
+  std::string brief() const;
+};
+
+/// Reusable scratch memory of a planner (Pinocchio's Data to the Environment's Model): made by
+/// Environment::make_workspace(), used by one thread at a time, so a warm planner call
+/// allocates nothing in its search.
+class PlannerWorkspace {
+ public:
+  virtual ~PlannerWorkspace() = default;
 };
 
 /// One environment M of a domain. Implementations are immutable after construction, so plan()
@@ -37,9 +79,14 @@ class Environment {
   virtual ~Environment() = default;
   /// Name shown in tables and files.
   virtual const std::string& name() const = 0;
-  /// Optimal trajectory under reward θ·φ; θ has k entries inside the domain's proxy space
-  /// (throws InputError otherwise, or when the task is infeasible, e.g. an unreachable goal).
-  virtual Plan plan(const Vector& theta) const = 0;
+  /// Optimal trajectory under reward θ·φ, with how the planner fared (Plan::status; an
+  /// unreachable goal is kInfeasible). θ has k entries inside the domain's proxy space (throws
+  /// InputError otherwise: the only error). `workspace`: from make_workspace() of an
+  /// environment of the same domain, not used by another thread meanwhile; nullptr: the call
+  /// makes its own (slower in loops).
+  virtual Plan plan(const Vector& theta, PlannerWorkspace* workspace = nullptr) const = 0;
+  /// Scratch memory for plan() on one thread; nullptr when the planner needs none.
+  virtual std::unique_ptr<PlannerWorkspace> make_workspace() const { return nullptr; }
   /// φ of a trajectory of this environment (e.g. one read back from a file).
   virtual Vector features(const Trajectory& t) const = 0;
   /// Distance between two trajectories of this environment (0 for identical ones).
@@ -51,8 +98,8 @@ class Environment {
   /// besides θ·φ (the arm's smoothness cost −c_s·Σ|q_{t+1} − q_t|²; 0 for the grid). Regret
   /// judges trajectories by θ*·φ + fixed_reward, the objective the planner maximises.
   virtual double fixed_reward(const Trajectory&) const { return 0.0; }
-  /// False when plan() must not run on several threads at once (e.g. a solver with global
-  /// state); proxy tables are then built in worker processes instead of threads.
+  /// False when plan() gains nothing from several threads (a solver serialised by a global
+  /// lock, e.g. Ipopt's MUMPS); tables and regret then plan on the calling thread only.
   virtual bool concurrent_planning() const { return true; }
   /// Which features occur here (the paper varies how many are present); empty: all of them.
   virtual std::vector<bool> features_present() const { return {}; }

@@ -82,7 +82,10 @@ class GridEnvironment final : public Environment {
                   const std::string& where);
 
   const std::string& name() const override { return name_; }
-  Plan plan(const Vector& theta) const override;
+  /// Dijkstra's optimum (status kOptimal), or kInfeasible with no trajectory when walls cut
+  /// the goal off from the start. `workspace`: a GridWorkspace (or nullptr).
+  Plan plan(const Vector& theta, PlannerWorkspace* workspace = nullptr) const override;
+  std::unique_ptr<PlannerWorkspace> make_workspace() const override;
   Vector features(const Trajectory& t) const override;
   double distance(const Trajectory& a, const Trajectory& b) const override;
   std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
@@ -126,6 +129,16 @@ class GridPath final : public Trajectory {
   std::string key_;
 };
 
+/// Dijkstra's reusable memory (MuJoCo's mjData to the environment's mjModel): one per thread,
+/// for any grid environment; its vectors keep their capacity, so once they have grown to the
+/// largest grid planned, a call allocates nothing.
+struct GridWorkspace final : PlannerWorkspace {
+  std::vector<double> cost;                ///< per cell: best cost found so far
+  std::vector<char> settled;               ///< per cell: 1 once its cost is final
+  std::vector<std::pair<double, int>> heap;  ///< (cost, cell index), a min-heap
+  std::vector<Cell> path;                  ///< the last shortest path, start to goal
+};
+
 /// Exact optimal planner: Dijkstra over the 8-connected grid with costs −θ·(step into cell).
 /// Ties between equal-cost paths are broken by a rule that depends on the costs only, never on
 /// rounding: costs within a relative 1e-12 (of max(1, |cost|)) count as equal, cells are
@@ -133,11 +146,9 @@ class GridPath final : public Trajectory {
 /// cell taking as predecessor the first neighbour, in the order N, NE, E, SE, S, SW, W, NW
 /// (seen from the cell), that reaches it at its cost. So θ and any positive multiple of θ give
 /// the same path.
-/// Returns the path, start to goal, in a buffer owned by the calling thread: it is overwritten
-/// by the thread's next call, so copy it to keep it. Allocates nothing once the thread's buffers
-/// have grown to the grid's size.
-/// Throws InputError if θ is outside the proxy space or the goal is unreachable.
-const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta);
+/// Returns the path, start to goal, in `ws.path` (overwritten by the next call with `ws`);
+/// empty when the goal is unreachable. Throws InputError if θ is outside the proxy space.
+const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws);
 
 class GridDomain final : public Domain {
  public:

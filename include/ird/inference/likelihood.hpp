@@ -41,8 +41,9 @@ class LogLikelihood {
   };
 
   /// Merges rows of identical features within each table (the likelihood depends only on φ).
-  /// Throws InputError on an observation whose table index or dimension is wrong, β ≤ 0, or a
-  /// β so large that β·φ overflows. With kJoint the observations must be one per table (one
+  /// Rows whose plan is infeasible are left out, and Ẑ averages over the other proxies
+  /// (docs/algorithms.md, "Infeasible plans"). Throws InputError on an observation whose table index or dimension is wrong, β ≤ 0, or a
+  /// β so large that β·φ overflows, or a table whose every plan is infeasible. With kJoint the observations must be one per table (one
   /// proxy observed in every environment) and the tables must share their M proxies: the
   /// normaliser is then one "table" of the summed features Σᵢ φᵢ(ξ*_θ_m), used once.
   LogLikelihood(const std::vector<ProxyTable>& tables, const std::vector<Observation>& observations,
@@ -56,6 +57,8 @@ class LogLikelihood {
   double beta() const { return beta_; }
   /// Distinct feature vectors over all tables (the cost of one evaluation).
   int num_atoms() const { return static_cast<int>(atoms_.rows()); }
+  /// Proxies of table t left out of Ẑ_t because their plan is infeasible.
+  int excluded(int t) const { return excluded_[static_cast<std::size_t>(t)]; }
 
  private:
   double beta_;
@@ -63,6 +66,7 @@ class LogLikelihood {
   Vector log_weights_;         ///< log(count / M) per atom
   std::vector<int> offsets_;   ///< table t's atoms are rows [offsets_[t], offsets_[t+1])
   std::vector<double> uses_;   ///< how many observations use table t
+  std::vector<int> excluded_;  ///< per table: proxies with an infeasible plan
   Vector linear_;              ///< β Σ_obs φ_obs
 };
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ird/core/parallel.hpp"
 #include "ird/inference/likelihood.hpp"
 #include "ird/inference/prior.hpp"
 #include "ird/core/settings.hpp"
@@ -21,9 +22,7 @@ struct SamplerOptions {
   double target_acceptance = 0.3;  ///< warm-up adapts the scale towards this rate
   double min_acceptance = 0.05;    ///< below: status kLowAcceptance
   double max_rhat = 1.05;          ///< above, in any dimension: status kNotConverged
-  std::uint64_t seed = 1;     ///< not in the field list: the caller sets or derives it
-  int threads = 0;            ///< 0: all cores; results do not depend on it
-  bool progress = true;
+  std::uint64_t seed = 1;     ///< not in the field list: the caller sets or derives it; chain c runs on derive_seed(seed, "chain", c)
 
   /// The field list (ird/core/settings.hpp): files, flags and docs/defaults.md read it.
   template <class Archive>
@@ -85,8 +84,9 @@ struct SamplerResult {
 };
 
 /// Samples p(θ) ∝ exp(loglik(θ)) · prior(θ). A proposal outside the prior's support is a
-/// rejected step (the chain stays), never re-drawn. Throws InputError on invalid options.
+/// rejected step (the chain stays), never re-drawn. Chains run in parallel as `execution`
+/// allows; the draws are identical for any thread count. Throws InputError on invalid options.
 [[nodiscard]] SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
-                                             const SamplerOptions& options);
+                                             const SamplerOptions& options, const Execution& execution = {});
 
 }  // namespace ird

@@ -13,8 +13,9 @@
 namespace ird {
 
 /// Observations of designed proxies: independent needs one proxy per environment, joint one.
-/// Plans each proxy in its environment(s). Throws InputError on a count mismatch or a proxy
-/// outside the proxy space.
+/// Plans each proxy in its environment(s). Throws InputError on a count mismatch, a proxy
+/// outside the proxy space, or a proxy whose plan is infeasible (the normaliser leaves such
+/// plans out, so they cannot be observations; docs/algorithms.md, "Infeasible plans").
 std::vector<Observation> observe_proxies(const Domain& domain, const EnvironmentSet& envs,
                                          const std::vector<Vector>& proxies, DesignMode mode);
 
@@ -25,6 +26,7 @@ std::vector<Observation> observe_proxies(const Domain& domain, const Environment
                                             const std::vector<Vector>& proxies, DesignMode mode,
                                             double beta, const Prior& prior,
                                             const SamplerOptions& options,
-                                            JointNormaliser normaliser = JointNormaliser::kProduct);
+                                            JointNormaliser normaliser = JointNormaliser::kProduct,
+                                            const Execution& execution = {});
 
 }  // namespace ird

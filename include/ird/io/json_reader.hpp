@@ -24,9 +24,11 @@ inline constexpr std::uint64_t kMaxInputBytes = 2ULL << 30;
 json read_json_file(const std::string& path, std::uint64_t max_bytes = kMaxInputBytes);
 
 /// Writes JSON to a file (pretty-printed) atomically: a temporary file renamed into place, so
-/// an existing file is never left half-written. Throws InputError if it cannot be written.
+/// an existing file is never left half-written. Throws InputError when the path cannot be
+/// opened or replaced (a directory, a missing folder), SystemError when writing to it fails
+/// (a full disk).
 void write_json_file(const std::string& path, const json& j);
-/// Writes text (an SVG, a report) the same way: atomically, InputError if it cannot be written.
+/// Writes text (an SVG, a report) the same way, with the same errors.
 void write_text_file(const std::string& path, const std::string& text);
 
 /// View of one JSON object at a path, e.g. "train.json: environments[2]".

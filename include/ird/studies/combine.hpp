@@ -28,6 +28,7 @@ struct CombineSetup {
   RiskAverseOptions risk;
   /// The augmented joint design's normaliser (ird/inference/posterior.hpp); independent ignores it.
   JointNormaliser joint_normaliser = JointNormaliser::kProduct;
+  Execution execution;  ///< how the sampler runs (the studio: its pool, no progress)
 };
 
 /// The posterior of one design and the policies it gives.

@@ -22,8 +22,6 @@ struct DesignerOptions {
   double joint_beta = 0.0;
   int candidates = 2000;     ///< proxies the designer considers
   std::uint64_t seed = 2;    ///< seeds the candidate pool (not listed: the CLI's --seed, or derived)
-  int threads = 0;
-  bool progress = true;
 
   /// The field list (ird/core/settings.hpp).
   template <class Archive>
@@ -45,7 +43,7 @@ class SimulatedDesigner {
  public:
   /// Throws InputError on invalid options or true weights outside the proxy space.
   SimulatedDesigner(const Domain& domain, const EnvironmentSet& envs, const Vector& truth,
-                    const DesignerOptions& options);
+                    const DesignerOptions& options, const Execution& execution = {});
   /// Proxies chosen by one designer: one per environment (independent) or one (joint).
   std::vector<Vector> design(DesignMode mode, Rng& rng) const;
 
@@ -55,9 +53,10 @@ class SimulatedDesigner {
   Matrix true_reward_;  ///< environments × candidates: R(ξ*_candidate; θ*)
 };
 
-/// One designer with a generator seeded from options.seed (convenience for the CLI).
+/// One designer choosing with a generator seeded derive_seed(options.seed, "choices")
+/// (convenience for the CLI).
 std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet& envs,
                                       const Vector& truth, DesignMode mode,
-                                      const DesignerOptions& options);
+                                      const DesignerOptions& options, const Execution& execution = {});
 
 }  // namespace ird

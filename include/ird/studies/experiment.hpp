@@ -27,9 +27,7 @@ struct ExperimentConfig {
   Prior prior;                ///< default: uniform on the proxy space (read by hand, as truth)
   SamplerOptions sampler;
   RiskAverseOptions risk;     ///< the file's "risk_averse"
-  std::uint64_t seed = 1;     ///< master seed; every stage derives its own from it
-  int threads = 0;
-  bool progress = true;
+  std::uint64_t seed = 1;     ///< master seed; every stage derives its own stream by name from it
 
   /// The field list (ird/core/settings.hpp): every field of an ird.experiment file but its
   /// format, training, truth and prior.
@@ -79,11 +77,14 @@ struct ExperimentResult {
   std::vector<DesignerRun> designers;
   FeasibleSets feasible;   ///< of the training set under θ*
   RegretReport regret;     ///< rows: (designer, test environment), designer-major
+  std::vector<std::string> test_names;  ///< the test environments, in order
+  std::vector<std::pair<std::string, PlanCounts>> table_status;  ///< per training environment: its proxy table's plans
   double wall_seconds = 0;
 };
 
 /// Runs the study; the seed fixes every random choice; identical for any thread count.
-ExperimentResult run_experiment(const World& training, const ExperimentConfig& config);
+ExperimentResult run_experiment(const World& training, const ExperimentConfig& config,
+                                const Execution& execution = {});
 
 /// Results file {"format": "ird.experiment_result", ...}.
 json experiment_result_json(const ExperimentResult& r, const World& training, const ExperimentConfig& c);

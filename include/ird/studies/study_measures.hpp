@@ -120,7 +120,7 @@ struct ScoringSetup {
   Prior prior;                               ///< support of dimension 0: uniform on the proxy space
   SamplerOptions sampler;                    ///< progress is switched off
   RiskAverseOptions risk;
-  int threads = 1;                           ///< for sampling and regret
+  Execution execution{1, false};             ///< for sampling and regret
 };
 
 /// Scores a submission against the hidden truth: `proxies` has one proxy per training

@@ -55,9 +55,7 @@ struct StudyConfig {
   std::vector<int> environments{3, 5, 7, 9};          ///< kind environments
   std::vector<int> features_per_environment{2, 3, 4, 5};  ///< kind features
   int factorial_samples = 40;  ///< kind factorial: training sets sampled before the split
-  std::uint64_t seed = 1;
-  int threads = 0;
-  bool progress = true;
+  std::uint64_t seed = 1;     ///< master seed; every stream is derived from it by name
 };
 
 /// Reads an `ird.study` file: the main training set (relative to the file's folder) and the
@@ -92,7 +90,7 @@ struct StudySummary {
 /// (the CSVs, study.json, report.md) are checked before any work and written together at the
 /// end (OutputFiles): a run that fails leaves those of an earlier run as they were. `inputs`:
 /// (flag, path) of the files the caller read (the study file), which no output may replace.
-StudySummary run_study(const StudyConfig& config, const std::string& out_dir,
+StudySummary run_study(const StudyConfig& config, const std::string& out_dir, const Execution& execution = {},
                        std::vector<std::pair<std::string, std::string>> inputs = {});
 
 }  // namespace ird

@@ -7,6 +7,7 @@
 
 #include "ird/core/domain.hpp"
 #include "ird/core/settings.hpp"
+#include "ird/core/parallel.hpp"
 
 namespace ird {
 
@@ -24,9 +25,7 @@ struct TrainingSetOptions {
   bool allow_all_features = false;
   int features_present = 0;  ///< 0: any number; else exactly this many in every environment
   int max_attempts = 200;
-  std::uint64_t seed = 1;    ///< not listed: the CLI's --seed
-  int threads = 0;
-  bool progress = true;
+  std::uint64_t seed = 1;   ///< not listed (the CLI's --seed); streams derive_seed(seed, "proxies"), (seed, "environments")
 
   /// The field list (ird/core/settings.hpp).
   template <class Archive>
@@ -73,6 +72,7 @@ struct TrainingSetSummary {
 std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain,
                                                                     const Vector& truth,
                                                                     const TrainingSetOptions& options,
-                                                                    const EnvironmentSet* base = nullptr);
+                                                                    const EnvironmentSet* base = nullptr,
+                                                                    const Execution& execution = {});
 
 }  // namespace ird

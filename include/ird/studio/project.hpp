@@ -104,10 +104,12 @@ struct Project {
   /// Weights as an object keyed by feature name.
   json weights_json(const Vector& w) const;
   /// A Run's plans under `w`: in training environment `e`, or in every one (e < 0), as
-  /// [{"environment", "trajectory", "features"(, "reward" under w if with_reward)}]. Several
-  /// environments plan in parallel when the planner allows it and the first plan took long
-  /// enough to pay for threads (arm: tens of ms; grid: µs, so serially).
-  json plan_runs(const Vector& w, int e, bool with_reward) const;
+  /// [{"environment", "trajectory" (null if there is none), "features", "status" (a
+  /// plan_status_name), "message"(, "reward" under w if with_reward)}]. Several
+  /// environments plan in parallel (as `execution` allows: the studio passes its pool) when the
+  /// planner allows it and the first plan took long enough to pay for threads (arm: tens of
+  /// ms; grid: µs, so serially).
+  json plan_runs(const Vector& w, int e, bool with_reward, const Execution& execution = {}) const;
   /// The middle of the proxy space: a fresh session's sliders.
   Vector default_weights() const;
   /// {"id", "title", "kind", "features", "proxy_space": {"lo", "hi"}, "environments": [name...]}
@@ -130,6 +132,9 @@ struct SliderEvent {
 /// naming `where` and the field: unknown type, environment or feature, a value that is not a
 /// finite number inside the proxy space, an unknown field.
 SliderEvent parse_slider_event(const Project& p, const json& j, const std::string& where);
+
+/// How the plans of plan_runs() went: PlanCounts::to_json() of their "status" fields.
+json plan_counts_json(const json& plans);
 
 /// Reads a project file; every error names the file and field (InputError).
 std::unique_ptr<Project> read_project(const std::string& path);

@@ -61,6 +61,8 @@ double now_seconds();
 class ProjectTables {
  public:
   enum class State { kNotStarted, kBuilding, kReady, kFailed };
+  /// `execution`: how the build plans (the studio's pool).
+  explicit ProjectTables(Execution execution = {0, false}) : execution_(execution) {}
   /// Starts the build on its own thread unless started already.
   void start(const Project& project, const std::string& cache_dir, bool quiet);
   /// Waits up to `seconds` for the build (starting it if needed): true once it has finished
@@ -80,6 +82,7 @@ class ProjectTables {
   std::shared_future<std::shared_ptr<const std::vector<ProxyTable>>> future_;
   std::thread thread_;
   std::atomic<double> seconds_{0};
+  Execution execution_;
 };
 
 class DesignerService;
@@ -100,6 +103,9 @@ class Studio {
   Jobs& scoring_jobs() { return *scoring_jobs_; }
   DesignerService& designer() { return *designer_; }
   StudyService& study() { return *study_; }
+  /// How requests plan and sample: on the studio's one shared pool of workers (every core),
+  /// progress off. Each request's own thread works too, so requests never wait for a worker.
+  Execution execution() { return {0, false, &pool_}; }
 
   const std::vector<std::unique_ptr<Project>>& projects() const { return projects_; }
   /// The project with this id; HttpError 404 if none.
@@ -130,6 +136,7 @@ class Studio {
  private:
   struct Http;  // cpp-httplib's server and the routes (src/studio/http.hpp)
   StudioOptions options_;
+  ThreadPool pool_;  ///< shared by every request's planning and sampling (before the jobs: they use it)
   std::vector<std::unique_ptr<Project>> projects_;
   std::map<std::string, std::unique_ptr<ProjectTables>> tables_;
   std::unique_ptr<Store> store_;

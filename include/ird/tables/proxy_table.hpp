@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ird/core/domain.hpp"
+#include "ird/core/parallel.hpp"
 #include "ird/io/json_reader.hpp"
 
 namespace ird {
@@ -31,22 +32,26 @@ struct ProxyTable {
   FeatureMatrix features;   ///< distinct × k: φ of each distinct trajectory
   std::vector<int> counts;  ///< multiplicity of each distinct trajectory (sums to M)
   std::vector<int> assignment;  ///< per proxy m: index of its trajectory
+  /// Per distinct trajectory: the status of the plan that first found it. kInfeasible rows
+  /// are left out of the normaliser by inference (docs/algorithms.md, "Infeasible plans").
+  std::vector<PlanStatus> status;
+  PlanCounts plan_counts;   ///< over the M proxies: each proxy counts with its trajectory's status
   int num_proxies() const { return static_cast<int>(assignment.size()); }
   int num_distinct() const { return static_cast<int>(counts.size()); }
 };
 
-struct TableOptions {
-  int threads = 0;        ///< 0: all cores
-  bool progress = true;   ///< on stderr, when it is a terminal
-};
-
-/// Plans every proxy in every environment (in parallel; identical for any thread count) and
-/// deduplicates as it goes: besides the assignments, only distinct trajectories are kept, so
-/// memory grows with the distinct trajectories, not with environments × M (except for
-/// environments without concurrent_planning(), whose worker processes return every plan).
-/// Throws InputError if a planner call fails (e.g. an unreachable goal).
+/// Plans every proxy in every environment (in parallel; identical for any thread count; on the
+/// calling thread alone when an environment lacks concurrent_planning()) and deduplicates as
+/// it goes: besides the assignments, only distinct trajectories are kept, so memory grows with
+/// the distinct trajectories, not with environments × M. Plans that did not converge or are
+/// infeasible are kept with their status (ProxyTable::status, plan_counts). Throws InputError
+/// for a plan without any trajectory (a walled-off grid goal).
 std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
-                                     const TableOptions& options = {});
+                                     const Execution& execution = {});
+
+/// One line per table with plans that did not converge or are infeasible ("env-3: 12 of 10000
+/// plans: 12 infeasible (left out of the normaliser)\n"); empty when every plan converged.
+std::string tables_status_note(const std::vector<ProxyTable>& tables);
 
 /// Tables file: {"format": "ird.proxy_tables", "proxy_seed", "proxies", "tables": [...]}.
 json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tables);

@@ -20,6 +20,6 @@ std::string default_table_cache_dir();
 /// else built and written there (atomically). A cache file that fails to load (edited,
 /// truncated) is rebuilt, with a note on stderr. `hit` (if given) tells which happened.
 std::vector<ProxyTable> cached_tables(const Domain& domain, const EnvironmentSet& envs, const ProxySamples& proxies,
-                                      const TableOptions& options, const std::string& dir, bool* hit = nullptr);
+                                      const Execution& execution, const std::string& dir, bool* hit = nullptr);
 
 }  // namespace ird
