@@ -22,3 +22,29 @@ export function featureBounds(space, feature) {
   const pick = (v) => (typeof v === 'number' ? v : v?.[feature]);
   return { lo: pick(space.lo), hi: pick(space.hi) };
 }
+
+/**
+ * What a person should know about how a plan went (its `status` and `message`, docs/studio.md),
+ * or '' when the planner converged: "Not converged: ..." or "Infeasible: ...".
+ */
+export function planStatusNote(plan) {
+  const s = plan?.status;
+  if (!s || s === 'optimal' || s === 'locally_optimal') return '';
+  const name = s === 'not_converged' ? 'Not converged' : s === 'infeasible' ? 'Infeasible' : s;
+  return `${name}${plan.message ? `: ${plan.message}` : ''}.`;
+}
+
+/**
+ * A sentence on plan counts {optimal, locally_optimal, not_converged, infeasible} of `what`, or
+ * '' when every plan converged: "2 of 30 plans in the proxy tables did not converge, 1 is infeasible."
+ */
+export function planCountsNote(counts, what) {
+  if (!counts) return '';
+  const bad = (counts.not_converged ?? 0) + (counts.infeasible ?? 0);
+  if (!bad) return '';
+  const total = (counts.optimal ?? 0) + (counts.locally_optimal ?? 0) + bad;
+  const parts = [];
+  if (counts.not_converged) parts.push(`${counts.not_converged} did not converge`);
+  if (counts.infeasible) parts.push(`${counts.infeasible} ${counts.infeasible === 1 ? 'is' : 'are'} infeasible`);
+  return `${bad} of ${total} plans ${what}: ${parts.join(', ')}.`;
+}

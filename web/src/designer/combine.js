@@ -3,7 +3,7 @@
 // posterior-mean and risk-averse plans in the project's held-out environments.
 
 import { el } from '../common/dom.js';
-import { displayNumber, featureBounds } from '../common/format.js';
+import { displayNumber, featureBounds, planCountsNote, planStatusNote } from '../common/format.js';
 import { createView } from '../views/index.js';
 
 // An SVG element with attributes, appended to `parent` when given.
@@ -118,8 +118,12 @@ export function renderPreviews(root, previews, viewOptions) {
   const row = el('div', { class: 'previews' });
   for (const p of previews) {
     const holder = el('div', { class: 'view' });
+    const notes = [['posterior mean', p.mean], ['risk-averse', p.risk_averse]]
+      .map(([label, plan]) => (planStatusNote(plan) ? `${label}: ${planStatusNote(plan)}` : ''))
+      .filter(Boolean);
     row.appendChild(el('figure', { class: 'env-view preview', dataset: { environment: p.environment } }, [
       el('figcaption', {}, p.environment), holder,
+      ...(notes.length ? [el('p', { class: 'plan-info plan-warning' }, notes.join(' '))] : []),
     ]));
     const view = createView(holder, p.layout, viewOptions);
     view.show([
@@ -132,6 +136,15 @@ export function renderPreviews(root, previews, viewOptions) {
   const note = el('p', { class: 'hint' }, 'Planned with the posterior mean and with the risk-averse reward (worst case over the posterior draws).');
   root.append(h, note, row);
   return views;
+}
+
+// The planner's record of a Combine (docs/studio.md): its proxy tables and previews.
+function planStatusText(planStatus) {
+  if (!planStatus) return '';
+  const tables = Object.entries(planStatus.proxy_tables ?? {})
+    .map(([env, counts]) => planCountsNote(counts, `in the proxy table of ${env}`))
+    .filter(Boolean);
+  return [...tables, planCountsNote(planStatus.previews, 'in the previews')].filter(Boolean).join(' ');
 }
 
 function summaryText(posterior) {
@@ -213,7 +226,7 @@ export function createCombine(els, ctx) {
         title: `Combine ${++number}, ${usedMode === 'joint' ? 'augmented joint' : 'independent'}, ${new Date().toLocaleTimeString()}`,
         marginals: result.marginals,
         previews: result.previews,
-        status: summaryText(result.posterior),
+        status: [summaryText(result.posterior), planStatusText(result.plan_status)].filter(Boolean).join(' '),
         proxies,
       });
       ctx.onDone?.(result);

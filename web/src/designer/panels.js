@@ -3,7 +3,7 @@
 // side by side. Slider values are stored server-side (events route), so a reload restores them.
 
 import { el } from '../common/dom.js';
-import { displayNumber, featureBounds } from '../common/format.js';
+import { displayNumber, featureBounds, planStatusNote } from '../common/format.js';
 import { createSliderSet } from '../common/sliders.js';
 import { createHistory } from './history.js';
 import { createView } from '../views/index.js';
@@ -13,7 +13,8 @@ function summary(plan) {
   const waypoints = plan.trajectory?.waypoints?.length;
   const size = cells !== undefined ? `${cells} cells` : waypoints !== undefined ? `${waypoints} waypoints` : 'planned';
   const reward = Number.isFinite(plan.reward) ? `, reward ${displayNumber(plan.reward)} under these weights` : '';
-  return `Path: ${size}${reward}.`;
+  const note = planStatusNote(plan);  // a plan that did not converge or is infeasible says so
+  return `Path: ${size}${reward}.${note ? ` ${note}` : ''}`;
 }
 
 // What a view says before its first run in this page (paths are not kept across reloads).
