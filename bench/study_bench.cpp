@@ -18,13 +18,11 @@ void run(benchmark::State& state, const std::string& kind, std::vector<DesignerM
   StudyConfig c = read_study_config(std::string(IRD_DATA_DIR) + "/examples/studies/" + kind + ".json");
   c.models = std::move(models);
   c.joint_normalisers = std::move(normalisers);
-  c.threads = 0;
-  c.progress = false;
   int n = 0;
   for (auto _ : state) {
     const fs::path dir = fs::temp_directory_path() / ("ird-study-bench-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
     fs::remove_all(dir);
-    StudySummary s = run_study(c, dir.string());
+    StudySummary s = run_study(c, dir.string(), Execution{0, false});
     benchmark::DoNotOptimize(s);
     fs::remove_all(dir);
   }

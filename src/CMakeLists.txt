@@ -49,6 +49,7 @@ ird_add_layer(ird_core core
   studies/experiment.cpp
   studies/study_measures.cpp
   studies/slider_designer.cpp
+  studies/study_config.cpp
   studies/study_runner.cpp
   io/plot.cpp
   io/xml.cpp

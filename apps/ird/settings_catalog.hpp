@@ -15,6 +15,7 @@
 #include "ird/studies/experiment.hpp"
 #include "ird/studies/training_set.hpp"
 #include "ird/studies/slider_designer.hpp"
+#include "ird/studies/study_config.hpp"
 #include "ird/studio/project.hpp"
 
 namespace ird::cli {
@@ -40,6 +41,10 @@ inline std::vector<SettingsEntry> settings_catalog() {
       settings_entry<ExperimentConfig>("include/ird/studies/experiment.hpp",
                                        "JSON: an `ird.experiment` file (besides `format`, `training`, `truth`, `prior`); CLI: "
                                        "`demo --seed`, `--test-count`, `--designers` replace the file's"),
+      settings_entry<StudyConfig>("include/ird/studies/study_config.hpp",
+                                  "JSON: an `ird.study` file (besides `format`, `kind`, `training`, `truth`, `prior`, "
+                                  "`models`, `joint_normalisers`, `slider`, `environments`, `features_per_environment`, "
+                                  "`factorial`); CLI: `study`"),
       settings_entry<DesignerOptions>("include/ird/studies/designer.hpp", "JSON: an experiment's `designer`; CLI: `design`"),
       settings_entry<TrainingSetOptions>("include/ird/studies/training_set.hpp",
                                          "CLI: `generate --training` (`-n, --count` is `count`)"),

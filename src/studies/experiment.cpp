@@ -78,7 +78,7 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
     SamplerOptions so = c.sampler;
     so.seed = derive_seed(seed_i, "posterior.independent");
     run.independent = infer_posterior(domain, envs, tables, run.independent_proxies, DesignMode::kIndependent, c.beta,
-                                      prior, so, execution);
+                                      prior, so, JointNormaliser::kProduct, execution);
     so.seed = derive_seed(seed_i, "posterior.augmented");
     run.augmented = infer_posterior(domain, envs, tables, {run.joint_proxy}, DesignMode::kJoint, c.beta, prior, so,
                                     c.joint_normaliser, execution);

@@ -65,7 +65,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
     // random additions would keep a small intersection non-empty.
     std::vector<bool> common;
     if (fixed > 0) {
-      auto base_tables = build_tables(envs, proxies, {o.threads, false});
+      auto base_tables = build_tables(envs, proxies, execution.quiet());
       const FeasibleSets fs = feasible_sets(envs, base_tables, truth, domain.feasible_epsilon());
       common.assign(static_cast<std::size_t>(o.proxies), true);
       for (const auto& m : fs.member)

@@ -541,7 +541,7 @@ TEST_F(Cli, AFullDiskIsASystemErrorNotBadInput) {
     SCOPED_TRACE(args);
     Result r = run(args);
     EXPECT_EQ(r.code, 3) << r.err;
-    EXPECT_NE(r.err.find("ird: system error: /dev/full: write failed: No space left on device"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("ird: system error: --out: cannot write /dev/full: write failed: No space left on device"), std::string::npos) << r.err;
   }
   // Standard output on a full disk: the same.
   const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(IRD_CLI) +
@@ -549,7 +549,7 @@ TEST_F(Cli, AFullDiskIsASystemErrorNotBadInput) {
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(status != -1 && WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 3);
-  EXPECT_NE(read("stderr.txt").find("ird: system error: standard output: write failed"), std::string::npos)
+  EXPECT_NE(read("stderr.txt").find("ird: system error: --out: cannot write standard output: write failed: No space left on device"), std::string::npos)
       << read("stderr.txt");
 }
 

@@ -3,8 +3,9 @@
 // created (under a regular file: root ignores file permissions, so a read-only file would not
 // do), or the same file as one of its inputs; and with each of its inputs turned into a
 // directory, a device (/dev/zero, /dev/null), an empty or a truncated file. Every run must
-// exit 0 or 2 (never 1, a signal or a hang: a per-case timeout cuts it off), and a run that
-// fails must leave every existing output exactly as it was, with no temporary left behind.
+// exit 0 or 2 (bad input), or 3 where the system fails (a write to /dev/full: docs/cli.md) —
+// never 1, a signal or a hang (a per-case timeout cuts it off) — and a run that fails must
+// leave every existing output exactly as it was, with no temporary left behind.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -62,7 +63,7 @@ std::map<std::string, std::string> input_files() {
       {"proxies.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": {"road": -0.2, "grass": -0.3, "sand": -0.5, "water": -0.7, "lava": -0.9}})"},
       {"prior.json", R"({"kind": "uniform"})"},
       {"experiment.json", R"({"format": "ird.experiment", "training": "world.json", "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95},
-          "designer": {"count": 1, "candidates": 20}, "proxies": 20, "test_count": 2,
+          "designers": 1, "designer": {"candidates": 20}, "proxies": 20, "test_count": 2,
           "sampler": {"chains": 1, "warmup": 10, "samples": 10, "thin": 1}})"},
       {"project.json", R"({"format": "ird.project", "id": "p", "title": "p", "world": "world.json"})"},
       {"mystudy.json", R"({"format": "ird.study", "kind": "main", "training": "world.json",
@@ -168,7 +169,7 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
   // Runs one faulty case and checks the rules; `broken` is the file a fault replaced (not
   // checked for content).
   void check_case(const Command& c, const fs::path& dir, const std::string& args, const std::string& what,
-                  const std::vector<fs::path>& broken = {}) {
+                  const std::vector<fs::path>& broken = {}, bool system_fault = false) {
     SCOPED_TRACE(c.name + ": " + what + ": ird " + args);
     // Sentinels in every output that still is a regular file (or can be one), and the inputs' texts.
     std::map<fs::path, std::string> before;
@@ -185,7 +186,9 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
       if (fs::is_regular_file(fs::symlink_status(dir / name, ec))) before[dir / name] = slurp(dir / name);
     }
     const Outcome o = run(dir, args);
-    EXPECT_TRUE(o.code == 0 || o.code == 2) << "exit " << o.code << (o.code == 124 || o.code == 137 ? " (timed out)" : "")
+    // A full device is the system failing (exit 3), unless the command refuses the path first (2).
+    const bool allowed = system_fault ? (o.code == 2 || o.code == 3) : (o.code == 0 || o.code == 2);
+    EXPECT_TRUE(allowed) << "exit " << o.code << (o.code == 124 || o.code == 137 ? " (timed out)" : "")
                                             << "; stderr: " << o.err;
     EXPECT_EQ(o.err.find("internal error"), std::string::npos) << o.err;
     if (o.code != 0) {
@@ -202,7 +205,7 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
   std::map<std::string, std::string> made_;
 };
 
-TEST_P(FaultInjection, ExitsZeroOrTwoAndKeepsOutputsOnFailure) {
+TEST_P(FaultInjection, ExitsZeroTwoOrThreeAndKeepsOutputsOnFailure) {
   const Command& c = GetParam();
   // The valid run works, so the faults below are what fails.
   if (!c.runs_forever) {
@@ -261,7 +264,7 @@ TEST_P(FaultInjection, ExitsZeroOrTwoAndKeepsOutputsOnFailure) {
         const fs::path dir = fresh_case();
         fs::create_directories((dir / target).parent_path());
         fs::create_symlink("/dev/full", dir / target);
-        check_case(c, dir, line(c), target + " -> /dev/full", {dir / target});
+        check_case(c, dir, line(c), target + " -> /dev/full", {dir / target}, true);
       }
       {  // the same file as an input (through a link)
         const fs::path dir = fresh_case();
@@ -280,7 +283,7 @@ TEST_P(FaultInjection, ExitsZeroOrTwoAndKeepsOutputsOnFailure) {
     if (!in_dir) {
       {  // the device named directly
         const fs::path dir = fresh_case();
-        check_case(c, dir, line(c, at, "/dev/full"), a.text + " /dev/full");
+        check_case(c, dir, line(c, at, "/dev/full"), a.text + " /dev/full", {}, true);
       }
       {  // an input's own name
         const fs::path dir = fresh_case();
@@ -316,7 +319,7 @@ TEST(FailedCommands, LeaveEveryOutputAsItWas) {
   EXPECT_EQ(ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o outdir --plot plot.svg"), 2);
   EXPECT_EQ(slurp(dir / "plot.svg"), "old plot\n");
   EXPECT_EQ(ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json"), 0);
-  EXPECT_EQ(ird("evaluate -w world.json --truth weights.json --posterior posterior.json -n 2 -o /dev/full --plot plot.svg"), 2);
+  EXPECT_EQ(ird("evaluate -w world.json --truth weights.json --posterior posterior.json -n 2 -o /dev/full --plot plot.svg"), 3);
   EXPECT_EQ(slurp(dir / "plot.svg"), "old plot\n");
   EXPECT_NE(slurp(dir / "stderr.txt").find("/dev/full"), std::string::npos) << slurp(dir / "stderr.txt");
   // The same commands with good outputs replace both.

@@ -279,7 +279,7 @@ TEST(TrainingSet, RejectionMeetsTheBounds) {
   o.proxies = 500;
   o.min_intersection = 0.002;
   o.seed = 3;
-  auto [envs, s] = generate_training_set(*w.domain, truth(), o, {0, false});
+  auto [envs, s] = generate_training_set(*w.domain, truth(), o, nullptr, {0, false});
   ASSERT_TRUE(s.success);
   ASSERT_EQ(envs.size(), 4u);
   std::set<std::vector<bool>> shown;

@@ -382,7 +382,8 @@ TEST(GridPlanner, CheapestAllowedWeightsStillMatchBruteForce) {
     for (int t = 0; t < 50; ++t) {
       Vector theta(5);
       for (int d = 0; d < 5; ++d) theta[d] = near_bound(rng);
-      const std::vector<Cell> cells = shortest_path(grid, theta);
+      GridWorkspace ws;
+      const std::vector<Cell> cells = shortest_path(grid, theta, ws);
       EXPECT_LE(cells.size(), 9u);
       std::set<std::pair<int, int>> distinct;
       for (Cell c : cells) distinct.insert({c.row, c.col});
@@ -404,7 +405,8 @@ TEST(GridPlannerDeathTest, WalkBackEndsEvenWhenStepCostsAreBelowTheTieTolerance)
   EXPECT_EXIT(
       {
         alarm(20);
-        const std::vector<Cell>& cells = shortest_path(env, Vector::Constant(5, -1e-300));
+        GridWorkspace ws;
+        const std::vector<Cell>& cells = shortest_path(env, Vector::Constant(5, -1e-300), ws);
         const bool legal = cells.size() <= 6 && cells.front() == env.start() && cells.back() == env.goal();
         env.path_features(cells);  // throws unless every step is a legal move
         std::exit(legal ? 0 : 3);

@@ -77,7 +77,6 @@ TEST(JointNormaliser, EachPosteriorMatchesItsExactPosterior) {
   o.samples = 20000;
   o.thin = 2;
   o.seed = 77;
-  o.progress = false;
   const double beta = 20.0;  // where the issue measured the two apart (TV up to 0.13)
   std::vector<std::vector<double>> exact[2], sampled[2];
   int k = 0;
@@ -87,7 +86,7 @@ TEST(JointNormaliser, EachPosteriorMatchesItsExactPosterior) {
     exact[k] = exact_marginals(p.prior.support, [&](const Vector& th) { return lik(th, ws); });
     // Through the public entry point, as the studio and the study runner call it.
     SamplerResult r = infer_posterior(*p.world.domain, p.world.environments, p.tables, {p.proxy}, DesignMode::kJoint,
-                                      beta, p.prior, o, n);
+                                      beta, p.prior, o, n, Execution{0, false});
     ASSERT_TRUE(r.is_success()) << r.summary.BriefReport();
     sampled[k] = histograms(r.posterior.draws, p.prior.support);
     for (int d = 0; d < 2; ++d)
@@ -114,11 +113,10 @@ TEST(JointNormaliser, IndependentDesignIgnoresItAndBadUseIsAnInputError) {
   SamplerOptions o;
   o.samples = 200;
   o.warmup = 100;
-  o.progress = false;
   auto one = infer_posterior(*p.world.domain, p.world.environments, p.tables, {a, b}, DesignMode::kIndependent, 8.0,
-                             p.prior, o, JointNormaliser::kJoint);
+                             p.prior, o, JointNormaliser::kJoint, Execution{0, false});
   auto two = infer_posterior(*p.world.domain, p.world.environments, p.tables, {a, b}, DesignMode::kIndependent, 8.0,
-                             p.prior, o, JointNormaliser::kProduct);
+                             p.prior, o, JointNormaliser::kProduct, Execution{0, false});
   EXPECT_EQ(one.posterior.draws, two.posterior.draws);
   // kJoint needs one observation per table.
   EXPECT_THROW(LogLikelihood(p.tables, {p.obs[0]}, 8.0, JointNormaliser::kJoint), InputError);

@@ -13,12 +13,16 @@ import sys
 cli, schema_dir = sys.argv[1], sys.argv[2]
 lists = json.loads(subprocess.check_output([cli, "defaults"]))
 
-# struct -> [(schema, JSON pointer of the object holding its fields, keys read by hand)].
-# ArmSpec/PlannerOptions (no arm schema for a whole world) and TrainingSetOptions (CLI only)
-# have none.
+# struct -> [(schema, JSON pointer of the object holding its fields, keys read by hand[,
+# list fields the file may not give])]. ArmSpec/PlannerOptions (no arm schema for a whole
+# world) have none.
 TARGETS = {
     "ExperimentConfig": [("experiment", "", {"format", "training", "truth", "prior"})],
-    "DesignerOptions": [("experiment", "/properties/designer", set())],
+    "StudyConfig": [("study", "", {"format", "kind", "training", "truth", "prior", "models", "joint_normalisers",
+                                   "slider", "environments", "features_per_environment", "factorial"}, {"generator.count"})],
+    "DesignerOptions": [("experiment", "/properties/designer", set()),
+                        ("study", "/properties/boltzmann", set())],
+    "TrainingSetOptions": [("study", "/properties/generator", set(), {"count"})],
     "SamplerOptions": [("experiment", "/properties/sampler", set()),
                        ("project", "/properties/inference/properties/sampler", set())],
     "RiskAverseOptions": [("experiment", "/properties/risk_averse", set()),
@@ -52,13 +56,17 @@ for struct, targets in TARGETS.items():
         fail(f"{struct}: not in `ird defaults`")
         continue
     fields = lists[struct]["fields"]
-    for schema_name, pointer, by_hand in targets:
+    for target in targets:
+        schema_name, pointer, by_hand = target[:3]
+        omitted = target[3] if len(target) > 3 else set()
         where = f"{schema_name}.schema.json#{pointer} ({struct})"
         before = failures
         with open(os.path.join(schema_dir, schema_name + ".schema.json")) as f:
             obj = at(json.load(f), pointer)
         known = set()  # schema paths the list or the reader accounts for
         for field in fields:
+            if field["name"] in omitted:
+                continue
             parts = field["name"].split(".")
             node = obj
             for i, part in enumerate(parts):

@@ -14,6 +14,9 @@ namespace fs = std::filesystem;
 namespace ird {
 namespace {
 
+// Studies here run quietly on every core (results do not depend on the thread count).
+const Execution kQuiet{0, false};
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;
@@ -55,8 +58,7 @@ class Study : public ::testing::Test {
   std::string error_of(const json& extra) {
     try {
       StudyConfig c = read_study_config(config(extra));
-      c.progress = false;
-      run_study(c, (dir_ / "never").string());
+      run_study(c, (dir_ / "never").string(), kQuiet);
     } catch (const InputError& e) {
       return e.what();
     }
@@ -68,11 +70,8 @@ class Study : public ::testing::Test {
 
 TEST_F(Study, MainStudyWritesTheStudioColumnsAndIsReproducible) {
   StudyConfig c = read_study_config(config({{"joint_normalisers", {"product", "joint"}}}));
-  c.progress = false;
-  c.threads = 1;
-  StudySummary one = run_study(c, (dir_ / "one").string());
-  c.threads = 2;
-  StudySummary two = run_study(c, (dir_ / "two").string());
+  StudySummary one = run_study(c, (dir_ / "one").string(), Execution{1, false});
+  StudySummary two = run_study(c, (dir_ / "two").string(), Execution{2, false});
   ASSERT_EQ(one.csv_files.size(), 4u);  // slider, boltzmann × product, joint
   std::vector<std::string> envs;
   for (const auto& e : c.training.environments) envs.push_back(e->name());
@@ -91,20 +90,18 @@ TEST_F(Study, MainStudyWritesTheStudioColumnsAndIsReproducible) {
 
 TEST_F(Study, KilledRunResumesWithTheSameResult) {
   StudyConfig c = read_study_config(config({{"models", {"slider", "boltzmann"}}}));
-  c.progress = false;
-  StudySummary first = run_study(c, dir_.string() + "/out");
+  StudySummary first = run_study(c, dir_.string() + "/out", kQuiet);
   const std::string csv = slurp(first.csv_files[0]);
   // A run killed before its slider cell finished: that cell's record is missing.
   fs::remove(dir_ / "out" / "cells" / "main-slider.json");
-  StudySummary again = run_study(c, dir_.string() + "/out");
+  StudySummary again = run_study(c, dir_.string() + "/out", kQuiet);
   ASSERT_EQ(again.cells.size(), 2u);
   EXPECT_FALSE(again.cells[0].resumed);  // slider: run again
   EXPECT_TRUE(again.cells[1].resumed);   // boltzmann: read back
   EXPECT_EQ(slurp(again.csv_files[0]), csv);
   // Other settings into the same folder are refused, not mixed in.
   StudyConfig other = read_study_config(config({{"models", {"slider", "boltzmann"}}, {"seed", 99}}));
-  other.progress = false;
-  EXPECT_THROW(run_study(other, dir_.string() + "/out"), InputError);
+  EXPECT_THROW(run_study(other, dir_.string() + "/out", kQuiet), InputError);
 }
 
 TEST_F(Study, EnvironmentsStudyRemovesAndAddsEnvironments) {
@@ -114,8 +111,7 @@ TEST_F(Study, EnvironmentsStudyRemovesAndAddsEnvironments) {
                                             {"environments", {3, 6}},
                                             {"models", {"boltzmann"}},
                                             {"generator", {{"proxies", 2000}}}}));
-  c.progress = false;
-  StudySummary s = run_study(c, (dir_ / "out").string());
+  StudySummary s = run_study(c, (dir_ / "out").string(), kQuiet);
   ASSERT_EQ(s.cells.size(), 2u);
   EXPECT_EQ(s.cells[0].training_summary.at("environments").size(), 3u);
   EXPECT_EQ(s.cells[1].training_summary.at("environments").size(), 6u);
@@ -133,9 +129,8 @@ TEST_F(Study, CellWithoutATrainingSetIsNamedAndFinishedCellsStay) {
                                             {"environments", {3, 7}},
                                             {"models", {"boltzmann"}},
                                             {"generator", {{"proxies", 100}, {"min_intersection", 0.9}, {"max_intersection", 1.0}, {"max_attempts", 2}}}}));
-  c.progress = false;
   try {
-    run_study(c, (dir_ / "out").string());
+    run_study(c, (dir_ / "out").string(), kQuiet);
     FAIL() << "expected the environments-7 cell to fail";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("environments-7-boltzmann"), std::string::npos) << e.what();

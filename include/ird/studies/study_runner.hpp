@@ -12,59 +12,10 @@
 #include <utility>
 #include <vector>
 
-#include "ird/inference/likelihood.hpp"
-#include "ird/inference/metropolis.hpp"
-#include "ird/inference/prior.hpp"
-#include "ird/io/world_file.hpp"
-#include "ird/evaluation/posterior_planning.hpp"
-#include "ird/studies/designer.hpp"
-#include "ird/studies/slider_designer.hpp"
-#include "ird/studies/study_measures.hpp"
-#include "ird/studies/training_set.hpp"
+#include "ird/core/parallel.hpp"
+#include "ird/studies/study_config.hpp"
 
 namespace ird {
-
-/// Which of the paper's studies.
-enum class StudyKind { kMain, kEnvironments, kFeatures, kFactorial };
-/// "main", "environments", "features", "factorial".
-const char* study_kind_name(StudyKind k);
-
-/// How a simulated designer works: tuning sliders, or one Boltzmann draw from a pool.
-enum class DesignerModel { kSlider, kBoltzmann };
-/// "slider" or "boltzmann".
-const char* designer_model_name(DesignerModel m);
-
-struct StudyConfig {
-  StudyKind kind = StudyKind::kMain;
-  std::string training_path;  ///< the main training set (its file, for the record)
-  World training;             ///< the main training set; its domain draws the test environments
-  Vector truth;               ///< θ*, inside the proxy space
-  int designers = 30;         ///< simulated participants per cell (the paper's main study: 30)
-  std::vector<DesignerModel> models{DesignerModel::kSlider, DesignerModel::kBoltzmann};
-  std::vector<JointNormaliser> joint_normalisers{JointNormaliser::kProduct};
-  StudyOrder order = StudyOrder::kIndependentFirst;
-  double beta = 20.0;         ///< the observation model's β (scoring)
-  int proxies = 10000;        ///< M per environment for Ẑ
-  int test_count = 100;       ///< test environments (one set for every cell)
-  Prior prior;                ///< default: uniform on the proxy space
-  SamplerOptions sampler;
-  RiskAverseOptions risk;
-  SliderDesignerOptions slider;
-  DesignerOptions boltzmann;  ///< β, joint β and candidates of the Boltzmann designer
-  TrainingSetOptions generator;  ///< bounds of generated training sets (count set per cell)
-  std::vector<int> environments{3, 5, 7, 9};          ///< kind environments
-  std::vector<int> features_per_environment{2, 3, 4, 5};  ///< kind features
-  int factorial_samples = 40;  ///< kind factorial: training sets sampled before the split
-  std::uint64_t seed = 1;     ///< master seed; every stream is derived from it by name
-};
-
-/// Reads an `ird.study` file: the main training set (relative to the file's folder) and the
-/// rest checked against its domain. Throws InputError naming the file and field on an unknown
-/// kind, a setting out of range, or a cell the domain cannot have (more features per
-/// environment than it has, more environments than distinct feature sets allow).
-StudyConfig read_study_config(const std::string& path);
-/// The config as an `ird.study` document (training given by `training`).
-json study_config_json(const StudyConfig& c, const std::string& training);
 
 /// One cell: its factors, training set and what happened.
 struct StudyCell {
