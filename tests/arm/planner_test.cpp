@@ -216,6 +216,7 @@ TEST(ArmPlanner, DeterministicForTheSameInput) {
   const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[0]).scene();
   PlannerOptions o;
   o.restarts = 1;
+  o.infeasible_restarts = 0;  // exactly one restart runs
   Vector theta(4);
   theta << 0.3, -0.7, 0.2, -0.4;
   ArmPlan a = plan_trajectory(kin, s, theta, o), b = plan_trajectory(kin, s, theta, o);
@@ -234,16 +235,20 @@ TEST(ArmPlanner, SummaryCountsTheStartsThatRanNotThoseAsked) {
   PlannerOptions o;
   o.restarts = 2;
   o.exploration_starts = 1;
+  o.infeasible_restarts = 0;  // rescue starts (while the best plan is infeasible) would count as restarts too
   ArmPlan sco = plan_trajectory(kin, s, theta, o);
   EXPECT_EQ(sco.summary.restarts_run, 2);
   EXPECT_EQ(sco.summary.exploration_starts_run, 1);
+#if IRD_HAVE_IPOPT
   // Whole-problem Ipopt has no exploration starts: asked for, none ran.
   o.method = PlannerOptions::Method::kNlp;
   o.restarts = 0;
+  o.infeasible_restarts = 0;
   o.waypoints = 6;
   ArmPlan nlp = plan_trajectory(kin, s, theta, o);
   EXPECT_EQ(nlp.summary.restarts_run, 0);
   EXPECT_EQ(nlp.summary.exploration_starts_run, 0);
+#endif
   // Two waypoints: nothing is optimised, nothing restarts.
   o = {};
   o.waypoints = 2;
