@@ -79,6 +79,20 @@ if(IRD_SANITIZE)
   endif()
 endif()
 
+# libFuzzer harnesses (fuzz/, docs/robustness.md): clang only, with IRD_SANITIZE (whose runtime
+# carries the coverage callbacks of the instrumented libraries and tests).
+option(IRD_BUILD_FUZZERS "Build the libFuzzer harnesses and their short runs under CTest (clang, IRD_SANITIZE)" OFF)
+if(IRD_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "IRD_BUILD_FUZZERS=ON needs clang (libFuzzer), but the compiler is ${CMAKE_CXX_COMPILER_ID} "
+                        "${CMAKE_CXX_COMPILER}: configure with -DCMAKE_CXX_COMPILER=clang++ (or `make sanitize`)")
+  endif()
+  if(NOT IRD_SANITIZE)
+    message(FATAL_ERROR "IRD_BUILD_FUZZERS=ON needs IRD_SANITIZE, e.g. -DIRD_SANITIZE=address,undefined")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps)
 
@@ -91,6 +105,9 @@ if(IRD_BUILD_BENCHMARKS)
 endif()
 if(IRD_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(IRD_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 # The studio's front end (npm run build -> web/dist) and its browser tests.
 if(IRD_BUILD_WEB)
