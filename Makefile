@@ -5,7 +5,7 @@ JOBS    ?= $(shell nproc)
 # Warnings are errors here (developers and CI); a plain `cmake` from a release does not do that.
 CONFIGURE = -G Ninja -DCMAKE_BUILD_TYPE=Release -DIRD_BUILD_TESTS=ON -DIRD_BUILD_EXAMPLES=ON -DIRD_WERROR=ON
 
-.PHONY: setup build run demo test test-full test-minimal install bench clean
+.PHONY: setup build run demo test test-full test-minimal sanitize tsan fuzz install bench clean
 
 setup:
 	@scripts/setup.sh
@@ -29,22 +29,60 @@ demo: build
 	rm -rf results/study
 	$(BUILD)/apps/ird study --config examples/studies/main.json --out-dir results/study
 
-# Everything: the full build's tests (with the install + find_package consumer test and the
-# browser tests), then the C++-only build's.
-test: test-full test-minimal
+# Everything: the full build's tests (g++; with the install + find_package consumer test and the
+# browser tests), then the clang build's: the C++-only configuration under ASan + UBSan, with a
+# short run of every fuzzer (docs/robustness.md, "What runs where"); last, both builds must
+# draw the same random environments for the same seed (issue 15, finding 6).
+test: test-full sanitize
+	scripts/compare_builds.sh $(BUILD)/apps/ird $(SANITIZE)/apps/ird
 
 test-full: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # What a C++-only contributor builds: without Ipopt and without the web front end (no Node.js),
-# and its C++ tests (docs/install.md, "Options").
-# TODO(lead): MINIMAL_CXX = clang++ once the tree builds with clang 14 (the `robust` work), so
-# this build also checks the second compiler.
-MINIMAL_CXX ?= g++
+# and its C++ tests (docs/install.md, "Options"). `make test` runs this configuration in the
+# sanitizer build below; this target is the same without sanitizers.
+MINIMAL_CXX ?= clang++
 test-minimal: setup
 	cmake -S . -B $(MINIMAL) $(CONFIGURE) -DCMAKE_CXX_COMPILER=$(MINIMAL_CXX) -DIRD_WITH_IPOPT=OFF -DIRD_BUILD_WEB=OFF
 	cmake --build $(MINIMAL) -j $(JOBS)
 	cd $(MINIMAL) && ctest --output-on-failure -j $(JOBS)
+
+# Robustness (docs/robustness.md). The clang build of the C++-only configuration with
+# AddressSanitizer + UndefinedBehaviorSanitizer and the libFuzzer harnesses: every test but the
+# install test (its consumer is not built with the sanitizers) and the soak (its memory bounds
+# are for the real server, not one with ASan's shadow memory and quarantine), and each fuzzer
+# for FUZZ_SECONDS (CTest label `fuzz`). A sanitizer report fails its test.
+SANITIZE ?= $(BUILD)-sanitize
+TSAN     ?= $(BUILD)-tsan
+FUZZ_SECONDS ?= 30
+CLANG_CONFIGURE = $(CONFIGURE) -DCMAKE_CXX_COMPILER=clang++ -DIRD_WITH_IPOPT=OFF -DIRD_BUILD_WEB=OFF
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+                UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+                TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+sanitize: setup
+	cmake -S . -B $(SANITIZE) $(CLANG_CONFIGURE) -DIRD_SANITIZE=address,undefined -DIRD_BUILD_FUZZERS=ON \
+	  -DIRD_FUZZ_SECONDS=$(FUZZ_SECONDS)
+	cmake --build $(SANITIZE) -j $(JOBS)
+	cd $(SANITIZE) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) -LE "install|soak"
+
+# The threaded tests (proxy tables, chains, the studio's server, jobs and study routes) under
+# ThreadSanitizer, in the clang C++-only configuration.
+TSAN_TESTS = test_core test_inference test_studio test_study
+tsan: setup
+	cmake -S . -B $(TSAN) $(CLANG_CONFIGURE) -DIRD_SANITIZE=thread
+	cmake --build $(TSAN) -j $(JOBS) --target $(TSAN_TESTS) ird_cli
+	cd $(TSAN) && for t in $(TSAN_TESTS); do \
+	  $(SANITIZER_ENV) IRD_CACHE_DIR=$$PWD/test-cache tests/$$t --gtest_brief=1 || exit 1; done
+
+# Longer fuzzing in the sanitizer build: FUZZ_SECONDS (default here 600) per harness, in turn.
+fuzz: FUZZ_SECONDS = 600
+fuzz: setup
+	cmake -S . -B $(SANITIZE) $(CLANG_CONFIGURE) -DIRD_SANITIZE=address,undefined -DIRD_BUILD_FUZZERS=ON
+	cmake --build $(SANITIZE) -j $(JOBS)
+	cd $(SANITIZE) && ctest -R fuzz_seed_corpus
+	for f in $(SANITIZE)/fuzz/fuzz_*; do \
+	  fuzz/run_fuzzer.sh $$f $(SANITIZE)/fuzz-corpus $(SANITIZE)/fuzz-artifacts $(FUZZ_SECONDS) || exit 1; done
 
 # Installs the library, headers, `ird` and its data under PREFIX (default /usr/local).
 PREFIX ?= /usr/local
@@ -57,4 +95,4 @@ bench: setup
 	$(BUILD)-bench/bench/ird_bench --benchmark_min_time=0.2
 
 clean:
-	rm -rf $(BUILD) $(MINIMAL) $(BUILD)-bench
+	rm -rf $(BUILD) $(MINIMAL) $(BUILD)-bench $(SANITIZE) $(TSAN)

@@ -21,15 +21,15 @@
 
 namespace ird::fuzz {
 
-/// The grid and arm domains registered before any input, as the CLI and the studio do at start.
-inline const bool domains_registered = (register_builtin_domains(), true);
-
 /// This process's scratch folder, $TMPDIR/ird-fuzz-PID, with the bundled training sets linked
 /// where experiment and project files refer to them ("train5.json" beside the input,
 /// "../grid/train5.json", "../arm/train3.json").
 inline const std::filesystem::path& scratch() {
   static const std::filesystem::path dir = [] {
     namespace fs = std::filesystem;
+    // The grid and arm domains, registered as the CLI and the studio do at start. (Here, not
+    // in an unused inline variable, whose initialiser a compiler need not emit.)
+    register_builtin_domains();
     const fs::path d = fs::temp_directory_path() / ("ird-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(d / "in");
     fs::create_directories(d / "grid");
@@ -67,6 +67,7 @@ inline std::pair<std::string, std::string> split_at_nul(const std::uint8_t* data
 
 /// A bundled world, read once (examples/grid/train5.json, examples/arm/train3.json).
 inline const World& bundled(const std::string& relative) {
+  scratch();
   static std::map<std::string, World> worlds;
   auto it = worlds.find(relative);
   if (it == worlds.end()) it = worlds.emplace(relative, read_world(std::string(IRD_DATA_DIR) + "/" + relative)).first;

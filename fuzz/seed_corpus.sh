@@ -65,3 +65,4 @@ body 5 '{"count": 2}' participants
 body 6 '{"type": "slider", "environment": "train-1", "feature": "sand", "value": -0.4}' study-slider
 body 7 '{"environment": "train-2"}' study-run
 body 8 "{\"condition\": \"independent\", \"proxies\": $(python3 -c 'import json,sys; print(json.dumps(json.load(open(sys.argv[1]))["proxies"]))' "$tmp/independent.json")}" submit
+body 9 '{"weights": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}}' goal

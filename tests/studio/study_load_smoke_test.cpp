@@ -84,7 +84,10 @@ TEST(StudyLoadSmoke, NoErrorsAndEveryAcknowledgedEventStored) {
   // failed, so none was committed without its acknowledgement).
   Store store(o.db, {});
   long total = 0;
-  for (const auto& [token, acked] : r.acknowledged_events) {
+  for (const auto& entry : r.acknowledged_events) {
+    // Named copies: clang 14 does not let a lambda capture a structured binding.
+    const auto& token = entry.first;
+    const auto acked = entry.second;
     const long stored = store.read([&](Store& s) {
       Statement& q = s.query("SELECT COUNT(*) FROM study_events WHERE participant = ? AND type = 'slider'");
       q.bind_all(token);
