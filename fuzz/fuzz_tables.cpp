@@ -1,6 +1,7 @@
 // Parse, then use: proxy tables (ird.proxy_tables) of the bundled grid training set, then a
 // short Metropolis run on them.
 #include "fuzz_support.hpp"
+#include "ird/core/parallel.hpp"
 #include "ird/inference/posterior.hpp"
 #include "ird/inference/prior.hpp"
 #include "ird/tables/proxy_table.hpp"
@@ -20,10 +21,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     so.warmup = 20;
     so.samples = 20;
     so.thin = 1;
-    so.threads = 1;
-    so.progress = false;
+    Execution one;
+    one.threads = 1;
+    one.progress = false;
     const SamplerResult r = infer_posterior(d, w.environments, tables, designed, DesignMode::kIndependent, 20.0,
-                                            Prior::uniform(box), so);
+                                            Prior::uniform(box), so, JointNormaliser::kProduct, one);
     for (Eigen::Index i = 0; i < r.posterior.draws.rows(); ++i)
       IRD_CHECK(box.contains(r.posterior.draws.row(i).transpose()), "a draw outside the proxy space");
   } catch (const InputError&) {
