@@ -320,7 +320,7 @@ TEST(GridDomain, RandomEnvironmentsFollowTheSpec) {
     EXPECT_GE(n, 1);  // walls may cover a small patch entirely
     EXPECT_LE(n, 3);
     EXPECT_GE(std::hypot(g.start().row - g.goal().row, g.start().col - g.goal().col), 0.5 * std::hypot(11, 11));
-    EXPECT_NO_THROW(e->plan(domain.proxy_space().upper));  // goal reachable
+    EXPECT_NO_THROW(static_cast<void>(e->plan(domain.proxy_space().upper)));  // goal reachable
   }
 }
 
