@@ -1,5 +1,6 @@
 // The field lists and their JSON archives: generic checks for every settings struct of the
 // library (tests/support/settings_checks.hpp), and the mechanism's own behaviour.
+#include "ird/config.hpp"
 #include "ird/core/settings.hpp"
 
 #include <gtest/gtest.h>
@@ -26,8 +27,10 @@ TEST(Settings, EveryStructRoundTripsAndEnforcesEveryBound) {
   testing::check_settings_struct<TrainingSetOptions>();
   testing::check_settings_struct<ExperimentConfig>();
   testing::check_settings_struct<grid::GridSpec>();
+#if IRD_HAVE_IPOPT  // the round trip tries every choice, and a build without Ipopt refuses "nlp" (below)
   testing::check_settings_struct<arm::PlannerOptions>();
   testing::check_settings_struct<arm::ArmSpec>();
+#endif
 }
 
 TEST(Settings, NestedStructsKeepTheirOwnChecks) {
@@ -41,10 +44,15 @@ TEST(Settings, NestedStructsKeepTheirOwnChecks) {
   EXPECT_EQ(error, "planner.initial_trust: expected > min_trust");
   // Choices read and write by name.
   const json nlp = {{"planner", {{"method", "nlp"}, {"qp_solver", "ipopt"}}}};
+#if IRD_HAVE_IPOPT
   arm::ArmSpec read = read_settings<arm::ArmSpec>(nlp, "w.json: domain");
   EXPECT_EQ(read.planner.method, arm::PlannerOptions::Method::kNlp);
   EXPECT_EQ(read.planner.qp_solver, arm::PlannerOptions::QpSolver::kIpopt);
   EXPECT_EQ(settings_json(read)["planner"]["method"], "nlp");
+#else
+  EXPECT_EQ(error_of([&] { read_settings<arm::ArmSpec>(nlp, "w.json: domain"); }),
+            "w.json: domain.planner.method: \"nlp\" needs Ipopt, and this ird was built without it (IRD_WITH_IPOPT); use \"sco\"");
+#endif
   EXPECT_EQ(error_of([] { read_settings<arm::ArmSpec>(json{{"planner", {{"method", "fast"}}}}, "w.json: domain"); }),
             "w.json: domain.planner.method: expected \"sco\" or \"nlp\", got \"fast\"");
   // Bounds between two fields are the struct's own check, naming the first.
