@@ -149,6 +149,18 @@ TEST_F(Study, BadSettingsAreNamed) {
   EXPECT_NE(error_of({{"joint_normalisers", {"sum"}}}).find("joint_normalisers[0]"), std::string::npos);
   EXPECT_NE(error_of({{"designers", 0}}).find("designers"), std::string::npos);
   EXPECT_NE(error_of({{"colour", "red"}}).find("colour"), std::string::npos);
+  // The nested settings are their field lists', named by their JSON path.
+  EXPECT_NE(error_of({{"boltzmann", {{"beta", 0}}}}).find("boltzmann.beta"), std::string::npos);
+  EXPECT_NE(error_of({{"generator", {{"min_feasible", 2}}}}).find("generator.min_feasible"), std::string::npos);
+  EXPECT_NE(error_of({{"order", "random"}}).find("order: expected"), std::string::npos);
+  // What each cell sets is refused, not silently overridden.
+  EXPECT_NE(error_of({{"generator", {{"count", 4}}}}).find("generator.count: set per cell"), std::string::npos);
+  EXPECT_NE(error_of({{"kind", "features"}, {"generator", {{"features_present", 3}}}})
+                .find("generator.features_present: set per cell by the features study"),
+            std::string::npos);
+  // Outside the features study the presence rules are the file's to give.
+  const StudyConfig c = read_study_config(config({{"kind", "environments"}, {"generator", {{"allow_alike", true}}}}));
+  EXPECT_TRUE(c.generator.allow_alike);
 }
 
 }  // namespace
