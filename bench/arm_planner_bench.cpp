@@ -40,7 +40,12 @@ void BM_ArmPlan(benchmark::State& state) {
   state.counters["min_swept_clearance"] = swept;
   state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(BM_ArmPlan)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(3)->ReportAggregatesOnly(true);
+BENCHMARK(BM_ArmPlan)
+    ->DenseRange(0, 3)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
 
 // Survey (docs/arm.md, "Planner"): 50 random scenes (seed 5) × θ uniform in the proxy box
 // [−1, 1]⁴, planned by the default and by the whole-problem Ipopt method; counters give each
@@ -53,7 +58,8 @@ void BM_ArmPlanSurvey(benchmark::State& state) {
   for (auto _ : state) {
     Rng rng(5);
     std::uniform_real_distribution<double> u(-1, 1);
-    int n = 50, sco_conv = 0, nlp_conv = 0, worse = 0, worse_big = 0, better = 0, sco_infeasible = 0, nlp_infeasible = 0;
+    int n = 50, sco_conv = 0, nlp_conv = 0, worse = 0, worse_big = 0, better = 0, sco_infeasible = 0,
+        nlp_infeasible = 0;
     double sco_viol = 0, nlp_viol = 0, diff = 0, sco_s = 0, nlp_s = 0;
     for (int i = 0; i < n; ++i) {
       arm::Scene s = arm::random_scene(rng, "r", kin);

@@ -1,6 +1,7 @@
 // Item 5: `ird demo` end to end, i.e. run_experiment on examples/grid/demo.json (shared
 // tables and test environments; per simulated designer: its proxies, two posteriors and the
-// regret of five policies), all cores, progress off; file writing and plots excluded. One iteration per repetition. Target: ≤ 5 s.
+// regret of five policies), all cores, progress off; file writing and plots excluded. One iteration per repetition.
+// Target: ≤ 5 s.
 #include <benchmark/benchmark.h>
 
 #include "support.hpp"

@@ -57,7 +57,8 @@ void BM_SamplerDiagnostics(benchmark::State& state) {
     for (int d = 0; d < k; ++d) {
       std::vector<std::vector<double>> per_chain(o.chains);
       for (int c = 0; c < o.chains; ++c)
-        for (int i = 0; i < o.samples; ++i) per_chain[c].push_back(draws(static_cast<Eigen::Index>(c) * o.samples + i, d));
+        for (int i = 0; i < o.samples; ++i)
+          per_chain[c].push_back(draws(static_cast<Eigen::Index>(c) * o.samples + i, d));
       double rhat = split_rhat(per_chain), ess = effective_sample_size(per_chain);
       benchmark::DoNotOptimize(rhat);
       benchmark::DoNotOptimize(ess);

@@ -31,7 +31,13 @@ class Simulant {
  public:
   Simulant(const LoadOptions& o, std::uint64_t seed, const std::vector<std::string>& features,
            const std::vector<std::string>& environments, const Vector& lo, const Vector& hi, Clock::time_point end)
-      : o_(o), rng_(seed), features_(features), environments_(environments), lo_(lo), hi_(hi), end_(end),
+      : o_(o),
+        rng_(seed),
+        features_(features),
+        environments_(environments),
+        lo_(lo),
+        hi_(hi),
+        end_(end),
         client_(o.host, o.port) {
     client_.set_keep_alive(true);
     client_.set_tcp_nodelay(true);  // else Nagle + delayed ACKs add ~40 ms to a request sent in two writes
@@ -120,7 +126,8 @@ class Simulant {
     ++report.requests;
     auto res = client_.Post(path.c_str(), body.dump(), "application/json");
     if (!res) {
-      fail(path + ": " + httplib::to_string(res.error()) + " (request " + std::to_string(report.requests) + " of this participant)");
+      fail(path + ": " + httplib::to_string(res.error()) + " (request " + std::to_string(report.requests) +
+           " of this participant)");
       return false;
     }
     if (res->status < 200 || res->status >= 300) {
@@ -163,7 +170,8 @@ LoadReport run_load(const LoadOptions& o, const std::vector<std::string>& tokens
   std::vector<std::thread> threads;
   for (int i = 0; i < o.participants; ++i) {
     threads.emplace_back([&, i] {
-      Simulant sim(o, derive_seed(o.seed, "participant", static_cast<std::uint64_t>(i)), features, environments, lo, hi, end);
+      Simulant sim(o, derive_seed(o.seed, "participant", static_cast<std::uint64_t>(i)), features, environments, lo, hi,
+                   end);
       // Participants arrive spread over ramp_seconds, as people opening links do (and since
       // cpp-httplib listens with a backlog of 5, 50 connections in the same millisecond can
       // overflow the accept queue).

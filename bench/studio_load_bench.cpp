@@ -2,8 +2,8 @@
 // participants (threads with their own keep-alive HTTP clients) moving sliders, running and
 // submitting with short think times for a bounded time. Reports throughput and the
 // server-side latency of Run (routing to reply ready, from the studio's request log) for the
-// bundled grid and arm projects, and the client's round trips split by one/joint Run. Targets: grid Run p99 ≤ 20 ms, arm Run p99 ≤ 100 ms.
-// Environment: IRD_STUDIO_LOAD_SECONDS (default 20) bounds each load phase.
+// bundled grid and arm projects, and the client's round trips split by one/joint Run. Targets: grid Run p99 ≤ 20 ms,
+// arm Run p99 ≤ 100 ms. Environment: IRD_STUDIO_LOAD_SECONDS (default 20) bounds each load phase.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 // seconds between actions.
 void BM_StudioLoad(benchmark::State& state, const std::string& project_id, int participants, double think_min,
                    double think_max) {
-  const double seconds = std::getenv("IRD_STUDIO_LOAD_SECONDS") ? std::atof(std::getenv("IRD_STUDIO_LOAD_SECONDS")) : 20;
+  const double seconds =
+      std::getenv("IRD_STUDIO_LOAD_SECONDS") ? std::atof(std::getenv("IRD_STUDIO_LOAD_SECONDS")) : 20;
   for (auto _ : state) {
     // Outside the timed phase: a fresh database, the project's tables (for scoring submits).
     state.PauseTiming();
@@ -41,8 +42,8 @@ void BM_StudioLoad(benchmark::State& state, const std::string& project_id, int p
     // Server-side durations of participant Runs, from the request log.
     auto server_runs = std::make_shared<std::pair<std::mutex, std::vector<double>>>();
     o.request_log = [server_runs](const std::string& method, const std::string& path, int status, double seconds) {
-      if (method != "POST" || status != 200 || path.rfind("/api/study/", 0) != 0 ||
-          path.size() < 4 || path.compare(path.size() - 4, 4, "/run") != 0)
+      if (method != "POST" || status != 200 || path.rfind("/api/study/", 0) != 0 || path.size() < 4 ||
+          path.compare(path.size() - 4, 4, "/run") != 0)
         return;
       std::lock_guard<std::mutex> lock(server_runs->first);
       server_runs->second.push_back(seconds);
@@ -57,8 +58,11 @@ void BM_StudioLoad(benchmark::State& state, const std::string& project_id, int p
     const httplib::Headers auth{{"Authorization", "Bearer bench"}};
     json truth = p.weights_json(p.default_weights());
     auto created = admin.Post("/api/admin/studies", auth,
-                              json{{"title", "load"}, {"project", project_id}, {"truth", truth},
-                                   {"order", "counterbalanced"}, {"participants", 500}}
+                              json{{"title", "load"},
+                                   {"project", project_id},
+                                   {"truth", truth},
+                                   {"order", "counterbalanced"},
+                                   {"participants", 500}}
                                   .dump(),
                               "application/json");
     if (!created || created->status != 201) {
@@ -67,8 +71,7 @@ void BM_StudioLoad(benchmark::State& state, const std::string& project_id, int p
     }
     std::vector<std::string> tokens;
     const json reply = json::parse(created->body);
-    for (const auto& x : reply["participants"])
-      tokens.push_back(x["link"].get<std::string>().substr(7));
+    for (const auto& x : reply["participants"]) tokens.push_back(x["link"].get<std::string>().substr(7));
     {
       std::lock_guard<std::mutex> lock(server_runs->first);
       server_runs->second.clear();
@@ -124,9 +127,11 @@ void BM_StudioLoad(benchmark::State& state, const std::string& project_id, int p
 // The load: 50 participants with short think times (20–100 ms between actions, far
 // busier than people); then one participant alone (the service time without queueing); then
 // 50 with human-like think times (0.5–2 s).
-#define IRD_STUDIO_LOAD(name, project, n, lo, hi) \
+#define IRD_STUDIO_LOAD(name, project, n, lo, hi)                         \
   BENCHMARK_CAPTURE(BM_StudioLoad, name, std::string(project), n, lo, hi) \
-      ->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime()
+      ->Iterations(1)                                                     \
+      ->Unit(benchmark::kSecond)                                          \
+      ->UseRealTime()
 IRD_STUDIO_LOAD(grid_50_fast, "grid", 50, 0.02, 0.1);
 IRD_STUDIO_LOAD(grid_1_fast, "grid", 1, 0.02, 0.1);
 IRD_STUDIO_LOAD(grid_50_human, "grid", 50, 0.5, 2.0);

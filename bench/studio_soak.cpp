@@ -11,10 +11,10 @@
 //                    [--probe-limit-s S] [--project FILE] [--ird PATH]
 // Prints a report; exits 0 when every bound held, 1 otherwise, 2 on bad flags.
 #include <httplib.h>
-#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -40,7 +40,7 @@ struct Options {
   double seconds = 120;
   int designers = 8;
   int participants = 8;
-  int combine_every = 10;     ///< a designer Combines after every K Runs
+  int combine_every = 10;      ///< a designer Combines after every K Runs
   double rss_limit_mb = 1500;  ///< the server's VmRSS at any sample
   double rss_growth_mb = 400;  ///< VmRSS at the end minus VmRSS once warm (after a fifth of the time)
   double wal_limit_mb = 64;    ///< the WAL file at any sample
@@ -51,8 +51,8 @@ struct Options {
 
 // Counters shared by the clients.
 struct Tally {
-  std::atomic<long> requests{0}, failures{0}, runs{0}, combines{0}, combines_done{0}, combines_failed{0},
-      sessions{0}, events{0}, submits{0}, studies{0}, completed{0};
+  std::atomic<long> requests{0}, failures{0}, runs{0}, combines{0}, combines_done{0}, combines_failed{0}, sessions{0},
+      events{0}, submits{0}, studies{0}, completed{0};
   std::mutex mutex;
   std::vector<std::string> samples;  ///< the first failures, for the report
   void fail(const std::string& what) {
@@ -74,10 +74,12 @@ struct Client {
   }
   json call(const std::string& method, const std::string& path, const json& body = nullptr, int* status = nullptr) {
     ++tally.requests;
-    httplib::Result res = method == "GET" ? http.Get(path, headers)
-                                          : http.Post(path, headers, body.is_null() ? "{}" : body.dump(), "application/json");
+    httplib::Result res = method == "GET"
+                              ? http.Get(path, headers)
+                              : http.Post(path, headers, body.is_null() ? "{}" : body.dump(), "application/json");
     if (!res) {
-      tally.fail(method + " " + path + ": no reply (httplib error " + std::to_string(static_cast<int>(res.error())) + ")");
+      tally.fail(method + " " + path + ": no reply (httplib error " + std::to_string(static_cast<int>(res.error())) +
+                 ")");
       return nullptr;
     }
     if (status) *status = res->status;
@@ -108,17 +110,28 @@ bool parse_flags(int argc, char** argv, Options& o) {
     const std::string flag = argv[i];
     if (i + 1 >= argc) return false;
     const char* v = argv[++i];
-    if (flag == "--seconds") o.seconds = std::atof(v);
-    else if (flag == "--designers") o.designers = std::atoi(v);
-    else if (flag == "--participants") o.participants = std::atoi(v);
-    else if (flag == "--combine-every") o.combine_every = std::atoi(v);
-    else if (flag == "--rss-limit-mb") o.rss_limit_mb = std::atof(v);
-    else if (flag == "--rss-growth-mb") o.rss_growth_mb = std::atof(v);
-    else if (flag == "--wal-limit-mb") o.wal_limit_mb = std::atof(v);
-    else if (flag == "--probe-limit-s") o.probe_limit_s = std::atof(v);
-    else if (flag == "--project") o.project = v;
-    else if (flag == "--ird") o.ird = v;
-    else return false;
+    if (flag == "--seconds")
+      o.seconds = std::atof(v);
+    else if (flag == "--designers")
+      o.designers = std::atoi(v);
+    else if (flag == "--participants")
+      o.participants = std::atoi(v);
+    else if (flag == "--combine-every")
+      o.combine_every = std::atoi(v);
+    else if (flag == "--rss-limit-mb")
+      o.rss_limit_mb = std::atof(v);
+    else if (flag == "--rss-growth-mb")
+      o.rss_growth_mb = std::atof(v);
+    else if (flag == "--wal-limit-mb")
+      o.wal_limit_mb = std::atof(v);
+    else if (flag == "--probe-limit-s")
+      o.probe_limit_s = std::atof(v);
+    else if (flag == "--project")
+      o.project = v;
+    else if (flag == "--ird")
+      o.ird = v;
+    else
+      return false;
   }
   return o.seconds > 0 && o.designers >= 0 && o.participants >= 0 && o.combine_every > 0;
 }
@@ -164,7 +177,8 @@ int main(int argc, char** argv) {
   std::thread([fd = out[0]] {  // keep reading the server's stdout, so it never blocks on it
     for (char buffer[4096]; read(fd, buffer, sizeof buffer) > 0;) {
     }
-  }).detach();
+  })
+      .detach();
 
   Tally tally;
   Client setup(port, tally, {{"Authorization", "Bearer soak"}});
@@ -213,9 +227,12 @@ int main(int argc, char** argv) {
           const std::string env = environments[rng() % environments.size()];
           for (int k = 0; k < 3; ++k) {
             const std::string f = features[rng() % features.size()];
-            const std::size_t fi = static_cast<std::size_t>(std::find(features.begin(), features.end(), f) - features.begin());
+            const std::size_t fi =
+                static_cast<std::size_t>(std::find(features.begin(), features.end(), f) - features.begin());
             c.call("POST", base + "/events",
-                   {{"type", "slider"}, {"environment", env}, {"feature", f},
+                   {{"type", "slider"},
+                    {"environment", env},
+                    {"feature", f},
                     {"value", std::uniform_real_distribution<double>(lo[fi], hi[fi])(rng)}});
             ++tally.events;
           }
@@ -257,8 +274,11 @@ int main(int argc, char** argv) {
       json truth = weights(rng);
       while (running()) {
         const json created = admin.call("POST", "/api/admin/studies",
-                                        {{"title", "soak"}, {"project", project_id}, {"truth", truth},
-                                         {"order", "counterbalanced"}, {"participants", 1}});
+                                        {{"title", "soak"},
+                                         {"project", project_id},
+                                         {"truth", truth},
+                                         {"order", "counterbalanced"},
+                                         {"participants", 1}});
         if (!created.is_object()) return;
         ++tally.studies;
         const std::string link = created["participants"][0]["link"];
@@ -269,10 +289,13 @@ int main(int argc, char** argv) {
           const bool joint = condition == "joint";
           for (int r = 0; r < 4 && running(); ++r) {
             const std::string f = features[rng() % features.size()];
-            const std::size_t fi = static_cast<std::size_t>(std::find(features.begin(), features.end(), f) - features.begin());
+            const std::size_t fi =
+                static_cast<std::size_t>(std::find(features.begin(), features.end(), f) - features.begin());
             const json env = joint ? json(nullptr) : json(environments[rng() % environments.size()]);
             c.call("POST", base + "/events",
-                   {{"type", "slider"}, {"environment", env}, {"feature", f},
+                   {{"type", "slider"},
+                    {"environment", env},
+                    {"feature", f},
                     {"value", std::uniform_real_distribution<double>(lo[fi], hi[fi])(rng)}});
             ++tally.events;
             c.call("POST", base + "/run", {{"environment", env}});
@@ -283,8 +306,10 @@ int main(int argc, char** argv) {
           const json now = c.call("GET", base);
           if (!now.is_object()) break;
           json submit = {{"condition", condition}};
-          if (joint) submit["proxy"] = now["proxy"];
-          else submit["proxies"] = now["proxies"];
+          if (joint)
+            submit["proxy"] = now["proxy"];
+          else
+            submit["proxies"] = now["proxies"];
           state = c.call("POST", base + "/submit", submit);
           ++tally.submits;
         }
@@ -329,9 +354,9 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
 
   const double growth = rss_end - std::max(rss_warm, 0.0);
-  const bool ok = tally.failures == 0 && probe_failures == 0 && rss_max <= o.rss_limit_mb && growth <= o.rss_growth_mb &&
-                  wal_max <= o.wal_limit_mb && probe_max <= o.probe_limit_s && WIFEXITED(status) &&
-                  WEXITSTATUS(status) == 0;
+  const bool ok = tally.failures == 0 && probe_failures == 0 && rss_max <= o.rss_limit_mb &&
+                  growth <= o.rss_growth_mb && wal_max <= o.wal_limit_mb && probe_max <= o.probe_limit_s &&
+                  WIFEXITED(status) && WEXITSTATUS(status) == 0;
   std::printf("studio soak: %.0f s, %d designers, %d participants, project %s\n", wall, o.designers, o.participants,
               project_id.c_str());
   std::printf("  requests %ld (failures %ld), sessions %ld, slider events %ld, runs %ld\n", tally.requests.load(),
@@ -339,12 +364,13 @@ int main(int argc, char** argv) {
   std::printf("  combines %ld (done %ld, failed %ld), studies %ld, submits %ld, completed %ld\n", tally.combines.load(),
               tally.combines_done.load(), tally.combines_failed.load(), tally.studies.load(), tally.submits.load(),
               tally.completed.load());
-  std::printf("  server VmRSS: max %.0f MB (limit %.0f), once warm %.0f MB, at the end %.0f MB (growth %.0f, limit %.0f)\n",
-              rss_max, o.rss_limit_mb, rss_warm, rss_end, growth, o.rss_growth_mb);
+  std::printf(
+      "  server VmRSS: max %.0f MB (limit %.0f), once warm %.0f MB, at the end %.0f MB (growth %.0f, limit %.0f)\n",
+      rss_max, o.rss_limit_mb, rss_warm, rss_end, growth, o.rss_growth_mb);
   std::printf("  WAL: max %.1f MB (limit %.0f), at the end %.1f MB; database %.1f MB\n", wal_max, o.wal_limit_mb,
               wal_end, db_end);
-  std::printf("  probe: %ld requests, %ld failed, longest wait %.3f s (limit %.1f)\n", probes, probe_failures, probe_max,
-              o.probe_limit_s);
+  std::printf("  probe: %ld requests, %ld failed, longest wait %.3f s (limit %.1f)\n", probes, probe_failures,
+              probe_max, o.probe_limit_s);
   std::printf("  server exit: %s %d\n", WIFEXITED(status) ? "code" : "signal",
               WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status));
   for (const auto& s : tally.samples) std::printf("  failure: %s\n", s.c_str());

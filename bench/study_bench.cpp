@@ -20,7 +20,8 @@ void run(benchmark::State& state, const std::string& kind, std::vector<DesignerM
   c.joint_normalisers = std::move(normalisers);
   int n = 0;
   for (auto _ : state) {
-    const fs::path dir = fs::temp_directory_path() / ("ird-study-bench-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+    const fs::path dir =
+        fs::temp_directory_path() / ("ird-study-bench-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
     fs::remove_all(dir);
     StudySummary s = run_study(c, dir.string(), Execution{0, false});
     benchmark::DoNotOptimize(s);
@@ -30,11 +31,18 @@ void run(benchmark::State& state, const std::string& kind, std::vector<DesignerM
   state.counters["test_envs"] = c.test_count;
 }
 
-void BM_MainStudySliderProduct(benchmark::State& s) { run(s, "main", {DesignerModel::kSlider}, {JointNormaliser::kProduct}); }
-void BM_MainStudyBoltzmannProduct(benchmark::State& s) { run(s, "main", {DesignerModel::kBoltzmann}, {JointNormaliser::kProduct}); }
-void BM_MainStudySliderJoint(benchmark::State& s) { run(s, "main", {DesignerModel::kSlider}, {JointNormaliser::kJoint}); }
+void BM_MainStudySliderProduct(benchmark::State& s) {
+  run(s, "main", {DesignerModel::kSlider}, {JointNormaliser::kProduct});
+}
+void BM_MainStudyBoltzmannProduct(benchmark::State& s) {
+  run(s, "main", {DesignerModel::kBoltzmann}, {JointNormaliser::kProduct});
+}
+void BM_MainStudySliderJoint(benchmark::State& s) {
+  run(s, "main", {DesignerModel::kSlider}, {JointNormaliser::kJoint});
+}
 void BM_MainStudyBundled(benchmark::State& s) {
-  run(s, "main", {DesignerModel::kSlider, DesignerModel::kBoltzmann}, {JointNormaliser::kProduct, JointNormaliser::kJoint});
+  run(s, "main", {DesignerModel::kSlider, DesignerModel::kBoltzmann},
+      {JointNormaliser::kProduct, JointNormaliser::kJoint});
 }
 void BM_SensitivityStudy(benchmark::State& s, const char* kind) {
   run(s, kind, {DesignerModel::kSlider, DesignerModel::kBoltzmann}, {JointNormaliser::kProduct});
@@ -43,7 +51,10 @@ BENCHMARK(BM_MainStudySliderProduct)->Unit(benchmark::kSecond)->UseRealTime()->I
 BENCHMARK(BM_MainStudyBoltzmannProduct)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_MainStudySliderJoint)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_MainStudyBundled)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
-BENCHMARK_CAPTURE(BM_SensitivityStudy, environments, "environments")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_SensitivityStudy, environments, "environments")
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_SensitivityStudy, features, "features")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_SensitivityStudy, factorial, "factorial")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 

@@ -21,8 +21,7 @@ const ProxySamples& proxies() {
 }
 
 const std::vector<ProxyTable>& tables() {
-  static const std::vector<ProxyTable> t =
-      build_tables(train5().environments, proxies(), Execution{0, false});
+  static const std::vector<ProxyTable> t = build_tables(train5().environments, proxies(), Execution{0, false});
   return t;
 }
 

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "ird/studies/experiment.hpp"
 #include "ird/inference/likelihood.hpp"
+#include "ird/studies/experiment.hpp"
 #include "ird/tables/proxy_table.hpp"
 
 namespace ird::bench {

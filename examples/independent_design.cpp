@@ -7,9 +7,9 @@
 
 #include "ird/core/data_dir.hpp"
 #include "ird/domains/builtin.hpp"
+#include "ird/evaluation/posterior_planning.hpp"
 #include "ird/inference/posterior.hpp"
 #include "ird/io/world_file.hpp"
-#include "ird/evaluation/posterior_planning.hpp"
 
 int main(int argc, char** argv) try {
   ird::register_builtin_domains();  // world files name their domain by kind ("grid")

@@ -7,10 +7,10 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace ird;
   const auto [world_text, weights_text] = fuzz::split_at_nul(data, size);
-  const std::string world_path = fuzz::input_file(reinterpret_cast<const std::uint8_t*>(world_text.data()),
-                                                  world_text.size(), "world.json");
-  const std::string weights_path = fuzz::input_file(reinterpret_cast<const std::uint8_t*>(weights_text.data()),
-                                                    weights_text.size(), "weights.json");
+  const std::string world_path =
+      fuzz::input_file(reinterpret_cast<const std::uint8_t*>(world_text.data()), world_text.size(), "world.json");
+  const std::string weights_path =
+      fuzz::input_file(reinterpret_cast<const std::uint8_t*>(weights_text.data()), weights_text.size(), "weights.json");
   try {
     World w = read_world(world_path);
     const Domain& d = *w.domain;

@@ -42,8 +42,12 @@ struct Fixture {
     session = post("/api/sessions", R"({"project": "grid"})").at("session").get<std::string>();
     const json truth = {{"road", -0.1}, {"grass", -0.35}, {"sand", -0.5}, {"water", -0.7}, {"lava", -0.95}};
     const json created = post("/api/admin/studies",
-                              json{{"title", "fuzz"}, {"project", "grid"}, {"truth", truth}, {"order", "independent_first"},
-                                   {"participants", 1}}.dump(),
+                              json{{"title", "fuzz"},
+                                   {"project", "grid"},
+                                   {"truth", truth},
+                                   {"order", "independent_first"},
+                                   {"participants", 1}}
+                                  .dump(),
                               admin);
     study = created.at("study").get<std::string>();
     const std::string link = created.at("participants").at(0).at("link").get<std::string>();
@@ -90,16 +94,36 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Not fuzzed: Combine (each accepted body starts a posterior job of seconds) and the
   // questionnaire (reached only after both submissions; in another stage the body is not read).
   switch (data[0] % 10) {
-    case 0: f.post("/api/sessions", body); break;
-    case 1: f.post(s + "/events", body); break;
-    case 2: f.post(s + "/run", body); break;
-    case 3: f.post(s + "/import", body); break;
-    case 4: f.post("/api/admin/studies", body, f.admin); break;
-    case 5: f.post("/api/admin/studies/" + f.study + "/participants", body, f.admin); break;
-    case 6: f.post(p + "/events", body); break;
-    case 7: f.post(p + "/run", body); break;
-    case 8: f.post(p + "/submit", body); break;
-    case 9: f.post("/api/projects/grid/plan", body); break;
+    case 0:
+      f.post("/api/sessions", body);
+      break;
+    case 1:
+      f.post(s + "/events", body);
+      break;
+    case 2:
+      f.post(s + "/run", body);
+      break;
+    case 3:
+      f.post(s + "/import", body);
+      break;
+    case 4:
+      f.post("/api/admin/studies", body, f.admin);
+      break;
+    case 5:
+      f.post("/api/admin/studies/" + f.study + "/participants", body, f.admin);
+      break;
+    case 6:
+      f.post(p + "/events", body);
+      break;
+    case 7:
+      f.post(p + "/run", body);
+      break;
+    case 8:
+      f.post(p + "/submit", body);
+      break;
+    case 9:
+      f.post("/api/projects/grid/plan", body);
+      break;
   }
   return 0;
 }

@@ -51,8 +51,8 @@ inline const std::filesystem::path& scratch() {
 /// Writes bytes to the scratch folder's in/NAME and returns its path.
 inline std::string input_file(const std::uint8_t* data, std::size_t size, const std::string& name = "input.json") {
   const std::string path = (scratch() / "in" / name).string();
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                 static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 

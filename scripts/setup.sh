@@ -2,7 +2,7 @@
 # Installs the Debian packages ird builds with, only those missing. Idempotent.
 set -euo pipefail
 packages=(cmake ninja-build g++ make libeigen3-dev nlohmann-json3-dev libcli11-dev
-          clang libgtest-dev libgmock-dev libbenchmark-dev python3-jsonschema
+          clang clang-format libgtest-dev libgmock-dev libbenchmark-dev python3-jsonschema
           python3-scipy python3-statsmodels  # the analysis tests' references (tests/analysis/reference_check.py)
           coinor-libipopt-dev pkg-config libcpp-httplib-dev libsqlite3-dev libboost-dev
           chromium chromium-driver zlib1g-dev nginx-core openssl curl

@@ -78,6 +78,9 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 LABELS install)
 # No layer includes the headers of a layer it does not link (src/CMakeLists.txt).
 add_test(NAME layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh ${PROJECT_SOURCE_DIR})
 
+# Every C++ file is formatted by .clang-format (scripts/format.sh applies it).
+add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})
+
 # The studio soak (bench/studio_soak.cpp): `ird studio` driven over HTTP by designers and study
 # participants. A short bounded run is a test (memory, WAL and answers checked from outside);
 # longer runs by hand (figures: docs/benchmarks.md).

@@ -52,7 +52,8 @@ Command add_analyze(CLI::App& app) {
     out.expect(dir + "analysis.json", "--out-dir");
     out.expect(dir + "report.html", "--out-dir");
     // 2. Read and analyse.
-    const analysis::StudyExport data = s->csv.empty() ? analysis::read_study_json(s->json) : analysis::read_study_csv(s->csv);
+    const analysis::StudyExport data =
+        s->csv.empty() ? analysis::read_study_json(s->json) : analysis::read_study_csv(s->csv);
     analysis::AnalysisOptions options;
     options.factors_given = app.count("--factors") > 0;
     for (const auto& f : s->factors)
@@ -79,9 +80,10 @@ Command add_analyze(CLI::App& app) {
           std::cout << "  " << m.measure << ": independent " << number(m.overall.condition[0].mean) << ", joint "
                     << number(m.overall.condition[1].mean) << "; condition ";
           if (e.ok)
-            std::cout << "F(" << number(e.df1) << ", " << number(e.df2) << ") = " << number(e.F) << ", p = " << number(e.p)
-                      << "\n";
-          else std::cout << "not testable: " << e.why << "\n";
+            std::cout << "F(" << number(e.df1) << ", " << number(e.df2) << ") = " << number(e.F)
+                      << ", p = " << number(e.p) << "\n";
+          else
+            std::cout << "not testable: " << e.why << "\n";
         }
     std::cout << "wrote " << s->out_dir << "/analysis.json, report.html";
     for (const auto& f : figures) std::cout << ", " << f.file;

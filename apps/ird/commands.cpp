@@ -10,14 +10,14 @@
 
 #include "ird/core/data_dir.hpp"
 #include "ird/evaluation/evaluation.hpp"
-#include "ird/studies/experiment.hpp"
+#include "ird/evaluation/posterior_planning.hpp"
 #include "ird/io/formats.hpp"
-#include "ird/io/world_file.hpp"
 #include "ird/io/output_files.hpp"
 #include "ird/io/plot.hpp"
-#include "ird/evaluation/posterior_planning.hpp"
-#include "ird/tables/table_cache.hpp"
+#include "ird/io/world_file.hpp"
+#include "ird/studies/experiment.hpp"
 #include "ird/studies/training_set.hpp"
+#include "ird/tables/table_cache.hpp"
 
 namespace ird::cli {
 
@@ -56,7 +56,8 @@ const CLI::Validator kPositiveNumber(
     "POSITIVE");
 
 void add_out(CLI::App& app, Common& c, bool required = false) {
-  auto* o = app.add_option("-o,--out", c.out, required ? "Output JSON file" : "Output JSON file (default or '-': standard output)");
+  auto* o = app.add_option("-o,--out", c.out,
+                           required ? "Output JSON file" : "Output JSON file (default or '-': standard output)");
   if (required) o->required();
 }
 void add_seed(CLI::App& app, Common& c) {
@@ -64,7 +65,8 @@ void add_seed(CLI::App& app, Common& c) {
 }
 void add_threads(CLI::App& app, Common& c) {
   app.add_option("--threads", c.threads, "Threads (0: all cores); results do not depend on it")
-      ->check(kNonNegativeInteger)->capture_default_str();
+      ->check(kNonNegativeInteger)
+      ->capture_default_str();
 }
 
 // A command's outputs are written together at its end (OutputFiles::commit), so a command
@@ -98,7 +100,8 @@ void check_flags(const T& settings, const std::string& command, const FlagOption
     const std::string flag = flag_name(flags.prefix + f.name);
     for (std::size_t at = error.find(f.name); at != std::string::npos; at = error.find(f.name, at + 1)) {
       const std::size_t end = at + f.name.size();
-      if ((at > 0 && (word(error[at - 1]) || error[at - 1] == '-')) || (end < error.size() && word(error[end]))) continue;
+      if ((at > 0 && (word(error[at - 1]) || error[at - 1] == '-')) || (end < error.size() && word(error[end])))
+        continue;
       if (at > 0 && f.name.find('_') == std::string::npos) continue;
       error.replace(at, f.name.size(), flag);
       at += flag.size() - 1;
@@ -117,7 +120,9 @@ struct TableFlags {
 
 void add_table_flags(CLI::App& app, TableFlags& t) {
   app.add_option("-t,--tables", t.file, "Proxy tables file (default: from the cache, or built now and cached)");
-  app.add_option("-m,--table-size", t.size, "Proxies per table when building them")->check(CLI::Range(1, 10000000))->capture_default_str();
+  app.add_option("-m,--table-size", t.size, "Proxies per table when building them")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
   app.add_option("--cache-dir", t.cache_dir, "Folder of cached proxy tables")->capture_default_str();
   app.add_flag("--no-cache", t.no_cache, "Build the tables now and cache nothing");
 }
@@ -133,7 +138,8 @@ std::vector<ProxyTable> load_or_build_tables(const TableFlags& t, const World& w
     } else {
       bool hit = false;
       tables = cached_tables(*w.domain, w.environments, proxies, {threads, true}, t.cache_dir, &hit);
-      std::cerr << "proxy tables: " << (hit ? "loaded from the cache in " : "built and cached in ") << t.cache_dir << "\n";
+      std::cerr << "proxy tables: " << (hit ? "loaded from the cache in " : "built and cached in ") << t.cache_dir
+                << "\n";
     }
   }
   // A table with plans that did not converge or are infeasible says so.
@@ -153,7 +159,8 @@ Command add_generate(CLI::App& app) {
   };
   auto s = std::make_shared<State>();
   app.add_option("--spec", s->spec, "Domain settings JSON ({\"kind\": \"grid\", ...}); default: the grid defaults");
-  app.add_option("-n,--count", s->count, "Number of environments (default: 100, or 5 with --training)")->check(CLI::Range(1, 1000000));
+  app.add_option("-n,--count", s->count, "Number of environments (default: 100, or 5 with --training)")
+      ->check(CLI::Range(1, 1000000));
   app.add_flag("--training", s->training, "Draw a training set by rejection (needs --truth)");
   app.add_option("--truth", s->truth, "True weights file (for --training)");
   FlagOptions training_flags;
@@ -173,7 +180,8 @@ Command add_generate(CLI::App& app) {
       s->t.count = app.count("--count") ? s->count : TrainingSetOptions{}.count;
       check_flags(s->t, "generate");
       s->t.seed = s->seed;
-      auto [set, summary] = generate_training_set(*domain, read_weights(s->truth, *domain), s->t, nullptr, execution(*s));
+      auto [set, summary] =
+          generate_training_set(*domain, read_weights(s->truth, *domain), s->t, nullptr, execution(*s));
       if (!summary.success)
         throw InputError("generate: " + summary.message +
                          "; widen --min/--max-feasible or --min/--max-intersection, lower --count, or --allow-alike");
@@ -182,7 +190,8 @@ Command add_generate(CLI::App& app) {
       envs = std::move(set);
     } else {
       Rng rng(s->seed);
-      for (int i = 0; i < s->count; ++i) envs.push_back(domain->random_environment(rng, "env-" + std::to_string(i + 1)));
+      for (int i = 0; i < s->count; ++i)
+        envs.push_back(domain->random_environment(rng, "env-" + std::to_string(i + 1)));
     }
     emit(out, *s, world_json(*domain, envs));
     out.commit();
@@ -207,7 +216,8 @@ Command add_plan(CLI::App& app) {
     for (const auto& env : w.environments) {
       Plan p = env->plan(theta);
       counts.add(p.status);
-      if (!p.message.empty()) std::cerr << env->name() << ": " << plan_status_name(p.status) << ": " << p.message << "\n";
+      if (!p.message.empty())
+        std::cerr << env->name() << ": " << plan_status_name(p.status) << ": " << p.message << "\n";
       // The environment's own JSON travels with its plan, so a viewer needs nothing else
       // (grid rows; the arm's scene primitives next to every frame's pose per waypoint).
       json plan = {{"environment", env->name()},
@@ -221,10 +231,11 @@ Command add_plan(CLI::App& app) {
       plans.push_back(std::move(plan));
     }
     if (!counts.all_converged()) std::cerr << "plan: " << counts.brief() << "\n";
-    emit(out, *s, {{"format", "ird.plans"},
-                   {"weights", named_vector(theta, w.domain->feature_names())},
-                   {"plan_status", counts.to_json()},
-                   {"plans", plans}});
+    emit(out, *s,
+         {{"format", "ird.plans"},
+          {"weights", named_vector(theta, w.domain->feature_names())},
+          {"plan_status", counts.to_json()},
+          {"plans", plans}});
     out.commit();
   };
 }
@@ -236,7 +247,9 @@ Command add_tables(CLI::App& app) {
   };
   auto s = std::make_shared<State>();
   app.add_option("-w,--world", s->world, "Environments file")->required();
-  app.add_option("-m,--proxies", s->proxies, "Proxies M sampled from the proxy space")->check(CLI::Range(1, 10000000))->capture_default_str();
+  app.add_option("-m,--proxies", s->proxies, "Proxies M sampled from the proxy space")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
   add_seed(app, *s);
   add_threads(app, *s);
   add_out(app, *s, true);
@@ -247,7 +260,8 @@ Command add_tables(CLI::App& app) {
     ProxySamples proxies = sample_proxies(w.domain->proxy_space(), s->proxies, s->seed);
     auto tables = build_tables(w.environments, proxies, {s->threads, true});
     for (const auto& t : tables)
-      std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies() << " proxies\n";
+      std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies()
+                << " proxies\n";
     std::cerr << tables_status_note(tables);
     emit(out, *s, tables_json(proxies, tables));
     out.commit();
@@ -263,7 +277,8 @@ Command add_design(CLI::App& app) {
   app.add_option("-w,--world", s->world, "Training environments file")->required();
   app.add_option("--truth", s->truth, "True weights file")->required();
   app.add_option("--mode", s->mode, "independent (a proxy per environment) or joint (one for all)")
-      ->check(CLI::IsMember({"independent", "joint"}))->capture_default_str();
+      ->check(CLI::IsMember({"independent", "joint"}))
+      ->capture_default_str();
   add_flags(app, s->d);
   add_seed(app, *s);
   add_threads(app, *s);
@@ -274,7 +289,8 @@ Command add_design(CLI::App& app) {
     World w = read_world(s->world);
     s->d.seed = s->seed;
     ProxySet p{parse_mode(s->mode, "--mode"), {}};
-    p.proxies = simulate_designer(*w.domain, w.environments, read_weights(s->truth, *w.domain), p.mode, s->d, execution(*s));
+    p.proxies =
+        simulate_designer(*w.domain, w.environments, read_weights(s->truth, *w.domain), p.mode, s->d, execution(*s));
     emit(out, *s, proxies_json(p, env_names(w), w.domain->feature_names()));
     out.commit();
   };
@@ -295,7 +311,9 @@ Command add_infer(CLI::App& app) {
                  "Joint proxies: product (of the environments' normalisers) or joint (one normaliser)")
       ->capture_default_str();
   add_table_flags(app, s->tables);
-  app.add_option("--beta", s->beta, "Observation model's rationality beta")->check(kPositiveNumber)->capture_default_str();
+  app.add_option("--beta", s->beta, "Observation model's rationality beta")
+      ->check(kPositiveNumber)
+      ->capture_default_str();
   app.add_option("--prior", s->prior, "Prior file ({\"kind\": \"uniform\"} or gaussian); default uniform");
   add_flags(app, s->so);
   app.add_option("--plot", s->plot, "Also write the posterior marginals as SVG");
@@ -303,7 +321,8 @@ Command add_infer(CLI::App& app) {
   add_threads(app, *s);
   add_out(app, *s);
   return [s] {
-    OutputFiles out({{"--world", s->world}, {"--proxies", s->proxies}, {"--tables", s->tables.file}, {"--prior", s->prior}});
+    OutputFiles out(
+        {{"--world", s->world}, {"--proxies", s->proxies}, {"--tables", s->tables.file}, {"--prior", s->prior}});
     expect_out(out, *s);
     if (!s->plot.empty()) out.expect(s->plot, "--plot");
     s->so.seed = s->seed;
@@ -311,17 +330,21 @@ Command add_infer(CLI::App& app) {
     const JointNormaliser normaliser = parse_joint_normaliser(s->joint_normaliser, "infer: --joint-normaliser");
     World w = read_world(s->world);
     const Domain& d = *w.domain;
-    ProxySet p = parse_proxies(read_json_file(s->proxies), s->proxies, env_names(w), d.feature_names(), d.proxy_space());
+    ProxySet p =
+        parse_proxies(read_json_file(s->proxies), s->proxies, env_names(w), d.feature_names(), d.proxy_space());
     auto tables = load_or_build_tables(s->tables, w, s->seed, s->threads);
-    Prior prior = s->prior.empty() ? Prior::uniform(d.proxy_space())
-                                   : parse_prior(read_json_file(s->prior), s->prior, d.proxy_space(), d.feature_names());
+    Prior prior = s->prior.empty()
+                      ? Prior::uniform(d.proxy_space())
+                      : parse_prior(read_json_file(s->prior), s->prior, d.proxy_space(), d.feature_names());
     SamplerResult r =
         infer_posterior(d, w.environments, tables, p.proxies, p.mode, s->beta, prior, s->so, normaliser, execution(*s));
     std::cerr << r.summary.BriefReport() << "\n";
     if (!s->plot.empty()) {
       Vector none = Vector::Constant(d.num_features(), NAN);
-      out.add(s->plot, posterior_svg(d.feature_names(), {{mode_name(p.mode), &r.posterior.draws}}, none,
-                                     d.proxy_space(), "posterior (" + mode_name(p.mode) + ")"), "--plot");
+      out.add(s->plot,
+              posterior_svg(d.feature_names(), {{mode_name(p.mode), &r.posterior.draws}}, none, d.proxy_space(),
+                            "posterior (" + mode_name(p.mode) + ")"),
+              "--plot");
     }
     emit(out, *s, posterior_json(r, p.mode, s->beta, d.feature_names()));
     out.commit();
@@ -339,9 +362,12 @@ Command add_evaluate(CLI::App& app) {
   app.add_option("-w,--world", s->world, "Any environments file of the domain (its settings are used)")->required();
   app.add_option("--truth", s->truth, "True weights file")->required();
   app.add_option("--test", s->test, "Test environments file (default: --test-count random ones)");
-  app.add_option("-n,--test-count", s->test_count, "Random test environments")->check(CLI::Range(1, 1000000))->capture_default_str();
+  app.add_option("-n,--test-count", s->test_count, "Random test environments")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   app.add_option("--posterior", s->posteriors, "Posterior file; adds its mean and risk-averse plans (repeatable)");
-  app.add_option("--weights", s->weights, "Weights file, or a joint design (ird.proxies), planned as is: nominal (repeatable)");
+  app.add_option("--weights", s->weights,
+                 "Weights file, or a joint design (ird.proxies), planned as is: nominal (repeatable)");
   FlagOptions risk_flags;
   risk_flags.prefix = "risk_averse.";
   add_flags(app, s->risk, risk_flags);
@@ -351,7 +377,8 @@ Command add_evaluate(CLI::App& app) {
   add_out(app, *s);
   app.get_option("--out")->description("Output JSON file ('-': standard output; default: none, only the table)");
   return [s] {
-    std::vector<std::pair<std::string, std::string>> inputs{{"--world", s->world}, {"--truth", s->truth}, {"--test", s->test}};
+    std::vector<std::pair<std::string, std::string>> inputs{
+        {"--world", s->world}, {"--truth", s->truth}, {"--test", s->test}};
     for (const auto& f : s->posteriors) inputs.emplace_back("--posterior", f);
     for (const auto& f : s->weights) inputs.emplace_back("--weights", f);
     OutputFiles out(inputs);
@@ -367,9 +394,11 @@ Command add_evaluate(CLI::App& app) {
       tests = std::move(t.environments);
     } else {
       Rng rng(s->seed);
-      for (int i = 0; i < s->test_count; ++i) tests.push_back(d.random_environment(rng, "test-" + std::to_string(i + 1)));
+      for (int i = 0; i < s->test_count; ++i)
+        tests.push_back(d.random_environment(rng, "test-" + std::to_string(i + 1)));
     }
-    if (s->posteriors.empty() && s->weights.empty()) throw InputError("evaluate: give at least one --posterior or --weights");
+    if (s->posteriors.empty() && s->weights.empty())
+      throw InputError("evaluate: give at least one --posterior or --weights");
     // Policies keep what they plan with alive in shared state.
     std::vector<Policy> policies;
     auto risk = s->risk;
@@ -378,15 +407,18 @@ Command add_evaluate(CLI::App& app) {
       // A joint design file (ird.proxies, mode joint) is a set of weights too.
       const bool design = j.is_object() && j.contains("format") && j["format"] == "ird.proxies";
       if (design && j.contains("mode") && j["mode"] == "independent")
-        throw InputError(f + ": mode: --weights needs one set of weights; an independent design has one per "
+        throw InputError(f +
+                         ": mode: --weights needs one set of weights; an independent design has one per "
                          "environment (infer a posterior from it and pass --posterior)");
       auto theta = std::make_shared<Vector>(
           design ? parse_proxies(j, f, env_names(w), d.feature_names(), d.proxy_space()).proxies.at(0)
                  : parse_weights(j, f, d.feature_names(), d.proxy_space()));
-      policies.push_back({std::filesystem::path(f).stem().string(), [theta](const Environment& e) { return e.plan(*theta); }});
+      policies.push_back(
+          {std::filesystem::path(f).stem().string(), [theta](const Environment& e) { return e.plan(*theta); }});
     }
     for (const auto& f : s->posteriors) {
-      auto post = std::make_shared<PosteriorFile>(parse_posterior(read_json_file(f), f, d.feature_names(), d.proxy_space()));
+      auto post =
+          std::make_shared<PosteriorFile>(parse_posterior(read_json_file(f), f, d.feature_names(), d.proxy_space()));
       auto mean = std::make_shared<Vector>(post->posterior.mean());
       std::string label = std::filesystem::path(f).stem().string();
       policies.push_back({label + ", mean", [mean](const Environment& e) { return plan_with_mean(e, *mean); }});
@@ -404,12 +436,17 @@ Command add_evaluate(CLI::App& app) {
     json rows = json::array();
     Vector mean = r.mean(), sd = r.sd();
     for (std::size_t p = 0; p < r.policies.size(); ++p)
-      rows.push_back({{"policy", r.policies[p]}, {"mean", mean[static_cast<Eigen::Index>(p)]},
+      rows.push_back({{"policy", r.policies[p]},
+                      {"mean", mean[static_cast<Eigen::Index>(p)]},
                       {"sd", sd[static_cast<Eigen::Index>(p)]},
                       {"per_environment", to_json_array(r.regret.col(static_cast<Eigen::Index>(p)))}});
-    if (!s->out.empty()) emit(out, *s, {{"format", "ird.regret"}, {"test_count", tests.size()}, {"regret", rows},
-                                       {"reference", regret_reference_json(r)},
-                                       {"plan_status", regret_status_json(r, test_names)}});
+    if (!s->out.empty())
+      emit(out, *s,
+           {{"format", "ird.regret"},
+            {"test_count", tests.size()},
+            {"regret", rows},
+            {"reference", regret_reference_json(r)},
+            {"plan_status", regret_status_json(r, test_names)}});
     out.commit();
   };
 }
@@ -431,11 +468,16 @@ Command add_feasible(CLI::App& app) {
     expect_out(out, *s);
     World w = read_world(s->world);
     auto tables = load_or_build_tables(s->tables, w, s->seed, s->threads);
-    FeasibleSets f = feasible_sets(w.environments, tables, read_weights(s->truth, *w.domain), w.domain->feasible_epsilon());
+    FeasibleSets f =
+        feasible_sets(w.environments, tables, read_weights(s->truth, *w.domain), w.domain->feasible_epsilon());
     json per = json::object();
     for (std::size_t e = 0; e < w.environments.size(); ++e) per[w.environments[e]->name()] = f.fraction[e];
-    emit(out, *s, {{"format", "ird.feasible_sets"}, {"epsilon", w.domain->feasible_epsilon()},
-                   {"proxies", tables[0].num_proxies()}, {"per_environment", per}, {"intersection", f.intersection}});
+    emit(out, *s,
+         {{"format", "ird.feasible_sets"},
+          {"epsilon", w.domain->feasible_epsilon()},
+          {"proxies", tables[0].num_proxies()},
+          {"per_environment", per},
+          {"intersection", f.intersection}});
     out.commit();
   };
 }
@@ -457,7 +499,8 @@ Command add_demo(CLI::App& app) {
   override_flags.aliases = {{"test_count", "-n"}};
   override_flags.override_help = true;
   add_flags(app, s->overrides, override_flags);
-  app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")->check(kNonNegativeInteger);
+  app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")
+      ->check(kNonNegativeInteger);
   return [s, &app, overridable] {
     // Before the study runs: an output folder (or a folder above it) that is a file.
     for (std::filesystem::path p(s->out_dir); !p.empty(); p = p.parent_path()) {
@@ -472,7 +515,8 @@ Command add_demo(CLI::App& app) {
     }
     ExperimentFile f = read_experiment(s->config.empty() ? data_dir() + "/examples/grid/demo.json" : s->config);
     OutputFiles out({{"--config", s->config}, {"the experiment's training set", f.training_path}});
-    for (const char* name : {"/results.json", "/regret.svg", "/posterior.svg"}) out.expect(s->out_dir + name, "--out-dir");
+    for (const char* name : {"/results.json", "/regret.svg", "/posterior.svg"})
+      out.expect(s->out_dir + name, "--out-dir");
     ExperimentConfig& c = f.config;
     apply_given_flags(app, s->overrides, c, overridable);
     const Domain& d = *f.training.domain;

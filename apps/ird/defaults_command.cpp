@@ -30,7 +30,8 @@ std::string markdown() {
       if (!f.nested_type.empty()) {
         std::string anchor;
         for (char c : f.nested_type) anchor += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-        md += "| `" + f.name + "` | " + f.nested_type + " | see [" + f.nested_type + "](#" + anchor + ") | " + cell(f.doc) + " | |\n";
+        md += "| `" + f.name + "` | " + f.nested_type + " | see [" + f.nested_type + "](#" + anchor + ") | " +
+              cell(f.doc) + " | |\n";
         continue;
       }
       md += "| `" + f.name + "` | " + cell(f.default_value.dump()) + " | " + cell(f.expected) + " | " + cell(f.doc) +
@@ -46,10 +47,13 @@ json fields_json() {
   for (const SettingsEntry& e : settings_catalog()) {
     json fields = json::array();
     for (const FieldInfo& f : e.describe(true)) {
-      json j = {{"name", f.name}, {"type", field_type_name(f.type)}, {"default", f.default_value}, {"expected", f.expected}};
+      json j = {
+          {"name", f.name}, {"type", field_type_name(f.type)}, {"default", f.default_value}, {"expected", f.expected}};
       if (f.type == FieldType::kInteger || f.type == FieldType::kNumber) {
         // Integer bounds as integers, so a reader compares like with like.
-        auto bound = [&f](double x) { return f.type == FieldType::kInteger ? json(static_cast<long long>(x)) : json(x); };
+        auto bound = [&f](double x) {
+          return f.type == FieldType::kInteger ? json(static_cast<long long>(x)) : json(x);
+        };
         if (std::isfinite(f.range.lo)) j[f.range.lo_open ? "above" : "minimum"] = bound(f.range.lo);
         if (std::isfinite(f.range.hi)) j[f.range.hi_open ? "below" : "maximum"] = bound(f.range.hi);
       }
@@ -69,8 +73,10 @@ Command add_defaults(CLI::App& app) {
   auto markdown_flag = std::make_shared<bool>(false);
   app.add_flag("--markdown", *markdown_flag, "The tables of docs/defaults.md instead of JSON");
   return [markdown_flag] {
-    if (*markdown_flag) std::cout << markdown();
-    else std::cout << fields_json().dump(1) << "\n";
+    if (*markdown_flag)
+      std::cout << markdown();
+    else
+      std::cout << fields_json().dump(1) << "\n";
     std::cout << std::flush;
     if (!std::cout) throw InputError("standard output: write failed");
   };

@@ -34,11 +34,11 @@ bool parse_whole(const std::string& s, T& x) {
 
 /// Which fields of a struct become flags, and how.
 struct FlagOptions {
-  std::string prefix;              ///< JSON path of the struct in the command's settings ("risk_averse.")
-  std::set<std::string> skip;      ///< paths the command handles itself
-  std::set<std::string> only;      ///< if not empty: just these paths
+  std::string prefix;                          ///< JSON path of the struct in the command's settings ("risk_averse.")
+  std::set<std::string> skip;                  ///< paths the command handles itself
+  std::set<std::string> only;                  ///< if not empty: just these paths
   std::map<std::string, std::string> aliases;  ///< path -> extra short name ("-n")
-  bool override_help = false;      ///< help says "replaces the file's value" instead of a default
+  bool override_help = false;                  ///< help says "replaces the file's value" instead of a default
 };
 
 /// Registers a flag per visited field on a CLI11 command.

@@ -5,16 +5,17 @@
 #include "analyze_command.hpp"
 #include "commands.hpp"
 #include "defaults_command.hpp"
-#include "studio_command.hpp"
-#include "study_command.hpp"
 #include "ird/config.hpp"
 #include "ird/core/common.hpp"
 #include "ird/core/data_dir.hpp"
 #include "ird/domains/builtin.hpp"
+#include "studio_command.hpp"
+#include "study_command.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"ird: independent reward design. Run `ird demo` for the paper's grid study; "
-               "`ird <command> --help` for each step."};
+  CLI::App app{
+      "ird: independent reward design. Run `ird demo` for the paper's grid study; "
+      "`ird <command> --help` for each step."};
   // The version, and what a bug report needs: whether Ipopt is in, where the bundled data is.
   app.set_version_flag("--version", [] {
     std::string data;
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
   });
   app.require_subcommand(1);
   // Flag errors read like every other error; subcommands inherit this when added.
-  app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "ird: error: " + CLI::FailureMessage::simple(a, e); });
+  app.failure_message(
+      [](const CLI::App* a, const CLI::Error& e) { return "ird: error: " + CLI::FailureMessage::simple(a, e); });
   std::map<CLI::App*, ird::cli::Command> commands;
   using Adder = ird::cli::Command (*)(CLI::App&);
   const std::pair<const char*, std::pair<const char*, Adder>> table[] = {

@@ -30,9 +30,11 @@ Command add_studio(CLI::App& app) {
   auto o = std::make_shared<studio::StudioOptions>();
   app.add_option("--port", o->port, "TCP port (0: any free port, printed)")->check(kPort)->capture_default_str();
   app.add_option("--host", o->host, "Address to listen on (default loopback: the studio has no TLS or accounts)")
-      ->check(kNonEmpty)->capture_default_str();
+      ->check(kNonEmpty)
+      ->capture_default_str();
   app.add_option("--db", o->db, "SQLite database of sessions and studies (created if missing)")
-      ->check(kNonEmpty)->capture_default_str();
+      ->check(kNonEmpty)
+      ->capture_default_str();
   app.add_option("--project", o->projects, "Project file (ird.project; repeatable; default: the bundled grid and arm)")
       ->check(CLI::ExistingFile);
   app.add_option("--web", o->web_dir, "Folder of the built front end (default: web/dist in the bundled data folder)")

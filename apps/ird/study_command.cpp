@@ -16,7 +16,8 @@ Command add_study(CLI::App& app) {
   };
   auto s = std::make_shared<State>();
   app.add_option("-c,--config", s->config, "Study file (ird.study; docs/formats.md)")->required();
-  app.add_option("--out-dir", s->out_dir, "Folder for the cells, the CSVs, study.json and report.md (resumes a killed run)")
+  app.add_option("--out-dir", s->out_dir,
+                 "Folder for the cells, the CSVs, study.json and report.md (resumes a killed run)")
       ->required();
   app.add_option("--threads", s->threads, "Threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 4096))
@@ -30,8 +31,8 @@ Command add_study(CLI::App& app) {
       if (p == p.parent_path()) break;
     }
     StudyConfig c = read_study_config(s->config);
-    StudySummary r = run_study(c, s->out_dir, Execution{s->threads < 0 ? 0 : s->threads, !s->quiet},
-                               {{"--config", s->config}});
+    StudySummary r =
+        run_study(c, s->out_dir, Execution{s->threads < 0 ? 0 : s->threads, !s->quiet}, {{"--config", s->config}});
     int resumed = 0;
     for (const auto& cell : r.cells) resumed += cell.resumed ? 1 : 0;
     std::cerr << "study " << study_kind_name(c.kind) << ": " << r.cells.size() << " cells (" << resumed

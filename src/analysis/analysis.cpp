@@ -28,9 +28,11 @@ bool as_number(const std::string& s, double& x) {
 // Why a participant's row of one condition cannot be analysed ("" when it can).
 std::string incomplete(const StudyRecord& r) {
   std::vector<std::string> why;
-  if (!r.total_seconds) why.push_back(r.condition + " not submitted (stage " + (r.stage.empty() ? "?" : r.stage) + ")");
+  if (!r.total_seconds)
+    why.push_back(r.condition + " not submitted (stage " + (r.stage.empty() ? "?" : r.stage) + ")");
   else if (r.regret_state != "done")
-    why.push_back(r.condition + " regret not scored (regret_state " + (r.regret_state.empty() ? "empty" : r.regret_state) + ")");
+    why.push_back(r.condition + " regret not scored (regret_state " +
+                  (r.regret_state.empty() ? "empty" : r.regret_state) + ")");
   if (!r.runs_total) why.push_back(r.condition + " runs_total empty");
   std::string s;
   for (const auto& w : why) s += (s.empty() ? "" : "; ") + w;
@@ -39,12 +41,17 @@ std::string incomplete(const StudyRecord& r) {
 
 double measure_value(int m, const StudyRecord& r) {
   switch (m) {
-    case 0: return *r.total_seconds;
-    case 1: return *r.runs_total;
-    case 2: return *r.regret_nominal;
+    case 0:
+      return *r.total_seconds;
+    case 1:
+      return *r.runs_total;
+    case 2:
+      return *r.regret_nominal;
     // IRD-augmented: joint's augmented posterior against independent's (already IRD) nominal.
-    case 3: return r.condition == "joint" ? *r.regret_augmented : *r.regret_nominal;
-    case 4: return *r.regret_risk_averse;
+    case 3:
+      return r.condition == "joint" ? *r.regret_augmented : *r.regret_nominal;
+    case 4:
+      return *r.regret_risk_averse;
     default: {
       if (!r.likert) return kNaN;  // no questionnaire: left out of ease_of_use only
       return ease_of_use(*r.likert);
@@ -88,8 +95,8 @@ void AnalysisOptions::check(const StudyExport& data) const {
     if (!std::count(data.factor_names.begin(), data.factor_names.end(), f)) {
       std::string known;
       for (const auto& n : data.factor_names) known += (known.empty() ? "" : ", ") + n;
-      throw InputError("factors: \"" + f + "\" is not a factor column of " + data.source + " (its factor columns: " +
-                       (known.empty() ? "none" : known) + ")");
+      throw InputError("factors: \"" + f + "\" is not a factor column of " + data.source +
+                       " (its factor columns: " + (known.empty() ? "none" : known) + ")");
     }
 }
 
@@ -136,8 +143,10 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
     std::string ids;
     for (std::size_t i = 0; i < std::min<std::size_t>(unrated.size(), 10); ++i) ids += (i ? ", " : "") + unrated[i];
     if (unrated.size() > 10) ids += " and " + std::to_string(unrated.size() - 10) + " more";
-    a.notes.push_back(std::to_string(unrated.size()) + " participant(s) did not answer the questionnaire and are left out of "
-                      "ease_of_use and Cronbach's alpha only: " + ids);
+    a.notes.push_back(std::to_string(unrated.size()) +
+                      " participant(s) did not answer the questionnaire and are left out of "
+                      "ease_of_use and Cronbach's alpha only: " +
+                      ids);
   }
 
   // 2. Between factors: levels of the complete participants, numeric order when all are numbers.
@@ -160,7 +169,8 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
         return a1 < b1;
       });
     if (f.levels.size() < 2) {
-      a.notes.push_back("column " + name + " has " + (f.levels.empty() ? "no level" : "one level (" + f.levels[0] + ")") +
+      a.notes.push_back("column " + name + " has " +
+                        (f.levels.empty() ? "no level" : "one level (" + f.levels[0] + ")") +
                         " among the complete participants, so it is no factor of the design");
       continue;
     }
@@ -169,7 +179,8 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
   const int nf = static_cast<int>(a.factors.size());
   for (auto& p : a.participants)
     for (const Factor& f : a.factors)
-      p.levels.push_back(static_cast<int>(std::find(f.levels.begin(), f.levels.end(), p.factors.at(f.name)) - f.levels.begin()));
+      p.levels.push_back(
+          static_cast<int>(std::find(f.levels.begin(), f.levels.end(), p.factors.at(f.name)) - f.levels.begin()));
   // Between cells: every combination of levels, mixed radix with the last factor fastest.
   int between_cells = 1;
   for (const Factor& f : a.factors) between_cells *= static_cast<int>(f.levels.size());
@@ -304,7 +315,9 @@ namespace {
 
 json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-json summary_json(const Summary& s) { return {{"n", s.n}, {"mean", num(s.mean)}, {"sd", num(s.sd)}, {"sem", num(s.sem)}}; }
+json summary_json(const Summary& s) {
+  return {{"n", s.n}, {"mean", num(s.mean)}, {"sd", num(s.sd)}, {"sem", num(s.sem)}};
+}
 
 json cell_json(const CellSummary& c) {
   json j = json::object();
@@ -366,9 +379,15 @@ json analysis_json(const StudyAnalysis& a, const std::vector<std::string>& figur
       posthoc.push_back(pj);
     }
     for (const Comparison& c : m.posthoc.pairs) {
-      json pj = {{"measure", m.measure}, {"status", "ok"}, {"a", m.posthoc_cells[c.a].level},
-                 {"b", m.posthoc_cells[c.b].level}, {"diff", c.diff}, {"q", c.q}, {"groups", m.posthoc.groups},
-                 {"df", m.posthoc.df}, {"p_adjusted", c.p_adjusted}};
+      json pj = {{"measure", m.measure},
+                 {"status", "ok"},
+                 {"a", m.posthoc_cells[c.a].level},
+                 {"b", m.posthoc_cells[c.b].level},
+                 {"diff", c.diff},
+                 {"q", c.q},
+                 {"groups", m.posthoc.groups},
+                 {"df", m.posthoc.df},
+                 {"p_adjusted", c.p_adjusted}};
       posthoc.push_back(pj);
     }
     for (const auto& [level, t] : m.contrasts) {

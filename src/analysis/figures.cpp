@@ -53,8 +53,8 @@ struct Panel {
     for (double v = y.lo; v <= y.hi + y.step * 1e-6; v += y.step) {
       const double yy = py(v);
       os << "<line x1='" << x0 << "' x2='" << x0 + w << "' y1='" << yy << "' y2='" << yy << "' stroke='#e3e3e3'/>"
-         << "<text x='" << x0 - 5 << "' y='" << yy + 4 << "' text-anchor='end'>" << fmt(std::abs(v) < y.step * 1e-9 ? 0 : v, 4)
-         << "</text>\n";
+         << "<text x='" << x0 - 5 << "' y='" << yy + 4 << "' text-anchor='end'>"
+         << fmt(std::abs(v) < y.step * 1e-9 ? 0 : v, 4) << "</text>\n";
     }
     os << "<line x1='" << x0 << "' x2='" << x0 << "' y1='" << y0 << "' y2='" << y0 + h << "' stroke='black'/>"
        << "<line x1='" << x0 << "' x2='" << x0 + w << "' y1='" << py(std::max(y.lo, 0.0)) << "' y2='"
@@ -65,8 +65,10 @@ struct Panel {
   void whisker(double cx, double lo, double hi) {
     if (!std::isfinite(lo) || !std::isfinite(hi)) return;
     os << "<line x1='" << cx << "' x2='" << cx << "' y1='" << py(lo) << "' y2='" << py(hi) << "' stroke='black'/>"
-       << "<line x1='" << cx - 4 << "' x2='" << cx + 4 << "' y1='" << py(lo) << "' y2='" << py(lo) << "' stroke='black'/>"
-       << "<line x1='" << cx - 4 << "' x2='" << cx + 4 << "' y1='" << py(hi) << "' y2='" << py(hi) << "' stroke='black'/>\n";
+       << "<line x1='" << cx - 4 << "' x2='" << cx + 4 << "' y1='" << py(lo) << "' y2='" << py(lo)
+       << "' stroke='black'/>"
+       << "<line x1='" << cx - 4 << "' x2='" << cx + 4 << "' y1='" << py(hi) << "' y2='" << py(hi)
+       << "' stroke='black'/>\n";
   }
   void bar(double cx, double bw, const Summary& s, int k) {
     if (!std::isfinite(s.mean)) return;
@@ -139,7 +141,8 @@ Figure conditions_figure(const StudyAnalysis& a) {
   for (const auto& p : panels) width += group_w * p.size() + 90;
   os << open_svg(width, top + ph + 60);
   os << "<text x='" << width / 2 << "' y='20' text-anchor='middle' font-size='15'>" << xml_escape(a.source) << ": "
-     << a.participants.size() << " participants (mean ± SEM; * p &lt; .05, ** p &lt; .01, *** p &lt; .001, condition effect)"
+     << a.participants.size()
+     << " participants (mean ± SEM; * p &lt; .05, ** p &lt; .01, *** p &lt; .001, condition effect)"
      << "</text>\n"
      << legend(width / 2 - 100, 42);
   for (std::size_t pi = 0; pi < panels.size(); ++pi) {
@@ -155,7 +158,8 @@ Figure conditions_figure(const StudyAnalysis& a) {
       const double cx = x + group_w * (g + 0.5);
       for (int k = 0; k < 2; ++k) panel.bar(cx + (k ? 17 : -17), 30, m.overall.condition[k], k);
       if (*group_names[p[g]])
-        os << "<text x='" << cx << "' y='" << top + ph + 16 << "' text-anchor='middle'>" << group_names[p[g]] << "</text>\n";
+        os << "<text x='" << cx << "' y='" << top + ph + 16 << "' text-anchor='middle'>" << group_names[p[g]]
+           << "</text>\n";
       const Effect* e = condition_effect(m);
       if (e && e->ok && e->p < a.alpha_level) {
         const double v = top_of({m.overall.condition[0], m.overall.condition[1]});
@@ -166,7 +170,8 @@ Figure conditions_figure(const StudyAnalysis& a) {
   }
   os << "</svg>\n";
   return {"conditions.svg",
-          "Per condition: time, planner runs, regret (nominal, IRD-augmented, risk-averse) and ease of use; bars are means, "
+          "Per condition: time, planner runs, regret (nominal, IRD-augmented, risk-averse) and ease of use; bars are "
+          "means, "
           "whiskers ±1 SEM, stars mark a significant condition effect of the mixed ANOVA.",
           os.str()};
 }
@@ -220,8 +225,8 @@ Figure sweep_figure(const StudyAnalysis& a, int f) {
   const double width = cols * cell_w + 40, height = 70 + 2 * cell_h;
   std::ostringstream os;
   os << open_svg(width, height);
-  os << "<text x='" << width / 2 << "' y='20' text-anchor='middle' font-size='15'>measures over " << xml_escape(factor.name)
-     << " (mean ± SEM)</text>\n"
+  os << "<text x='" << width / 2 << "' y='20' text-anchor='middle' font-size='15'>measures over "
+     << xml_escape(factor.name) << " (mean ± SEM)</text>\n"
      << legend(width / 2 - 100, 42);
   for (std::size_t m = 0; m < a.measures.size(); ++m) {
     // Summaries per level and condition, over every participant with that level.
@@ -242,8 +247,8 @@ Figure sweep_figure(const StudyAnalysis& a, int f) {
     panel.xhi = xs.back() + 0.08 * span;
     panel.frame(study_measures()[m].label, study_measures()[m].name);
     for (std::size_t l = 0; l < xs.size(); ++l)
-      os << "<text x='" << panel.px(xs[l]) << "' y='" << y0 + ph + 14 << "' text-anchor='middle'>" << xml_escape(factor.levels[l])
-         << "</text>\n";
+      os << "<text x='" << panel.px(xs[l]) << "' y='" << y0 + ph + 14 << "' text-anchor='middle'>"
+         << xml_escape(factor.levels[l]) << "</text>\n";
     os << "<text x='" << x0 + pw / 2 << "' y='" << y0 + ph + 30 << "' text-anchor='middle'>" << xml_escape(factor.name)
        << "</text>\n";
     for (int k = 0; k < 2; ++k) {
@@ -252,10 +257,12 @@ Figure sweep_figure(const StudyAnalysis& a, int f) {
         if (!std::isfinite(per[l][k].mean)) continue;
         const double cx = panel.px(xs[l]) + (k ? 3 : -3);  // a small offset keeps whiskers apart
         d += (d.empty() ? "M" : " L") + fmt(cx, 6) + "," + fmt(panel.py(per[l][k].mean), 6);
-        if (std::isfinite(per[l][k].sem)) panel.whisker(cx, per[l][k].mean - per[l][k].sem, per[l][k].mean + per[l][k].sem);
-        os << "<circle cx='" << cx << "' cy='" << panel.py(per[l][k].mean) << "' r='3' fill='" << kColor[k] << "'><title>"
-           << kConditionName[k] << ", " << xml_escape(factor.name) << " = " << xml_escape(factor.levels[l]) << ": " << fmt(per[l][k].mean)
-           << " ± " << fmt(per[l][k].sem) << " (n = " << per[l][k].n << ")</title></circle>\n";
+        if (std::isfinite(per[l][k].sem))
+          panel.whisker(cx, per[l][k].mean - per[l][k].sem, per[l][k].mean + per[l][k].sem);
+        os << "<circle cx='" << cx << "' cy='" << panel.py(per[l][k].mean) << "' r='3' fill='" << kColor[k]
+           << "'><title>" << kConditionName[k] << ", " << xml_escape(factor.name) << " = "
+           << xml_escape(factor.levels[l]) << ": " << fmt(per[l][k].mean) << " ± " << fmt(per[l][k].sem)
+           << " (n = " << per[l][k].n << ")</title></circle>\n";
       }
       os << "<path d='" << d << "' fill='none' stroke='" << kColor[k] << "' stroke-width='2'/>\n";
     }
@@ -280,8 +287,10 @@ Figure scatter_figure(const RegressionResult& r) {
   panel.xhi = xa.hi;
   panel.frame("", r.measure);
   for (double v = xa.lo; v <= xa.hi + xa.step * 1e-6; v += xa.step)
-    os << "<text x='" << panel.px(v) << "' y='" << y0 + ph + 15 << "' text-anchor='middle'>" << fmt(v, 4) << "</text>\n";
-  os << "<text x='" << x0 + pw / 2 << "' y='" << y0 + ph + 32 << "' text-anchor='middle'>" << xml_escape(r.on) << "</text>\n";
+    os << "<text x='" << panel.px(v) << "' y='" << y0 + ph + 15 << "' text-anchor='middle'>" << fmt(v, 4)
+       << "</text>\n";
+  os << "<text x='" << x0 + pw / 2 << "' y='" << y0 + ph + 32 << "' text-anchor='middle'>" << xml_escape(r.on)
+     << "</text>\n";
   const int k = r.condition == "joint";
   for (std::size_t i = 0; i < r.x.size(); ++i)
     os << "<circle cx='" << panel.px(r.x[i]) << "' cy='" << panel.py(r.y[i]) << "' r='3.5' fill='" << kColor[k]
@@ -290,12 +299,13 @@ Figure scatter_figure(const RegressionResult& r) {
     os << "<line x1='" << panel.px(xa.lo) << "' y1='" << panel.py(r.fit.intercept + r.fit.slope * xa.lo) << "' x2='"
        << panel.px(xa.hi) << "' y2='" << panel.py(r.fit.intercept + r.fit.slope * xa.hi)
        << "' stroke='black' stroke-width='1.5'/>\n";
-    os << "<text x='" << x0 + pw - 4 << "' y='" << y0 + 12 << "' text-anchor='end'>slope " << fmt(r.fit.slope) << ", R² "
-       << fmt(r.fit.r2) << (r.fit.ok ? ", p = " + fmt(r.fit.p, 2) : "") << "</text>\n";
+    os << "<text x='" << x0 + pw - 4 << "' y='" << y0 + 12 << "' text-anchor='end'>slope " << fmt(r.fit.slope)
+       << ", R² " << fmt(r.fit.r2) << (r.fit.ok ? ", p = " + fmt(r.fit.p, 2) : "") << "</text>\n";
   }
   os << "</svg>\n";
   return {"scatter_" + r.on + ".svg",
-          "Time in the " + r.condition + " condition against " + r.on + ", one point per participant, with the regression line.",
+          "Time in the " + r.condition + " condition against " + r.on +
+              ", one point per participant, with the regression line.",
           os.str()};
 }
 

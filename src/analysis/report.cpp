@@ -36,7 +36,8 @@ std::string level_text(const std::map<std::string, std::string>& level) {
 
 std::string mean_sem(const Summary& s) {
   if (s.n == 0) return "–";
-  return fmt(s.mean) + (std::isfinite(s.sem) ? " ± " + fmt(s.sem, 3) : "") + " <span class=n>(" + std::to_string(s.n) + ")</span>";
+  return fmt(s.mean) + (std::isfinite(s.sem) ? " ± " + fmt(s.sem, 3) : "") + " <span class=n>(" + std::to_string(s.n) +
+         ")</span>";
 }
 
 }  // namespace
@@ -50,7 +51,8 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
         "text-align:right}th{background:#f3f3f3}td.l,th.l{text-align:left}.n{color:#666;font-size:90%}\n"
         ".sig{font-weight:bold}figure{margin:1em 0;break-inside:avoid}figure svg{max-width:100%;height:auto}\n"
         "figcaption{font-size:90%;color:#333}h2{border-bottom:2px solid #333;margin-top:1.5em}\n"
-        "@media print{body{max-width:none;margin:0}h2{break-after:avoid}table{break-inside:auto}tr{break-inside:avoid}}\n"
+        "@media "
+        "print{body{max-width:none;margin:0}h2{break-after:avoid}table{break-inside:auto}tr{break-inside:avoid}}\n"
         "</style></head><body>\n";
   os << "<h1>Study analysis</h1>\n<p>Export <code>" << xml_escape(a.source) << "</code>: <b>" << a.participants.size()
      << "</b> complete participants";
@@ -58,7 +60,8 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
     os << "; between-subject factors ";
     for (std::size_t f = 0; f < a.factors.size(); ++f) {
       os << (f ? ", " : "") << "<code>" << xml_escape(a.factors[f].name) << "</code> (";
-      for (std::size_t l = 0; l < a.factors[f].levels.size(); ++l) os << (l ? ", " : "") << xml_escape(a.factors[f].levels[l]);
+      for (std::size_t l = 0; l < a.factors[f].levels.size(); ++l)
+        os << (l ? ", " : "") << xml_escape(a.factors[f].levels[l]);
       os << ")";
     }
   }
@@ -66,19 +69,22 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
      << ". Methods: <code>docs/analysis.md</code> of ird.</p>\n";
   if (!a.excluded.empty()) {
     os << "<h2>Excluded participants</h2>\n<table><tr><th class=l>participant</th><th class=l>why</th></tr>\n";
-    for (const auto& [id, why] : a.excluded) os << "<tr><td class=l>" << xml_escape(id) << "</td><td class=l>" << xml_escape(why) << "</td></tr>\n";
+    for (const auto& [id, why] : a.excluded)
+      os << "<tr><td class=l>" << xml_escape(id) << "</td><td class=l>" << xml_escape(why) << "</td></tr>\n";
     os << "</table>\n";
   }
   for (const auto& note : a.notes) os << "<p class=n>Note: " << xml_escape(note) << ".</p>\n";
 
   // Summaries.
-  os << "<h2>Measures per condition</h2>\n<p class=n>mean ± SEM (n); relative change = (joint − independent) / joint.</p>\n"
-        "<table><tr><th class=l>measure</th><th class=l>cell</th><th>independent</th><th>joint</th><th>relative change</th></tr>\n";
+  os << "<h2>Measures per condition</h2>\n<p class=n>mean ± SEM (n); relative change = (joint − independent) / "
+        "joint.</p>\n"
+        "<table><tr><th class=l>measure</th><th class=l>cell</th><th>independent</th><th>joint</th><th>relative "
+        "change</th></tr>\n";
   for (const auto& m : a.measures) {
     auto row = [&](const CellSummary& c) {
-      os << "<tr><td class=l>" << xml_escape(m.measure) << "</td><td class=l>" << xml_escape(level_text(c.level)) << "</td><td>"
-         << mean_sem(c.condition[0]) << "</td><td>" << mean_sem(c.condition[1]) << "</td><td>" << fmt(c.relative_change, 3)
-         << "</td></tr>\n";
+      os << "<tr><td class=l>" << xml_escape(m.measure) << "</td><td class=l>" << xml_escape(level_text(c.level))
+         << "</td><td>" << mean_sem(c.condition[0]) << "</td><td>" << mean_sem(c.condition[1]) << "</td><td>"
+         << fmt(c.relative_change, 3) << "</td></tr>\n";
     };
     row(m.overall);
     for (const auto& c : m.cells) row(c);
@@ -109,9 +115,12 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
   for (const auto& m : a.measures)
     for (const auto& [level, t] : m.contrasts) {
       os << "<tr" << (t.ok && t.p < a.alpha_level ? " class=sig" : "") << "><td class=l>" << xml_escape(m.measure)
-         << "</td><td class=l>" << xml_escape(level_text(level)) << "</td><td>" << t.n << "</td><td>" << fmt(t.mean_diff) << "</td>";
-      if (t.ok) os << "<td>" << fmt(t.t) << "</td><td>" << fmt(t.df) << "</td><td>" << fmt_p(t.p) << "</td>";
-      else os << "<td class=l colspan=3>not testable: " << xml_escape(t.why) << "</td>";
+         << "</td><td class=l>" << xml_escape(level_text(level)) << "</td><td>" << t.n << "</td><td>"
+         << fmt(t.mean_diff) << "</td>";
+      if (t.ok)
+        os << "<td>" << fmt(t.t) << "</td><td>" << fmt(t.df) << "</td><td>" << fmt_p(t.p) << "</td>";
+      else
+        os << "<td class=l colspan=3>not testable: " << xml_escape(t.why) << "</td>";
       os << "</tr>\n";
     }
   os << "</table>\n";
@@ -122,8 +131,8 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
         "<th class=l>b</th><th>a − b</th><th>q</th><th>p adjusted</th></tr>\n";
   for (const auto& m : a.measures) {
     if (!m.posthoc.ok) {
-      os << "<tr><td class=l>" << xml_escape(m.measure) << "</td><td class=l colspan=5>not testable: " << xml_escape(m.posthoc.why)
-         << "</td></tr>\n";
+      os << "<tr><td class=l>" << xml_escape(m.measure)
+         << "</td><td class=l colspan=5>not testable: " << xml_escape(m.posthoc.why) << "</td></tr>\n";
       continue;
     }
     for (const auto& c : m.posthoc.pairs)
@@ -135,7 +144,8 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
   os << "</table>\n";
 
   // Likert and regressions.
-  os << "<h2>Ease-of-use scale</h2>\n<p class=n>Mean of Q1–Q6 with Q2, Q5, Q6 reversed (8 − x); Cronbach's α of the six "
+  os << "<h2>Ease-of-use scale</h2>\n<p class=n>Mean of Q1–Q6 with Q2, Q5, Q6 reversed (8 − x); Cronbach's α of the "
+        "six "
         "items.</p>\n<table><tr><th class=l>responses</th><th>n</th><th>α</th></tr>\n";
   for (const char* k : {"independent", "joint", "pooled"}) {
     const Alpha& al = a.cronbach.at(k);
@@ -144,11 +154,12 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
   }
   os << "</table>\n";
   if (!a.regressions.empty()) {
-    os << "<h2>Regressions</h2>\n<table><tr><th class=l>measure</th><th class=l>on</th><th class=l>condition</th><th>n</th>"
+    os << "<h2>Regressions</h2>\n<table><tr><th class=l>measure</th><th class=l>on</th><th "
+          "class=l>condition</th><th>n</th>"
           "<th>slope</th><th>intercept</th><th>R²</th><th>F</th><th>p</th></tr>\n";
     for (const auto& r : a.regressions) {
-      os << "<tr><td class=l>" << xml_escape(r.measure) << "</td><td class=l>" << xml_escape(r.on) << "</td><td class=l>"
-         << xml_escape(r.condition) << "</td><td>" << r.fit.n << "</td>";
+      os << "<tr><td class=l>" << xml_escape(r.measure) << "</td><td class=l>" << xml_escape(r.on)
+         << "</td><td class=l>" << xml_escape(r.condition) << "</td><td>" << r.fit.n << "</td>";
       if (r.fit.ok)
         os << "<td>" << fmt(r.fit.slope) << "</td><td>" << fmt(r.fit.intercept) << "</td><td>" << fmt(r.fit.r2, 3)
            << "</td><td>F(1, " << fmt(r.fit.df2) << ") = " << fmt(r.fit.F) << "</td><td>" << fmt_p(r.fit.p) << "</td>";
@@ -163,8 +174,8 @@ std::string report_html(const StudyAnalysis& a, const std::vector<Figure>& figur
   os << "<h2>Figures</h2>\n";
   for (const auto& f : figures) {
     const auto start = f.svg.find("<svg");
-    os << "<figure>" << f.svg.substr(start == std::string::npos ? 0 : start) << "<figcaption><code>" << xml_escape(f.file)
-       << "</code>: " << xml_escape(f.caption) << "</figcaption></figure>\n";
+    os << "<figure>" << f.svg.substr(start == std::string::npos ? 0 : start) << "<figcaption><code>"
+       << xml_escape(f.file) << "</code>: " << xml_escape(f.caption) << "</figcaption></figure>\n";
   }
   os << "</body></html>\n";
   return os.str();

@@ -201,8 +201,7 @@ std::vector<Effect> factorial_anova(const std::vector<double>& y, const std::vec
   };
   if (test_intercept) test(effects[e++], residual_ss(design(-1), yv) - sse, 1);
   for (std::size_t t = 0; t < terms.size(); ++t)
-    test(effects[e++], residual_ss(design(static_cast<int>(t)), yv) - sse,
-         static_cast<double>(term_columns[t].size()));
+    test(effects[e++], residual_ss(design(static_cast<int>(t)), yv) - sse, static_cast<double>(term_columns[t].size()));
   return effects;
 }
 

@@ -75,7 +75,8 @@ std::vector<std::vector<std::string>> split_csv(const std::string& text, const s
       quoted = field_started = true;
     } else if (c == '"') {
       throw InputError(where + ": row " + std::to_string(records.size() + 1) + ", field " +
-                       std::to_string(record.size() + 1) + ": a quote inside an unquoted field (quote the field and double the quote)");
+                       std::to_string(record.size() + 1) +
+                       ": a quote inside an unquoted field (quote the field and double the quote)");
     } else if (c == ',') {
       record.push_back(field);
       field.clear();
@@ -109,30 +110,33 @@ void check_records(StudyExport& e) {
   std::map<std::string, const StudyRecord*> first_row;
   for (const StudyRecord& r : e.records) {
     const std::string at = e.source + ": " + r.row;
-    if (r.participant.empty()) throw InputError(at + ", column participant: expected a participant id, got an empty field");
+    if (r.participant.empty())
+      throw InputError(at + ", column participant: expected a participant id, got an empty field");
     if (r.condition != "independent" && r.condition != "joint")
       throw InputError(at + ", column condition: expected \"independent\" or \"joint\", got \"" + r.condition + "\"");
     auto [it, fresh] = seen.emplace(std::make_pair(r.participant, r.condition), r.row);
     if (!fresh)
-      throw InputError(at + ", column participant: participant \"" + r.participant + "\" is listed twice for condition " +
-                       r.condition + " (first in " + it->second + ")");
+      throw InputError(at + ", column participant: participant \"" + r.participant +
+                       "\" is listed twice for condition " + r.condition + " (first in " + it->second + ")");
     if (!r.regret_state.empty() &&
         std::find(std::begin(kRegretStates), std::end(kRegretStates), r.regret_state) == std::end(kRegretStates))
       throw InputError(at + ", column regret_state: expected pending, running, done, failed or empty, got \"" +
                        r.regret_state + "\"");
     if (r.regret_state == "done") {
       if (!r.regret_nominal) throw InputError(at + ", column regret_nominal: empty although regret_state is done");
-      if (!r.regret_risk_averse) throw InputError(at + ", column regret_risk_averse: empty although regret_state is done");
+      if (!r.regret_risk_averse)
+        throw InputError(at + ", column regret_risk_averse: empty although regret_state is done");
       if (r.condition == "joint" && !r.regret_augmented)
         throw InputError(at + ", column regret_augmented: empty although regret_state is done (joint)");
     }
     for (const auto& name : e.factor_names) {
       const std::string& level = r.factors.at(name);
-      if (level.empty()) throw InputError(at + ", column " + name + ": expected a level of factor " + name + ", got an empty field");
+      if (level.empty())
+        throw InputError(at + ", column " + name + ": expected a level of factor " + name + ", got an empty field");
       auto f = first_row.find(r.participant);
       if (f != first_row.end() && f->second->factors.at(name) != level)
-        throw InputError(at + ", column " + name + ": participant \"" + r.participant + "\" has " + name + " = \"" + level +
-                         "\" here but \"" + f->second->factors.at(name) + "\" in " + f->second->row +
+        throw InputError(at + ", column " + name + ": participant \"" + r.participant + "\" has " + name + " = \"" +
+                         level + "\" here but \"" + f->second->factors.at(name) + "\" in " + f->second->row +
                          " (a between-subject factor is one level per participant)");
     }
     first_row.emplace(r.participant, &r);
@@ -145,11 +149,31 @@ std::string read_text(const std::string& path) { return read_text_file(path, "a 
 }  // namespace
 
 const std::vector<std::string>& studio_export_columns() {
-  static const std::vector<std::string> columns{
-      "study", "participant", "participant_index", "stage", "condition", "position", "started_at", "submitted_at",
-      "total_seconds", "unattributed_seconds", "runs_total", "slider_events", "reversals_total", "regret_state",
-      "regret_nominal", "regret_augmented", "regret_risk_averse", "sampler_status", "q1", "q2", "q3", "q4", "q5", "q6",
-      "proxies"};
+  static const std::vector<std::string> columns{"study",
+                                                "participant",
+                                                "participant_index",
+                                                "stage",
+                                                "condition",
+                                                "position",
+                                                "started_at",
+                                                "submitted_at",
+                                                "total_seconds",
+                                                "unattributed_seconds",
+                                                "runs_total",
+                                                "slider_events",
+                                                "reversals_total",
+                                                "regret_state",
+                                                "regret_nominal",
+                                                "regret_augmented",
+                                                "regret_risk_averse",
+                                                "sampler_status",
+                                                "q1",
+                                                "q2",
+                                                "q3",
+                                                "q4",
+                                                "q5",
+                                                "q6",
+                                                "proxies"};
   return columns;
 }
 
@@ -220,7 +244,8 @@ StudyExport parse_study_csv(const std::string& text, const std::string& where) {
       q[i] = static_cast<int>(*v);
       ++answered;
     }
-    if (answered == 6) rec.likert = q;
+    if (answered == 6)
+      rec.likert = q;
     else if (answered > 0)
       for (int i = 0; i < 6; ++i)
         if (cell(kLikert[i]).empty())
@@ -241,10 +266,26 @@ StudyExport parse_study_json(const json& doc, const std::string& where) {
     throw InputError(where + ": format: expected \"ird.study_export\"");
   if (!doc.contains("rows")) throw InputError(where + ": rows: missing (expected an array of export rows)");
   const json& rows = require_array(doc["rows"], where + ": rows");
-  static const std::set<std::string> known{"study", "participant", "participant_index", "stage", "condition", "position",
-                                           "started_at", "submitted_at", "total_seconds", "seconds",
-                                           "unattributed_seconds", "runs_total", "runs", "slider_events",
-                                           "reversals_total", "reversals", "regret", "likert", "proxies", "comment"};
+  static const std::set<std::string> known{"study",
+                                           "participant",
+                                           "participant_index",
+                                           "stage",
+                                           "condition",
+                                           "position",
+                                           "started_at",
+                                           "submitted_at",
+                                           "total_seconds",
+                                           "seconds",
+                                           "unattributed_seconds",
+                                           "runs_total",
+                                           "runs",
+                                           "slider_events",
+                                           "reversals_total",
+                                           "reversals",
+                                           "regret",
+                                           "likert",
+                                           "proxies",
+                                           "comment"};
   // Factors: the fields beyond the studio's, in order of first appearance.
   for (const json& row : rows)
     if (row.is_object())
@@ -278,7 +319,8 @@ StudyExport parse_study_json(const json& doc, const std::string& where) {
     const json& regret = j["regret"];
     if (!regret.is_null()) {
       if (!regret.is_object()) throw InputError(at + ".regret: expected an object or null");
-      if (!regret.contains("state") || !regret["state"].is_string()) throw InputError(at + ".regret.state: expected a string");
+      if (!regret.contains("state") || !regret["state"].is_string())
+        throw InputError(at + ".regret.state: expected a string");
       rec.regret_state = regret["state"].get<std::string>();
       auto field = [&](const char* key) {
         return regret.contains(key) ? number(regret[key], at + ".regret." + key) : std::nullopt;
@@ -305,9 +347,12 @@ StudyExport parse_study_json(const json& doc, const std::string& where) {
       std::string level;
       if (j.contains(f)) {
         const json& v = j[f];
-        if (v.is_string()) level = v.get<std::string>();
-        else if (v.is_number()) level = v.dump();
-        else if (!v.is_null()) throw InputError(at + "." + f + ": expected a factor level (a string or a number)");
+        if (v.is_string())
+          level = v.get<std::string>();
+        else if (v.is_number())
+          level = v.dump();
+        else if (!v.is_null())
+          throw InputError(at + "." + f + ": expected a factor level (a string or a number)");
       }
       rec.factors[f] = level;
     }

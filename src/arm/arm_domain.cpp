@@ -28,7 +28,8 @@ ArmTrajectory::ArmTrajectory(std::vector<Config> waypoints, const JacoKinematics
   }
   // Key: the angles' bytes; trajectories from the deterministic planner repeat exactly.
   key_.resize(waypoints_.size() * sizeof(Config));
-  for (std::size_t t = 0; t < waypoints_.size(); ++t) std::memcpy(&key_[t * sizeof(Config)], waypoints_[t].data(), sizeof(Config));
+  for (std::size_t t = 0; t < waypoints_.size(); ++t)
+    std::memcpy(&key_[t * sizeof(Config)], waypoints_[t].data(), sizeof(Config));
 }
 
 json ArmTrajectory::to_json() const {
@@ -59,12 +60,14 @@ ArmEnvironment::ArmEnvironment(std::shared_ptr<const JacoKinematics> kin, std::s
     : kin_(std::move(kin)), spec_(std::move(spec)), scene_(std::move(scene)) {}
 
 Plan ArmEnvironment::plan(const Vector& theta, PlannerWorkspace*) const {
-  check_in_box(theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
-               "arm plan: weights");
+  check_in_box(
+      theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
+      "arm plan: weights");
   ArmPlan p = plan_trajectory(*kin_, scene_, theta, spec_->planner);
   Plan out{nullptr, Vector(p.features), PlanStatus::kLocallyOptimal, {}};
   switch (p.summary.status) {
-    case PlannerSummary::Status::kConverged: break;
+    case PlannerSummary::Status::kConverged:
+      break;
     case PlannerSummary::Status::kIterationLimit:
       out.status = PlanStatus::kNotConverged;
       out.message = "stopped at an iteration limit after " + std::to_string(p.summary.iterations) +
@@ -129,7 +132,8 @@ std::shared_ptr<const Trajectory> ArmEnvironment::parse_trajectory(const json& j
   if (static_cast<int>(w.size()) != spec_->planner.waypoints)
     throw InputError(r.path("waypoints") + ": expected " + std::to_string(spec_->planner.waypoints) + " waypoints");
   std::vector<Config> qs;
-  for (std::size_t t = 0; t < w.size(); ++t) qs.push_back(require_vector(w[t], r.path("waypoints") + "[" + std::to_string(t) + "]", kDof));
+  for (std::size_t t = 0; t < w.size(); ++t)
+    qs.push_back(require_vector(w[t], r.path("waypoints") + "[" + std::to_string(t) + "]", kDof));
   return std::make_shared<ArmTrajectory>(std::move(qs), *kin_, summary);
 }
 

@@ -32,8 +32,10 @@ void BlockQp::validate() const {
     const Row& row = rows[r];
     if (row.block < 0 || row.block >= nb) fail("rows[" + std::to_string(r) + "].block: out of range");
     if (row.spans_next && row.block + 1 >= nb) fail("rows[" + std::to_string(r) + "].spans_next: no next block");
-    if (!row.a.allFinite() || !row.next.allFinite() || !std::isfinite(row.b)) fail("rows[" + std::to_string(r) + "]: expected finite a and b");
-    if (!(row.penalty > 0) || !std::isfinite(row.penalty)) fail("rows[" + std::to_string(r) + "].penalty: expected > 0");
+    if (!row.a.allFinite() || !row.next.allFinite() || !std::isfinite(row.b))
+      fail("rows[" + std::to_string(r) + "]: expected finite a and b");
+    if (!(row.penalty > 0) || !std::isfinite(row.penalty))
+      fail("rows[" + std::to_string(r) + "].penalty: expected > 0");
   }
 }
 
@@ -74,9 +76,12 @@ bool BlockQpOptions::IsValid(std::string* error) const {
 
 const char* BlockQpSummary::status_name(Status s) {
   switch (s) {
-    case Status::kSolved: return "solved";
-    case Status::kIterationLimit: return "iteration_limit";
-    case Status::kNumericalFailure: return "numerical_failure";
+    case Status::kSolved:
+      return "solved";
+    case Status::kIterationLimit:
+      return "iteration_limit";
+    case Status::kNumericalFailure:
+      return "numerical_failure";
   }
   return "?";
 }
@@ -156,8 +161,10 @@ BlockQpSummary BlockQpSolver::solve(const BlockQp& qp, Vector& x_out, Vector* ro
   // satisfy the rows, every inequality slack at least a fraction of the box and unit duals
   // (half the penalty for the rows and their slacks, so the s part is dual feasible).
   x_.resize(n);
-  if (x_out.size() == n && x_out.allFinite()) x_ = x_out.cwiseMax(qp.lower).cwiseMin(qp.upper);
-  else x_ = 0.5 * (qp.lower + qp.upper);
+  if (x_out.size() == n && x_out.allFinite())
+    x_ = x_out.cwiseMax(qp.lower).cwiseMin(qp.upper);
+  else
+    x_ = 0.5 * (qp.lower + qp.upper);
   s_.resize(m);
   for (int r = 0; r < m; ++r) s_[r] = std::max(0.0, rows[r].b - rows[r].dot(x_));
   w_.resize(K);
@@ -191,8 +198,7 @@ BlockQpSummary BlockQpSolver::solve(const BlockQp& qp, Vector& x_out, Vector* ro
     }
     back_solve(dx_);
     ds_.resize(m);
-    for (int r = 0; r < m; ++r)
-      ds_[r] = (rhs_s_[r] - d_[r] * rows[r].dot(dx_)) / (d_[r] + d_[m + r]);
+    for (int r = 0; r < m; ++r) ds_[r] = (rhs_s_[r] - d_[r] * rows[r].dot(dx_)) / (d_[r] + d_[m + r]);
     // Δw = G Δv + r_p, Δy = −W⁻¹ (r_c + Y Δw).
     for (int r = 0; r < m; ++r) dw[r] = rows[r].dot(dx_) + ds_[r];
     dw.segment(m, m) = ds_;

@@ -49,7 +49,8 @@ class QpTnlp : public detail::CountingTnlp {
   }
   bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
                           bool, Ipopt::Number*) override {
-    for (int i = 0; i < n_; ++i) x[i] = x0_.size() == n_ ? std::clamp(x0_[i], qp_.lower[i], qp_.upper[i]) : 0.5 * (qp_.lower[i] + qp_.upper[i]);
+    for (int i = 0; i < n_; ++i)
+      x[i] = x0_.size() == n_ ? std::clamp(x0_[i], qp_.lower[i], qp_.upper[i]) : 0.5 * (qp_.lower[i] + qp_.upper[i]);
     for (int r = 0; r < m_; ++r) {
       const auto& row = qp_.rows[r];
       const double lin = row.dot(Eigen::Map<const Vector>(x, n_));
@@ -81,15 +82,21 @@ class QpTnlp : public detail::CountingTnlp {
     for (int r = 0, k = 0; r < m_; ++r) {
       const auto& rr = qp_.rows[r];
       for (int j = 0; j < kDof; ++j, ++k) {
-        if (row) row[k] = r, col[k] = rr.block * kDof + j;
-        else v[k] = rr.a[j];
+        if (row)
+          row[k] = r, col[k] = rr.block * kDof + j;
+        else
+          v[k] = rr.a[j];
       }
       for (int j = 0; rr.spans_next && j < kDof; ++j, ++k) {
-        if (row) row[k] = r, col[k] = (rr.block + 1) * kDof + j;
-        else v[k] = rr.next[j];
+        if (row)
+          row[k] = r, col[k] = (rr.block + 1) * kDof + j;
+        else
+          v[k] = rr.next[j];
       }
-      if (row) row[k] = r, col[k] = n_ + r;
-      else v[k] = 1.0;
+      if (row)
+        row[k] = r, col[k] = n_ + r;
+      else
+        v[k] = 1.0;
       ++k;
     }
     return true;
@@ -100,21 +107,25 @@ class QpTnlp : public detail::CountingTnlp {
     for (int b = 0; b < qp_.blocks(); ++b) {
       for (int i = 0; i < kDof; ++i)
         for (int j = 0; j <= i; ++j, ++k) {
-          if (row) row[k] = b * kDof + i, col[k] = b * kDof + j;
-          else v[k] = factor * qp_.diagonal[b](i, j);
+          if (row)
+            row[k] = b * kDof + i, col[k] = b * kDof + j;
+          else
+            v[k] = factor * qp_.diagonal[b](i, j);
         }
       if (b + 1 < qp_.blocks())
         for (int i = 0; i < kDof; ++i)
           for (int j = 0; j < kDof; ++j, ++k) {
-            if (row) row[k] = (b + 1) * kDof + i, col[k] = b * kDof + j;
-            else v[k] = factor * qp_.below[b](i, j);
+            if (row)
+              row[k] = (b + 1) * kDof + i, col[k] = b * kDof + j;
+            else
+              v[k] = factor * qp_.below[b](i, j);
           }
     }
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn s, Ipopt::Index, const Ipopt::Number* z, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number* lambda,
+                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     status = s;
     multipliers = Eigen::Map<const Vector>(lambda, m_);
     solution = Eigen::Map<const Vector>(z, n_);
@@ -150,7 +161,10 @@ BlockQpSummary solve_block_qp_ipopt(const BlockQp& qp, Vector& x, double toleran
                    : BlockQpSummary::Status::kIterationLimit;
   if (nlp->solution.size() == qp.blocks() * kDof) x = nlp->solution.cwiseMax(qp.lower).cwiseMin(qp.upper);
   // Ipopt's Lagrangian is f + λᵀg, so a row pressing on its lower bound has λ ≤ 0.
-  if (row_multipliers) *row_multipliers = nlp->multipliers.size() == static_cast<Eigen::Index>(qp.rows.size()) ? Vector((-nlp->multipliers).cwiseMax(0.0)) : Vector::Zero(static_cast<Eigen::Index>(qp.rows.size()));
+  if (row_multipliers)
+    *row_multipliers = nlp->multipliers.size() == static_cast<Eigen::Index>(qp.rows.size())
+                           ? Vector((-nlp->multipliers).cwiseMax(0.0))
+                           : Vector::Zero(static_cast<Eigen::Index>(qp.rows.size()));
   sum.objective = qp.objective(x);
   return sum;
 }

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace ird::arm {
 
 namespace {
@@ -45,9 +44,12 @@ std::string check_label(const CollisionCheck& c) {
   };
   static const char* objects[] = {"the table", "the vase", "the person's head", "the person's torso"};
   switch (c.kind) {
-    case CollisionCheck::Kind::kObject: return link(c.capsule) + " and " + objects[c.other];
-    case CollisionCheck::Kind::kBase: return link(c.capsule) + " and the robot's base";
-    case CollisionCheck::Kind::kSelf: return link(c.capsule) + " and " + link(c.other);
+    case CollisionCheck::Kind::kObject:
+      return link(c.capsule) + " and " + objects[c.other];
+    case CollisionCheck::Kind::kBase:
+      return link(c.capsule) + " and the robot's base";
+    case CollisionCheck::Kind::kSelf:
+      return link(c.capsule) + " and " + link(c.other);
   }
   return "?";
 }
@@ -74,13 +76,18 @@ double check_lower_bound(const JacoKinematics& kin, const KinematicsData& data, 
           const Vec3 q = (m - scene.table.center).cwiseAbs() - scene.table.half_extent;
           return ((q.array() > 0.0).any() ? distance(m, scene.table) : q.maxCoeff()) - reach;
         }
-        case kVase: return distance_to_segment(m, scene.vase.a, scene.vase.b) - scene.vase.radius - reach;
-        case kHead: return (m - scene.head.center).norm() - scene.head.radius - reach;
-        case kTorso: return distance_to_segment(m, scene.torso.a, scene.torso.b) - scene.torso.radius - reach;
-        case kNumObjects: break;
+        case kVase:
+          return distance_to_segment(m, scene.vase.a, scene.vase.b) - scene.vase.radius - reach;
+        case kHead:
+          return (m - scene.head.center).norm() - scene.head.radius - reach;
+        case kTorso:
+          return distance_to_segment(m, scene.torso.a, scene.torso.b) - scene.torso.radius - reach;
+        case kNumObjects:
+          break;
       }
       break;
-    case CollisionCheck::Kind::kBase: return distance_to_segment(m, kBaseAxisBottom, kBaseAxisTop) - kBaseBodyRadius - reach;
+    case CollisionCheck::Kind::kBase:
+      return distance_to_segment(m, kBaseAxisBottom, kBaseAxisTop) - kBaseBodyRadius - reach;
     case CollisionCheck::Kind::kSelf: {
       const LinkCapsule& o = kin.capsules()[check.other];
       const Eigen::Isometry3d& g = data.frame[o.frame];
@@ -102,7 +109,9 @@ double check_clearance(const JacoKinematics& kin, const KinematicsData& data, co
     case CollisionCheck::Kind::kObject:
       d = clearance(a, b, cap.radius, scene, static_cast<Object>(check.other), &on_link, &on_other);
       break;
-    case CollisionCheck::Kind::kBase: d = base_clearance(a, b, cap.radius, &on_link, &on_other); break;
+    case CollisionCheck::Kind::kBase:
+      d = base_clearance(a, b, cap.radius, &on_link, &on_other);
+      break;
     case CollisionCheck::Kind::kSelf: {
       const LinkCapsule& o = kin.capsules()[check.other];
       const Eigen::Isometry3d& g = data.frame[o.frame];

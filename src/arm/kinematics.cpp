@@ -21,14 +21,14 @@ struct UrdfOrigin {
 
 /// Joint origins 1..7 (parent to child) and the end-effector mount on link 7.
 constexpr std::array<UrdfOrigin, kDof + 1> kOrigins = {{
-    {0, 0, 0.15675, 0, kPi, 0},                // joint 1: base → link 1
-    {0, 0.0016, -0.11875, -kPi / 2, 0, kPi},   // joint 2: link 1 → link 2
-    {0, -0.205, 0, -kPi / 2, 0, 0},            // joint 3: link 2 → link 3
-    {0, 0, -0.205, kPi / 2, 0, kPi},           // joint 4: link 3 → link 4
-    {0, 0.2073, -0.0114, -kPi / 2, 0, kPi},    // joint 5: link 4 → link 5
-    {0, 0, -0.10375, kPi / 2, 0, kPi},         // joint 6: link 5 → link 6
-    {0, 0.10375, 0, -kPi / 2, 0, kPi},         // joint 7: link 6 → link 7
-    {0, 0, -0.16, kPi, 0, kPi / 2},            // end effector, fixed to link 7
+    {0, 0, 0.15675, 0, kPi, 0},               // joint 1: base → link 1
+    {0, 0.0016, -0.11875, -kPi / 2, 0, kPi},  // joint 2: link 1 → link 2
+    {0, -0.205, 0, -kPi / 2, 0, 0},           // joint 3: link 2 → link 3
+    {0, 0, -0.205, kPi / 2, 0, kPi},          // joint 4: link 3 → link 4
+    {0, 0.2073, -0.0114, -kPi / 2, 0, kPi},   // joint 5: link 4 → link 5
+    {0, 0, -0.10375, kPi / 2, 0, kPi},        // joint 6: link 5 → link 6
+    {0, 0.10375, 0, -kPi / 2, 0, kPi},        // joint 7: link 6 → link 7
+    {0, 0, -0.16, kPi, 0, kPi / 2},           // end effector, fixed to link 7
 }};
 
 /// Capsule radii (m) of the segments of frames 1..7, then of the hand.

@@ -34,9 +34,12 @@ bool PlannerOptions::IsValid(std::string* error) const {
 
 const char* PlannerSummary::status_name(Status s) {
   switch (s) {
-    case Status::kConverged: return "converged";
-    case Status::kIterationLimit: return "iteration_limit";
-    case Status::kInfeasible: return "infeasible";
+    case Status::kConverged:
+      return "converged";
+    case Status::kIterationLimit:
+      return "iteration_limit";
+    case Status::kInfeasible:
+      return "infeasible";
   }
   return "?";
 }
@@ -49,13 +52,13 @@ using Eigen::VectorXd;
 // Interior waypoints 1..T−2 are the variables x (7 per waypoint); constraint rows are
 // (interior waypoint, object) pairs, each the smallest clearance over the arm's capsules.
 struct Evaluation {
-  double smooth = 0;         // Σ |q_{t+1} − q_t|²
-  FeatureVec phi;            // Σ_t φ(q_t)
-  double reward = 0;         // θ·φ
-  VectorXd reward_grad;      // d(θ·φ)/dx
-  VectorXd clearance;        // per row
+  double smooth = 0;                                                            // Σ |q_{t+1} − q_t|²
+  FeatureVec phi;                                                               // Σ_t φ(q_t)
+  double reward = 0;                                                            // θ·φ
+  VectorXd reward_grad;                                                         // d(θ·φ)/dx
+  VectorXd clearance;                                                           // per row
   Eigen::Matrix<double, Eigen::Dynamic, kDof, Eigen::RowMajor> clearance_grad;  // d clearance / d q_t
-  double violation_sum = 0;  // Σ max(0, margin − clearance)
+  double violation_sum = 0;                                                     // Σ max(0, margin − clearance)
   double max_violation = 0;
 };
 
@@ -147,24 +150,31 @@ class Problem {
 // minimiser is unique). Only rows closer than margin + check_distance enter a subproblem
 // (TrajOpt's d_check); the merit counts every row.
 struct PairEvaluation {
-  double smooth = 0;                // Σ |q_{t+1} − q_t|²
-  FeatureVec phi;                   // Σ_t φ(q_t)
-  double reward = 0;                // θ·φ
-  VectorXd reward_grad;             // d(θ·φ)/dx
-  std::vector<Block> reward_curv;   // per interior waypoint: PSD part of the Lagrangian's curvature
-  std::vector<double> clearance;    // per row (segment · checks + check): smallest over the sub-steps
-  std::vector<int> where;           // per row: the minimising sub-step j (0..K)
+  double smooth = 0;                   // Σ |q_{t+1} − q_t|²
+  FeatureVec phi;                      // Σ_t φ(q_t)
+  double reward = 0;                   // θ·φ
+  VectorXd reward_grad;                // d(θ·φ)/dx
+  std::vector<Block> reward_curv;      // per interior waypoint: PSD part of the Lagrangian's curvature
+  std::vector<double> clearance;       // per row (segment · checks + check): smallest over the sub-steps
+  std::vector<int> where;              // per row: the minimising sub-step j (0..K)
   std::vector<Config> clearance_grad;  // per row within the check distance: ∇_q clearance at q(s*)
-  double violation_sum = 0;         // Σ over rows of max(0, target − clearance)
+  double violation_sum = 0;            // Σ over rows of max(0, target − clearance)
   double max_violation = 0;
-  int worst_row = -1;               // the row of max_violation
+  int worst_row = -1;  // the row of max_violation
 };
 
 class ScoModel {
  public:
   ScoModel(const Problem& p, const JacoKinematics& kin, const Scene& scene, const Vector& theta)
-      : p_(p), kin_(kin), scene_(scene), theta_(theta), o_(p.options()), interior_(p.options().waypoints - 2),
-        checks_(collision_checks()), C_(static_cast<int>(checks_.size())), K_(p.options().collision_substeps) {
+      : p_(p),
+        kin_(kin),
+        scene_(scene),
+        theta_(theta),
+        o_(p.options()),
+        interior_(p.options().waypoints - 2),
+        checks_(collision_checks()),
+        C_(static_cast<int>(checks_.size())),
+        K_(p.options().collision_substeps) {
     // The fixed endpoints' own clearances: rows of the first and last segment ask no more than
     // the endpoint has (a scene's start may be nearer an object than the margin).
     KinematicsData d;
@@ -224,7 +234,8 @@ class ScoModel {
       for (int c = 0; c < C_; ++c) {
         double& d = sample_clear_[static_cast<std::size_t>(u) * C_ + c];
         d = check_lower_bound(kin_, samples_[u], scene_, checks_[c]);
-        if (d < o_.margin + o_.check_distance) d = check_clearance(kin_, samples_[u], scene_, checks_[c], nullptr, jac_);
+        if (d < o_.margin + o_.check_distance)
+          d = check_clearance(kin_, samples_[u], scene_, checks_[c], nullptr, jac_);
       }
     }
     const std::size_t R = static_cast<std::size_t>(S) * C_;
@@ -264,9 +275,12 @@ class ScoModel {
       if (multipliers)
         for (int c = 0; c < C_; ++c) {
           double lambda = 0;
-          const std::size_t before = static_cast<std::size_t>(t - 1) * C_ + c, after = static_cast<std::size_t>(t) * C_ + c;
-          if (e.where[before] == K_ && e.clearance[before] < o_.margin + o_.check_distance) lambda += (*multipliers)[before];
-          if (e.where[after] == 0 && e.clearance[after] < o_.margin + o_.check_distance) lambda += (*multipliers)[after];
+          const std::size_t before = static_cast<std::size_t>(t - 1) * C_ + c,
+                            after = static_cast<std::size_t>(t) * C_ + c;
+          if (e.where[before] == K_ && e.clearance[before] < o_.margin + o_.check_distance)
+            lambda += (*multipliers)[before];
+          if (e.where[after] == 0 && e.clearance[after] < o_.margin + o_.check_distance)
+            lambda += (*multipliers)[after];
           if (lambda > 0) active_.emplace_back(c, lambda);
         }
       Config lagrangian_grad = -grad;
@@ -292,7 +306,8 @@ class ScoModel {
       }
       hess = 0.5 * (hess + hess.transpose()).eval();
       eig_.computeDirect(hess);
-      e.reward_curv[a] = eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(0.0).asDiagonal() * eig_.eigenvectors().transpose();
+      e.reward_curv[a] =
+          eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(0.0).asDiagonal() * eig_.eigenvectors().transpose();
     }
   }
 
@@ -346,7 +361,8 @@ class ScoModel {
   std::size_t row_pair(std::size_t r) const { return rows_pair_[r]; }
 
   // The rows' multipliers of the subproblem last built, spread over all rows (0 elsewhere).
-  void multipliers(const BlockQp& qp, const VectorXd& row_y, const PairEvaluation& e, std::vector<double>& pair_y) const {
+  void multipliers(const BlockQp& qp, const VectorXd& row_y, const PairEvaluation& e,
+                   std::vector<double>& pair_y) const {
     pair_y.assign(e.clearance.size(), 0.0);
     for (std::size_t r = 0; r < qp.rows.size() && static_cast<Eigen::Index>(r) < row_y.size(); ++r)
       pair_y[rows_pair_[r]] = row_y[static_cast<Eigen::Index>(r)];
@@ -372,12 +388,12 @@ class ScoModel {
   mutable std::vector<std::size_t> rows_pair_;  // row of each QP row of the last build
 };
 
-
 #if IRD_HAVE_IPOPT
 // The whole problem for Ipopt: min c_s S(x) − θ·φ(x) s.t. clearance rows ≥ margin, limits.
 class WholeProblem : public detail::CountingTnlp {
  public:
-  WholeProblem(Problem& p, const JacoKinematics& kin, const VectorXd& x0) : p_(p), kin_(kin), x0_(x0), n_(p.num_vars()), m_(p.num_rows()) {}
+  WholeProblem(Problem& p, const JacoKinematics& kin, const VectorXd& x0)
+      : p_(p), kin_(kin), x0_(x0), n_(p.num_vars()), m_(p.num_rows()) {}
   VectorXd solution;
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
 
@@ -394,7 +410,8 @@ class WholeProblem : public detail::CountingTnlp {
   }
   bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
                           bool, Ipopt::Number*) override {
-    for (int i = 0; i < n_; ++i) x[i] = std::clamp(x0_[i], kin_.limits().lower[i % kDof], kin_.limits().upper[i % kDof]);
+    for (int i = 0; i < n_; ++i)
+      x[i] = std::clamp(x0_[i], kin_.limits().lower[i % kDof], kin_.limits().upper[i % kDof]);
     return true;
   }
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& f) override {
@@ -459,7 +476,7 @@ class WholeProblem : public detail::CountingTnlp {
 
 struct Attempt {
   VectorXd x;
-  Evaluation eval;       // features and smoothness at the waypoints
+  Evaluation eval;           // features and smoothness at the waypoints
   double max_violation = 0;  // of the swept constraints (ScoModel), for either method
   int worst_row = -1;
   // The dense check (kDenseSubsteps), run where the swept constraints hold.
@@ -621,7 +638,8 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
       out.summary.status = PlannerSummary::Status::kInfeasible;
       out.summary.message = "the straight segment from start to goal collides";
     }
-    out.summary.objective = options.smoothness_weight * (scene.goal - scene.start).squaredNorm() - theta.dot(Vector(out.features));
+    out.summary.objective =
+        options.smoothness_weight * (scene.goal - scene.start).squaredNorm() - theta.dot(Vector(out.features));
     return out;
   }
   // Initial trajectory: the straight line in joint space; restarts perturb its interior.
@@ -644,7 +662,10 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
     problem.evaluate(line, true, e0);
     const int N = T - 2;
     Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(N, N);
-    for (int i = 0; i < N; ++i) { Hs(i, i) = 4 * options.smoothness_weight; if (i + 1 < N) Hs(i, i + 1) = Hs(i + 1, i) = -2 * options.smoothness_weight; }
+    for (int i = 0; i < N; ++i) {
+      Hs(i, i) = 4 * options.smoothness_weight;
+      if (i + 1 < N) Hs(i, i + 1) = Hs(i + 1, i) = -2 * options.smoothness_weight;
+    }
     Eigen::MatrixXd G(N, kDof);
     for (int i = 0; i < N; ++i) G.row(i) = e0.reward_grad.segment<kDof>(i * kDof).transpose();
     Eigen::MatrixXd D = Hs.llt().solve(G);
@@ -677,7 +698,7 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
         x0[i] = std::clamp(x0[i] + noise(rng), kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
     }
     Attempt a = options.method == PlannerOptions::Method::kNlp ? optimise_nlp(problem, kin, x0)
-                                                                 : optimise_sco(problem, model, x0, solver);
+                                                               : optimise_sco(problem, model, x0, solver);
     out.summary.iterations += a.iterations;
     // Every method is judged by the swept constraints (the nlp method optimises waypoints only)
     // and, where those hold, by the dense check.
@@ -692,8 +713,10 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
       a.clearance = a.dense.clearance;
     }
     // What ran, not what was asked: restarts and rescue starts, exploration starts.
-    if (r >= planned || (r > 0 && r <= options.restarts)) ++out.summary.restarts_run;
-    else if (r > options.restarts && r < total_starts) ++out.summary.exploration_starts_run;
+    if (r >= planned || (r > 0 && r <= options.restarts))
+      ++out.summary.restarts_run;
+    else if (r > options.restarts && r < total_starts)
+      ++out.summary.exploration_starts_run;
     // Keep the best: feasible before infeasible, then the lower objective.
     auto key = [&](const Attempt& t) {
       return std::make_pair(!feasible(t), options.smoothness_weight * t.eval.smooth - t.eval.reward);
@@ -712,9 +735,9 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   if (best.max_violation > options.constraint_tolerance) {
     const int c = best.worst_row % model.checks(), t = best.worst_row / model.checks();
     out.summary.status = PlannerSummary::Status::kInfeasible;
-    out.summary.message = "clearance still violated after the penalty iterations: " +
-                          check_label(model.check(c)) + " between waypoints " + std::to_string(t) + " and " +
-                          std::to_string(t + 1) + " (" + std::to_string(best.max_violation) + " m short of the margin)";
+    out.summary.message = "clearance still violated after the penalty iterations: " + check_label(model.check(c)) +
+                          " between waypoints " + std::to_string(t) + " and " + std::to_string(t + 1) + " (" +
+                          std::to_string(best.max_violation) + " m short of the margin)";
   } else if (dense.clearance < 0) {
     out.summary.status = PlannerSummary::Status::kInfeasible;
     out.summary.message = "collision between sub-steps: " + check_label(collision_checks()[dense.check]) +
@@ -739,7 +762,8 @@ FeatureVec trajectory_features(const JacoKinematics& kin, const Scene& scene, co
   return total;
 }
 
-double min_clearance(const JacoKinematics& kin, const Scene& scene, const std::vector<Config>& waypoints, Object* which) {
+double min_clearance(const JacoKinematics& kin, const Scene& scene, const std::vector<Config>& waypoints,
+                     Object* which) {
   KinematicsData data;
   double best = std::numeric_limits<double>::infinity();
   for (const Config& q : waypoints) {

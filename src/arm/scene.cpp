@@ -40,8 +40,7 @@ double signed_box_distance(const Vec3& p, const AlignedBox& box, Vec3* witness) 
 
 // Closest points of segments p1–q1 and p2–q2 (Ericson, Real-Time Collision Detection, 5.1.9):
 // the clamped solution, with degenerate (point) and parallel segments handled.
-void closest_points_segments(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2, Vec3& c1,
-                             Vec3& c2) {
+void closest_points_segments(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2, Vec3& c1, Vec3& c2) {
   constexpr double kEps = 1e-14;
   const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
@@ -102,8 +101,7 @@ double distance(const Vec3& p, const Capsule& c, Vec3* nearest) {
   return d - c.radius;
 }
 
-double clearance(const Vec3& a, const Vec3& b, double r, const Scene& s, Object o, Vec3* on_link,
-                 Vec3* on_object) {
+double clearance(const Vec3& a, const Vec3& b, double r, const Scene& s, Object o, Vec3* on_link, Vec3* on_object) {
   Vec3 link_point, object_point;
   double d = 0.0;
   switch (o) {
@@ -124,8 +122,8 @@ double clearance(const Vec3& a, const Vec3& b, double r, const Scene& s, Object 
       }
       // Signed distance from a point of the segment to the box is convex along the segment.
       const Vec3 ab = b - a;
-      const double t = detail::minimise_convex(
-          [&](double x) { return signed_box_distance(a + x * ab, s.table, nullptr); });
+      const double t =
+          detail::minimise_convex([&](double x) { return signed_box_distance(a + x * ab, s.table, nullptr); });
       link_point = a + t * ab;
       d = signed_box_distance(link_point, s.table, &object_point) - r;
       break;

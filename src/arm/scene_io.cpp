@@ -22,9 +22,7 @@ constexpr double kPi = std::numbers::pi;
 
 // Uniform double in [lo, hi) from the generator's raw bits: the same sequence on every
 // standard library (std::uniform_real_distribution is implementation-defined).
-double uniform(Rng& rng, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 std::string fmt(double x) {
   std::ostringstream os;
@@ -37,22 +35,32 @@ std::string fmt(const Vec3& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + "
 // Field of an object in the JSON format, for messages.
 const char* object_field(Object o) {
   switch (o) {
-    case kTable: return "table";
-    case kVase: return "vase";
-    case kHead: return "person.head";
-    case kTorso: return "person.torso";
-    case kNumObjects: break;
+    case kTable:
+      return "table";
+    case kVase:
+      return "vase";
+    case kHead:
+      return "person.head";
+    case kTorso:
+      return "person.torso";
+    case kNumObjects:
+      break;
   }
   return "?";
 }
 
 const char* object_label(Object o) {
   switch (o) {
-    case kTable: return "the table";
-    case kVase: return "the vase";
-    case kHead: return "the person's head";
-    case kTorso: return "the person's torso";
-    case kNumObjects: break;
+    case kTable:
+      return "the table";
+    case kVase:
+      return "the vase";
+    case kHead:
+      return "the person's head";
+    case kTorso:
+      return "the person's torso";
+    case kNumObjects:
+      break;
   }
   return "?";
 }
@@ -106,10 +114,14 @@ struct Problem {
 // The first object that reaches into the robot's base.
 std::optional<Problem> base_problem(const Scene& s) {
   Object bad = kNumObjects;
-  if (box_enters_base(s.table)) bad = kTable;
-  else if (segment_base_distance(s.vase.a, s.vase.b) < s.vase.radius) bad = kVase;
-  else if (base_distance(s.head.center) < s.head.radius) bad = kHead;
-  else if (segment_base_distance(s.torso.a, s.torso.b) < s.torso.radius) bad = kTorso;
+  if (box_enters_base(s.table))
+    bad = kTable;
+  else if (segment_base_distance(s.vase.a, s.vase.b) < s.vase.radius)
+    bad = kVase;
+  else if (base_distance(s.head.center) < s.head.radius)
+    bad = kHead;
+  else if (segment_base_distance(s.torso.a, s.torso.b) < s.torso.radius)
+    bad = kTorso;
   if (bad == kNumObjects) return std::nullopt;
   std::ostringstream os;
   os << "reaches into the robot's base (a keep-out cylinder of radius " << kBaseRadius
@@ -124,18 +136,18 @@ std::optional<Problem> config_problem(const JacoKinematics& kin, const Scene& s,
   const JointLimits& lim = kin.limits();
   for (int j = 0; j < kDof; ++j)
     if (q[j] < lim.lower[j] || q[j] > lim.upper[j])
-      return Problem{field + "[" + std::to_string(j) + "]",
-                     "joint " + std::to_string(j + 1) + " at " + fmt(q[j]) + " rad is outside its limits [" +
-                         fmt(lim.lower[j]) + ", " + fmt(lim.upper[j]) + "] rad"};
+      return Problem{field + "[" + std::to_string(j) + "]", "joint " + std::to_string(j + 1) + " at " + fmt(q[j]) +
+                                                                " rad is outside its limits [" + fmt(lim.lower[j]) +
+                                                                ", " + fmt(lim.upper[j]) + "] rad"};
   // Then every link capsule against every object.
   // Then every collision check: links against objects, the robot's base and each other.
   int which = 0;
   const double c = all_checks_clearance(kin, s, q, &which);
   if (c < 0.0) {
     const CollisionCheck& k = collision_checks()[which];
-    const std::string what = k.kind == CollisionCheck::Kind::kObject
-                                 ? link_label(k.capsule) + " collides with " + object_label(static_cast<Object>(k.other))
-                                 : check_label(k) + " collide";
+    const std::string what = k.kind == CollisionCheck::Kind::kObject ? link_label(k.capsule) + " collides with " +
+                                                                           object_label(static_cast<Object>(k.other))
+                                                                     : check_label(k) + " collide";
     return Problem{field, what + " (clearance " + fmt(c) + " m)"};
   }
   return std::nullopt;
@@ -291,8 +303,8 @@ Scene parse_scene(const json& j, const std::string& where, const JacoKinematics&
     const double radius = positive(v.number("radius"), v.path("radius"));
     v.finish();
     if (height < 2.0 * radius)
-      throw InputError(v.path("height") + ": expected at least twice the radius (" + fmt(2.0 * radius) +
-                       " m), got " + fmt(height));
+      throw InputError(v.path("height") + ": expected at least twice the radius (" + fmt(2.0 * radius) + " m), got " +
+                       fmt(height));
     s.vase = Capsule{base + Vec3(0, 0, radius), base + Vec3(0, 0, height - radius), radius};
   }
 
@@ -357,10 +369,10 @@ json scene_json(const Scene& s) {
 }
 
 Scene random_scene(Rng& rng, const std::string& name, const JacoKinematics& kin) {
-  constexpr int kLayouts = 300;      // table, person and vase placements tried
-  constexpr int kTasks = 10;         // start/goal positions tried per layout
+  constexpr int kLayouts = 300;        // table, person and vase placements tried
+  constexpr int kTasks = 10;           // start/goal positions tried per layout
   constexpr double kClearance = 0.05;  // m: start and goal clearance (above the planner's margin)
-  Config upright = Config::Zero();  // joints 2, 4, 6 at π: the arm points straight up
+  Config upright = Config::Zero();     // joints 2, 4, 6 at π: the arm points straight up
   upright[1] = upright[3] = upright[5] = kPi;
 
   for (int layout = 0; layout < kLayouts; ++layout) {
@@ -383,9 +395,12 @@ Scene random_scene(Rng& rng, const std::string& name, const JacoKinematics& kin)
 
     // The table's edge facing the person stops 5 cm short of the torso.
     const double gap = torso_radius + 0.05;
-    if (std::abs(feet.x()) >= std::abs(feet.y())) x1 = std::min(x1, feet.x() - gap);
-    else if (feet.y() > 0) y1 = std::min(y1, feet.y() - gap);
-    else y0 = std::max(y0, feet.y() + gap);
+    if (std::abs(feet.x()) >= std::abs(feet.y()))
+      x1 = std::min(x1, feet.x() - gap);
+    else if (feet.y() > 0)
+      y1 = std::min(y1, feet.y() - gap);
+    else
+      y0 = std::max(y0, feet.y() + gap);
     s.table.center = Vec3((x0 + x1) / 2, (y0 + y1) / 2, z_top - kTableHeight / 2);
     s.table.half_extent = Vec3((x1 - x0) / 2, (y1 - y0) / 2, kTableHeight / 2);
 
@@ -394,8 +409,8 @@ Scene random_scene(Rng& rng, const std::string& name, const JacoKinematics& kin)
     const double vase_dist = uniform(rng, 0.35, 0.6), vase_azimuth = uniform(rng, -kPi / 2, kPi / 2);
     const Vec3 vase_base(vase_dist * std::cos(vase_azimuth), vase_dist * std::sin(vase_azimuth), z_top);
     if (!over_table(s.table, vase_base, vase_radius + 0.03)) continue;
-    s.vase = Capsule{vase_base + Vec3(0, 0, vase_radius), vase_base + Vec3(0, 0, vase_height - vase_radius),
-                     vase_radius};
+    s.vase =
+        Capsule{vase_base + Vec3(0, 0, vase_radius), vase_base + Vec3(0, 0, vase_height - vase_radius), vase_radius};
     if (base_problem(s)) continue;
 
     for (int task = 0; task < kTasks; ++task) {
@@ -427,8 +442,7 @@ Scene random_scene(Rng& rng, const std::string& name, const JacoKinematics& kin)
       return s;
     }
   }
-  throw InputError("random_scene '" + name + "': no valid scene found in " + std::to_string(kLayouts) +
-                   " layouts");
+  throw InputError("random_scene '" + name + "': no valid scene found in " + std::to_string(kLayouts) + " layouts");
 }
 
 }  // namespace ird::arm

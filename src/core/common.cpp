@@ -9,8 +9,7 @@ namespace ird {
 Vector Box::sample(Rng& rng) const {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Vector theta(lower.size());
-  for (Eigen::Index d = 0; d < theta.size(); ++d)
-    theta[d] = lower[d] + unit(rng) * (upper[d] - lower[d]);
+  for (Eigen::Index d = 0; d < theta.size(); ++d) theta[d] = lower[d] + unit(rng) * (upper[d] - lower[d]);
   return theta;
 }
 
@@ -34,8 +33,7 @@ std::uint64_t derive_seed(std::uint64_t parent, std::string_view name, std::uint
 
 void check_finite(const Vector& v, const std::string& what) {
   for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      throw InputError(what + ": entry " + std::to_string(i) + " is not a finite number");
+    if (!std::isfinite(v[i])) throw InputError(what + ": entry " + std::to_string(i) + " is not a finite number");
 }
 
 void check_in_box(const Vector& theta, const Box& box, const std::string& what) {
@@ -46,8 +44,8 @@ void check_in_box(const Vector& theta, const Box& box, const std::string& what) 
   for (Eigen::Index d = 0; d < theta.size(); ++d)
     if (theta[d] < box.lower[d] || theta[d] > box.upper[d]) {
       std::ostringstream os;
-      os << what << ": weight " << d << " = " << theta[d] << " is outside the proxy space ["
-         << box.lower[d] << ", " << box.upper[d] << "]";
+      os << what << ": weight " << d << " = " << theta[d] << " is outside the proxy space [" << box.lower[d] << ", "
+         << box.upper[d] << "]";
       throw InputError(os.str());
     }
 }

@@ -9,10 +9,14 @@ constexpr PlanStatus kStatuses[] = {PlanStatus::kOptimal, PlanStatus::kLocallyOp
 
 const char* plan_status_name(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOptimal: return "optimal";
-    case PlanStatus::kLocallyOptimal: return "locally_optimal";
-    case PlanStatus::kNotConverged: return "not_converged";
-    case PlanStatus::kInfeasible: return "infeasible";
+    case PlanStatus::kOptimal:
+      return "optimal";
+    case PlanStatus::kLocallyOptimal:
+      return "locally_optimal";
+    case PlanStatus::kNotConverged:
+      return "not_converged";
+    case PlanStatus::kInfeasible:
+      return "infeasible";
   }
   return "?";
 }
@@ -26,10 +30,18 @@ PlanStatus parse_plan_status(const std::string& name, const std::string& where) 
 
 void PlanCounts::add(PlanStatus s, int n) {
   switch (s) {
-    case PlanStatus::kOptimal: optimal += n; break;
-    case PlanStatus::kLocallyOptimal: locally_optimal += n; break;
-    case PlanStatus::kNotConverged: not_converged += n; break;
-    case PlanStatus::kInfeasible: infeasible += n; break;
+    case PlanStatus::kOptimal:
+      optimal += n;
+      break;
+    case PlanStatus::kLocallyOptimal:
+      locally_optimal += n;
+      break;
+    case PlanStatus::kNotConverged:
+      not_converged += n;
+      break;
+    case PlanStatus::kInfeasible:
+      infeasible += n;
+      break;
   }
 }
 
@@ -42,7 +54,9 @@ PlanCounts& PlanCounts::operator+=(const PlanCounts& o) {
 }
 
 json PlanCounts::to_json() const {
-  return {{"optimal", optimal}, {"locally_optimal", locally_optimal}, {"not_converged", not_converged},
+  return {{"optimal", optimal},
+          {"locally_optimal", locally_optimal},
+          {"not_converged", not_converged},
           {"infeasible", infeasible}};
 }
 

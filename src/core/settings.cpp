@@ -27,12 +27,18 @@ std::string Range::expected(bool integer) const {
 
 const char* field_type_name(FieldType t) {
   switch (t) {
-    case FieldType::kInteger: return "integer";
-    case FieldType::kSeed: return "seed";
-    case FieldType::kNumber: return "number";
-    case FieldType::kBoolean: return "boolean";
-    case FieldType::kString: return "string";
-    case FieldType::kChoice: return "choice";
+    case FieldType::kInteger:
+      return "integer";
+    case FieldType::kSeed:
+      return "seed";
+    case FieldType::kNumber:
+      return "number";
+    case FieldType::kBoolean:
+      return "boolean";
+    case FieldType::kString:
+      return "string";
+    case FieldType::kChoice:
+      return "choice";
   }
   return "?";
 }

@@ -52,8 +52,8 @@ int RegretReport::reference_improved() const {
   return static_cast<int>(((reference - planned).array() > 1e-9).count());  // NaN compares false
 }
 
-RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth,
-                             const std::vector<Policy>& policies, const Execution& execution) {
+RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth, const std::vector<Policy>& policies,
+                             const Execution& execution) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   RegretReport report;
   for (const auto& p : policies) report.policies.push_back(p.name);
@@ -132,8 +132,8 @@ std::string regret_status_note(const RegretReport& r) {
   return out;
 }
 
-FeasibleSets feasible_sets(const EnvironmentSet& envs, const std::vector<ProxyTable>& tables,
-                           const Vector& truth, double epsilon) {
+FeasibleSets feasible_sets(const EnvironmentSet& envs, const std::vector<ProxyTable>& tables, const Vector& truth,
+                           double epsilon) {
   IRD_CHECK(envs.size() == tables.size(), "one table per environment");
   FeasibleSets out;
   const int m = tables.empty() ? 0 : tables[0].num_proxies();

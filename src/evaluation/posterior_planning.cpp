@@ -44,9 +44,9 @@ Plan plan_risk_averse(const Environment& env, const FeatureMatrix& draws, const 
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     if (!candidates[c].trajectory) continue;
     Vector rewards = scenarios * candidates[c].features;
-    std::pair<bool, double> key{candidates[c].feasible(),
-                                lower_quantile(std::vector<double>(rewards.data(), rewards.data() + rewards.size()),
-                                               options.quantile)};
+    std::pair<bool, double> key{
+        candidates[c].feasible(),
+        lower_quantile(std::vector<double>(rewards.data(), rewards.data() + rewards.size()), options.quantile)};
     if (key > best_key) best_key = key, best = c;
   }
   return std::move(candidates[best]);

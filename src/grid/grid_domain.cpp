@@ -31,8 +31,7 @@ Cell parse_cell(const json& j, const std::string& where) {
     return x.is_number_unsigned() ? x.get<std::uint64_t>() <= 40000
                                   : x.get<std::int64_t>() >= -40000 && x.get<std::int64_t>() <= 40000;
   };
-  if (!fits(j[0]) || !fits(j[1]))
-    throw InputError(where + ": " + j.dump() + " is outside the grid");
+  if (!fits(j[0]) || !fits(j[1])) throw InputError(where + ": " + j.dump() + " is outside the grid");
   return {j[0].get<int>(), j[1].get<int>()};
 }
 
@@ -69,21 +68,18 @@ double min_step_cost(double weight_min) {
 }  // namespace
 
 void GridSpec::validate(const std::string& where) const {
-  if (terrains.empty() || terrains.size() > 100)
-    throw InputError(where + ": terrains: expected 1 to 100 terrains");
-  if (letters.size() != terrains.size())
-    throw InputError(where + ": terrains: expected one letter per terrain");
+  if (terrains.empty() || terrains.size() > 100) throw InputError(where + ": terrains: expected 1 to 100 terrains");
+  if (letters.size() != terrains.size()) throw InputError(where + ": terrains: expected one letter per terrain");
   std::set<char> seen;
   for (std::size_t i = 0; i < letters.size(); ++i) {
     char c = letters[i];
     if (c == kWall || c == ' ' || !std::isprint(static_cast<unsigned char>(c)))
-      throw InputError(where + ": terrains[" + std::to_string(i) + "].letter: '" +
-                       std::string(1, c) + "' is reserved or unprintable");
+      throw InputError(where + ": terrains[" + std::to_string(i) + "].letter: '" + std::string(1, c) +
+                       "' is reserved or unprintable");
     if (!seen.insert(c).second)
-      throw InputError(where + ": terrains[" + std::to_string(i) + "].letter: '" +
-                       std::string(1, c) + "' is used twice");
-    if (terrains[i].empty())
-      throw InputError(where + ": terrains[" + std::to_string(i) + "].name: must not be empty");
+      throw InputError(where + ": terrains[" + std::to_string(i) + "].letter: '" + std::string(1, c) +
+                       "' is used twice");
+    if (terrains[i].empty()) throw InputError(where + ": terrains[" + std::to_string(i) + "].name: must not be empty");
   }
   if (std::set<std::string>(terrains.begin(), terrains.end()).size() != terrains.size())
     throw InputError(where + ": terrains: names must be distinct");
@@ -102,8 +98,7 @@ void GridSpec::validate(const std::string& where) const {
                      json(-min_step_cost(weight_min)).dump());
   int k = static_cast<int>(terrains.size());
   if (min_present < 1 || max_present < min_present || max_present > k)
-    throw InputError(where + ": random: expected 1 <= min_present <= max_present <= " +
-                     std::to_string(k));
+    throw InputError(where + ": random: expected 1 <= min_present <= max_present <= " + std::to_string(k));
   // Drawing costs cells × patches; 1000 keeps a 200×200 environment well under a second.
   if (patches < max_present || patches > std::min(rows * cols, 1000))
     throw InputError(where + ": random.patches: expected max_present..min(rows*cols, 1000)");
@@ -127,9 +122,8 @@ json GridPath::to_json() const {
 }
 
 // ---------------------------------------------------------------------------------------------
-GridEnvironment::GridEnvironment(std::shared_ptr<const GridSpec> spec, std::string name,
-                                 int rows, int cols, std::vector<std::int8_t> terrain,
-                                 Cell start, Cell goal, const std::string& where)
+GridEnvironment::GridEnvironment(std::shared_ptr<const GridSpec> spec, std::string name, int rows, int cols,
+                                 std::vector<std::int8_t> terrain, Cell start, Cell goal, const std::string& where)
     : spec_(std::move(spec)),
       name_(std::move(name)),
       rows_(rows),
@@ -140,9 +134,8 @@ GridEnvironment::GridEnvironment(std::shared_ptr<const GridSpec> spec, std::stri
   IRD_CHECK(static_cast<int>(terrain_.size()) == rows * cols, "terrain size");
   auto check = [&](Cell c, const char* field) {
     if (!inside(c))
-      throw InputError(where + "." + field + ": [" + std::to_string(c.row) + ", " +
-                       std::to_string(c.col) + "] is outside the " + std::to_string(rows) + "x" +
-                       std::to_string(cols) + " grid");
+      throw InputError(where + "." + field + ": [" + std::to_string(c.row) + ", " + std::to_string(c.col) +
+                       "] is outside the " + std::to_string(rows) + "x" + std::to_string(cols) + " grid");
     if (this->terrain(c) < 0) throw InputError(where + "." + field + ": lies on a wall");
   };
   check(start_, "start");
@@ -178,13 +171,13 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
   // Validate without building temporaries: this is the hot path of every proxy table.
   const GridSpec& spec = env.spec();
   if (theta.size() != static_cast<Eigen::Index>(spec.terrains.size()))
-    throw InputError("grid plan: weights: expected " + std::to_string(spec.terrains.size()) +
-                     " weights, got " + std::to_string(theta.size()));
+    throw InputError("grid plan: weights: expected " + std::to_string(spec.terrains.size()) + " weights, got " +
+                     std::to_string(theta.size()));
   for (Eigen::Index d = 0; d < theta.size(); ++d)
     if (!(theta[d] >= spec.weight_min && theta[d] <= spec.weight_max))
-      check_in_box(theta, Box{Vector::Constant(theta.size(), spec.weight_min),
-                              Vector::Constant(theta.size(), spec.weight_max)},
-                   "grid plan: weights");
+      check_in_box(
+          theta, Box{Vector::Constant(theta.size(), spec.weight_min), Vector::Constant(theta.size(), spec.weight_max)},
+          "grid plan: weights");
   const int n = env.rows() * env.cols(), cols = env.cols();
   reset(ws, n);
   const int source = env.index(env.start()), target = env.index(env.goal());
@@ -281,8 +274,7 @@ double GridEnvironment::distance(const Trajectory& a, const Trajectory& b) const
   return uni > 0 ? std::max(1.0 - static_cast<double>(common.size()) / uni, 1e-12) : 1e-12;
 }
 
-std::shared_ptr<const Trajectory> GridEnvironment::parse_trajectory(const json& j,
-                                                                    const std::string& where) const {
+std::shared_ptr<const Trajectory> GridEnvironment::parse_trajectory(const json& j, const std::string& where) const {
   ObjectReader r(j, where);
   const json& p = require_array(r.required("path"), r.path("path"));
   r.finish();
@@ -339,9 +331,8 @@ std::unique_ptr<Environment> GridDomain::random_environment(Rng& rng, const std:
     std::vector<int> patch_terrain(s.patches);
     for (int p = 0; p < s.patches; ++p) {
       seeds[p] = {uniform_int(0, s.rows - 1), uniform_int(0, s.cols - 1)};
-      patch_terrain[p] = p < static_cast<int>(order.size())
-                             ? order[p]
-                             : order[uniform_int(0, static_cast<int>(order.size()) - 1)];
+      patch_terrain[p] =
+          p < static_cast<int>(order.size()) ? order[p] : order[uniform_int(0, static_cast<int>(order.size()) - 1)];
     }
     std::vector<std::int8_t> terrain(n);
     for (int i = 0; i < n; ++i) {
@@ -360,8 +351,8 @@ std::unique_ptr<Environment> GridDomain::random_environment(Rng& rng, const std:
     Cell b{uniform_int(0, s.rows - 1), uniform_int(0, s.cols - 1)};
     if (terrain[a.row * s.cols + a.col] < 0 || terrain[b.row * s.cols + b.col] < 0) continue;
     if (a == b || std::hypot(a.row - b.row, a.col - b.col) < min_d) continue;
-    auto env = std::make_unique<GridEnvironment>(spec_, name, s.rows, s.cols, std::move(terrain),
-                                                 a, b, "random environment");
+    auto env =
+        std::make_unique<GridEnvironment>(spec_, name, s.rows, s.cols, std::move(terrain), a, b, "random environment");
     GridWorkspace ws;
     if (s.wall_fraction > 0 && shortest_path(*env, box_.upper, ws).empty()) continue;
     return env;
@@ -369,8 +360,7 @@ std::unique_ptr<Environment> GridDomain::random_environment(Rng& rng, const std:
   throw InputError("grid spec: random: could not draw a valid environment in 1000 attempts");
 }
 
-std::unique_ptr<Environment> GridDomain::parse_environment(const json& j,
-                                                           const std::string& where) const {
+std::unique_ptr<Environment> GridDomain::parse_environment(const json& j, const std::string& where) const {
   ObjectReader r(j, where);
   std::string name = r.string("name");
   const json& rows = require_array(r.required("rows"), r.path("rows"));
@@ -384,8 +374,7 @@ std::unique_ptr<Environment> GridDomain::parse_environment(const json& j,
     if (ncols < 0) ncols = static_cast<int>(line.size());
     if (line.empty()) throw InputError(rp + ": expected at least one terrain letter");
     if (static_cast<int>(line.size()) != ncols)
-      throw InputError(rp + ": expected " + std::to_string(ncols) + " letters, got " +
-                       std::to_string(line.size()));
+      throw InputError(rp + ": expected " + std::to_string(ncols) + " letters, got " + std::to_string(line.size()));
     for (int c = 0; c < ncols; ++c) {
       char ch = line[c];
       if (ch == kWall) {
@@ -394,8 +383,8 @@ std::unique_ptr<Environment> GridDomain::parse_environment(const json& j,
       }
       auto pos = spec_->letters.find(ch);
       if (pos == std::string::npos)
-        throw InputError(rp + ": unknown terrain letter '" + std::string(1, ch) + "' at column " +
-                         std::to_string(c) + " (legend: '" + spec_->letters + "' and '#' for walls)");
+        throw InputError(rp + ": unknown terrain letter '" + std::string(1, ch) + "' at column " + std::to_string(c) +
+                         " (legend: '" + spec_->letters + "' and '#' for walls)");
       terrain.push_back(static_cast<std::int8_t>(pos));
     }
   }
@@ -403,8 +392,7 @@ std::unique_ptr<Environment> GridDomain::parse_environment(const json& j,
   Cell start = parse_cell(r.required("start"), r.path("start"));
   Cell goal = parse_cell(r.required("goal"), r.path("goal"));
   r.finish();
-  auto env = std::make_unique<GridEnvironment>(spec_, name, nrows, ncols, std::move(terrain),
-                                               start, goal, where);
+  auto env = std::make_unique<GridEnvironment>(spec_, name, nrows, ncols, std::move(terrain), start, goal, where);
   // Reject unreachable goals here, where the file can be named, not at planning time.
   GridWorkspace ws;
   if (shortest_path(*env, box_.upper, ws).empty())

@@ -12,8 +12,7 @@ namespace {
 void require_finite_scaled(bool finite, double beta, const std::string& what) {
   if (finite) return;
   std::ostringstream m;
-  m << "likelihood: beta: " << beta << " times the features of " << what
-    << " is not finite; expected a smaller beta";
+  m << "likelihood: beta: " << beta << " times the features of " << what << " is not finite; expected a smaller beta";
   throw InputError(m.str());
 }
 
@@ -55,8 +54,8 @@ JointNormaliser parse_joint_normaliser(const std::string& s, const std::string& 
   throw InputError(where + ": expected \"product\" or \"joint\", got \"" + s + "\"");
 }
 
-LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
-                             const std::vector<Observation>& observations, double beta, JointNormaliser normaliser)
+LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables, const std::vector<Observation>& observations,
+                             double beta, JointNormaliser normaliser)
     : beta_(beta) {
   if (!(beta > 0) || !std::isfinite(beta)) throw InputError("likelihood: beta: expected a positive finite number");
   if (tables.empty()) throw InputError("likelihood: expected at least one proxy table");
@@ -87,8 +86,9 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
   if (joint) {
     long used = 0;
     const auto merged = summed_features(tables, k, &used);
-    add_block(merged, used, "joint_normaliser \"joint\": all " + std::to_string(tables[0].num_proxies()) +
-                                " proxies plan infeasibly in some environment");
+    add_block(merged, used,
+              "joint_normaliser \"joint\": all " + std::to_string(tables[0].num_proxies()) +
+                  " proxies plan infeasibly in some environment");
   } else {
     for (const auto& t : tables) {
       std::map<std::vector<double>, long> merged;
@@ -99,8 +99,9 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
         merged[f] += t.counts[i];
         feasible += t.counts[i];
       }
-      add_block(merged, feasible, "proxy table of environment \"" + t.environment + "\": all " +
-                                      std::to_string(t.num_proxies()) + " proxies plan infeasibly");
+      add_block(merged, feasible,
+                "proxy table of environment \"" + t.environment + "\": all " + std::to_string(t.num_proxies()) +
+                    " proxies plan infeasibly");
     }
   }
   atoms_.resize(static_cast<Eigen::Index>(rows.size()), k);
@@ -118,8 +119,8 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
     if (obs.table < 0 || obs.table >= static_cast<int>(tables.size()))
       throw InputError("likelihood: observation " + std::to_string(o) + ": no such table");
     if (obs.proxy_features.size() != k)
-      throw InputError("likelihood: observation " + std::to_string(o) + ": expected " +
-                       std::to_string(k) + " features");
+      throw InputError("likelihood: observation " + std::to_string(o) + ": expected " + std::to_string(k) +
+                       " features");
     check_finite(obs.proxy_features, "likelihood: observation " + std::to_string(o));
     ++observed[obs.table];
     if (!joint) uses_[obs.table] += 1.0;
@@ -131,9 +132,10 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables,
   if (joint) {
     for (std::size_t t = 0; t < tables.size(); ++t)
       if (observed[t] != 1)
-        throw InputError("likelihood: joint_normaliser \"joint\": expected one observation per table (one proxy "
-                         "observed in every environment), table " + std::to_string(t) + " has " +
-                         std::to_string(observed[t]));
+        throw InputError(
+            "likelihood: joint_normaliser \"joint\": expected one observation per table (one proxy "
+            "observed in every environment), table " +
+            std::to_string(t) + " has " + std::to_string(observed[t]));
     uses_[0] = 1.0;
   }
 }

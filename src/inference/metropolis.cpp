@@ -4,9 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "ird/inference/diagnostics.hpp"
 #include "ird/core/parallel.hpp"
 #include "ird/core/progress.hpp"
+#include "ird/inference/diagnostics.hpp"
 
 namespace ird {
 
@@ -25,9 +25,8 @@ bool SamplerOptions::IsValid(std::string* error) const {
   if (!check_fields(*this, &field_error)) return fail(field_error);
   if (static_cast<double>(samples) * chains > kMaxKeptDraws) {
     std::ostringstream m;
-    m << "samples: chains x samples = " << static_cast<long long>(samples) * chains
-      << " kept draws, expected at most " << static_cast<long long>(kMaxKeptDraws)
-      << " (every draw is stored, 8 bytes per weight: 2 GB at 5 weights)";
+    m << "samples: chains x samples = " << static_cast<long long>(samples) * chains << " kept draws, expected at most "
+      << static_cast<long long>(kMaxKeptDraws) << " (every draw is stored, 8 bytes per weight: 2 GB at 5 weights)";
     return fail(m.str());
   }
   if (static_cast<double>(samples) * thin * chains > 2e9)
@@ -37,9 +36,12 @@ bool SamplerOptions::IsValid(std::string* error) const {
 
 const char* SamplerSummary::status_name(Status s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kLowAcceptance: return "low_acceptance";
-    case Status::kNotConverged: return "not_converged";
+    case Status::kOk:
+      return "ok";
+    case Status::kLowAcceptance:
+      return "low_acceptance";
+    case Status::kNotConverged:
+      return "not_converged";
   }
   return "?";
 }
@@ -63,7 +65,8 @@ std::string SamplerSummary::BriefReport() const {
 Vector PosteriorSamples::sd() const {
   Vector m = mean();
   Vector v = ((draws.rowwise() - m.transpose()).array().square().colwise().sum() /
-              std::max<double>(1.0, static_cast<double>(draws.rows() - 1))).transpose();
+              std::max<double>(1.0, static_cast<double>(draws.rows() - 1)))
+                 .transpose();
   return v.array().sqrt();
 }
 
@@ -75,8 +78,8 @@ struct ChainOutput {
   double scale = 0;
 };
 
-ChainOutput run_chain(const LogLikelihood& loglik, const Prior& prior, const SamplerOptions& o,
-                      int chain, Progress& progress) {
+ChainOutput run_chain(const LogLikelihood& loglik, const Prior& prior, const SamplerOptions& o, int chain,
+                      Progress& progress) {
   const int k = prior.support.dim();
   Rng rng(derive_seed(o.seed, "chain", static_cast<std::uint64_t>(chain)));
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -145,8 +148,8 @@ ChainOutput run_chain(const LogLikelihood& loglik, const Prior& prior, const Sam
 
 }  // namespace
 
-SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
-                               const SamplerOptions& o, const Execution& execution) {
+SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior, const SamplerOptions& o,
+                               const Execution& execution) {
   std::string error;
   if (!o.IsValid(&error)) throw InputError("sampler options: " + error);
   if (loglik.dim() != prior.support.dim()) throw InputError("sampler: prior and likelihood dimensions differ");
@@ -163,7 +166,8 @@ SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
   SamplerResult r;
   r.posterior.chains = o.chains;
   r.posterior.draws.resize(static_cast<Eigen::Index>(o.chains) * o.samples, k);
-  for (int c = 0; c < o.chains; ++c) r.posterior.draws.middleRows(static_cast<Eigen::Index>(c) * o.samples, o.samples) = chains[c].draws;
+  for (int c = 0; c < o.chains; ++c)
+    r.posterior.draws.middleRows(static_cast<Eigen::Index>(c) * o.samples, o.samples) = chains[c].draws;
 
   SamplerSummary& s = r.summary;
   s.seed = o.seed;

@@ -7,8 +7,7 @@ std::vector<Observation> observe_proxies(const Domain& domain, const Environment
   const std::size_t expected = mode == DesignMode::kJoint ? 1 : envs.size();
   if (proxies.size() != expected)
     throw InputError(std::string("proxies: ") + (mode == DesignMode::kJoint ? "joint" : "independent") +
-                     " design expects " + std::to_string(expected) + " proxies, got " +
-                     std::to_string(proxies.size()));
+                     " design expects " + std::to_string(expected) + " proxies, got " + std::to_string(proxies.size()));
   std::vector<Observation> obs;
   for (std::size_t e = 0; e < envs.size(); ++e) {
     const Vector& proxy = proxies[mode == DesignMode::kJoint ? 0 : e];
@@ -23,11 +22,9 @@ std::vector<Observation> observe_proxies(const Domain& domain, const Environment
   return obs;
 }
 
-SamplerResult infer_posterior(const Domain& domain, const EnvironmentSet& envs,
-                              const std::vector<ProxyTable>& tables, const std::vector<Vector>& proxies,
-                              DesignMode mode, double beta, const Prior& prior,
-                              const SamplerOptions& options, JointNormaliser normaliser,
-                              const Execution& execution) {
+SamplerResult infer_posterior(const Domain& domain, const EnvironmentSet& envs, const std::vector<ProxyTable>& tables,
+                              const std::vector<Vector>& proxies, DesignMode mode, double beta, const Prior& prior,
+                              const SamplerOptions& options, JointNormaliser normaliser, const Execution& execution) {
   if (tables.size() != envs.size()) throw InputError("inference: expected one proxy table per environment");
   LogLikelihood loglik(tables, observe_proxies(domain, envs, proxies, mode), beta,
                        mode == DesignMode::kJoint ? normaliser : JointNormaliser::kProduct);

@@ -32,8 +32,7 @@ Vector Prior::sample(Rng& rng) const {
   return support.sample(rng);
 }
 
-Prior parse_prior(const json& j, const std::string& where, const Box& box,
-                  const std::vector<std::string>& names) {
+Prior parse_prior(const json& j, const std::string& where, const Box& box, const std::vector<std::string>& names) {
   ObjectReader r(j, where);
   std::string kind = r.string("kind");
   Prior p;

@@ -15,8 +15,7 @@ json weights_json(const Vector& w, const std::vector<std::string>& names) {
   return {{"format", "ird.weights"}, {"weights", named_vector(w, names)}};
 }
 
-Vector parse_weights(const json& j, const std::string& where, const std::vector<std::string>& names,
-                     const Box& box) {
+Vector parse_weights(const json& j, const std::string& where, const std::vector<std::string>& names, const Box& box) {
   ObjectReader r(j, where);
   expect_format(r, "ird.weights");
   Vector w = require_named_vector(r.required("weights"), r.path("weights"), names);
@@ -33,8 +32,7 @@ DesignMode parse_mode(const std::string& s, const std::string& where) {
   throw InputError(where + ": expected \"independent\" or \"joint\", got \"" + s + "\"");
 }
 
-json proxies_json(const ProxySet& p, const std::vector<std::string>& env_names,
-                  const std::vector<std::string>& names) {
+json proxies_json(const ProxySet& p, const std::vector<std::string>& env_names, const std::vector<std::string>& names) {
   json out = {{"format", "ird.proxies"}, {"mode", mode_name(p.mode)}};
   if (p.mode == DesignMode::kJoint) {
     out["proxy"] = named_vector(p.proxies.at(0), names);
@@ -83,7 +81,8 @@ json sampler_summary_json(const SamplerSummary& s, const std::vector<std::string
 
 json posterior_json(const SamplerResult& r, DesignMode mode, double beta, const std::vector<std::string>& names) {
   json draws = json::array();
-  for (Eigen::Index i = 0; i < r.posterior.draws.rows(); ++i) draws.push_back(to_json_array(r.posterior.draws.row(i).transpose()));
+  for (Eigen::Index i = 0; i < r.posterior.draws.rows(); ++i)
+    draws.push_back(to_json_array(r.posterior.draws.row(i).transpose()));
   return {{"format", "ird.posterior"},
           {"mode", mode_name(mode)},
           {"beta", beta},
@@ -104,7 +103,8 @@ PosteriorFile parse_posterior(const json& j, const std::string& where, const std
   f.beta = r.number("beta");
   if (!(f.beta > 0)) throw InputError(r.path("beta") + ": expected a positive number");
   const json& feats = r.required("features");
-  if (feats != json(names)) throw InputError(r.path("features") + ": expected " + json(names).dump() + ", got " + feats.dump());
+  if (feats != json(names))
+    throw InputError(r.path("features") + ": expected " + json(names).dump() + ", got " + feats.dump());
   r.required("mean");  // derived from draws; read for completeness, recomputed below
   r.required("sd");
   f.summary = r.required("summary");

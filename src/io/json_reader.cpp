@@ -3,14 +3,14 @@
 
 #include "ird/io/output_files.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -35,8 +35,12 @@ class JsonPosition {
   // repeats within its object: nlohmann keeps the last silently, which hides typos and merges.
   void follow(json::parse_event_t event, const json& parsed, const std::string& file) {
     switch (event) {
-      case json::parse_event_t::object_start: stack_.push_back({false, 0, "", {}}); break;
-      case json::parse_event_t::array_start: stack_.push_back({true, 0, "", {}}); break;
+      case json::parse_event_t::object_start:
+        stack_.push_back({false, 0, "", {}});
+        break;
+      case json::parse_event_t::array_start:
+        stack_.push_back({true, 0, "", {}});
+        break;
       case json::parse_event_t::key:
         if (!stack_.empty()) {
           Frame& f = stack_.back();
@@ -59,8 +63,10 @@ class JsonPosition {
   std::string path() const {
     std::string p;
     for (const Frame& f : stack_) {
-      if (f.array) p += "[" + std::to_string(f.index) + "]";
-      else p += (p.empty() ? "" : ".") + quote_prefix(f.key);
+      if (f.array)
+        p += "[" + std::to_string(f.index) + "]";
+      else
+        p += (p.empty() ? "" : ".") + quote_prefix(f.key);
     }
     return p;
   }
@@ -68,9 +74,9 @@ class JsonPosition {
  private:
   struct Frame {
     bool array;
-    long index;                 ///< arrays: index of the value being parsed
-    std::string key;            ///< objects: key of the value being parsed
-    std::set<std::string> keys; ///< objects: every key so far
+    long index;                  ///< arrays: index of the value being parsed
+    std::string key;             ///< objects: key of the value being parsed
+    std::set<std::string> keys;  ///< objects: every key so far
   };
   std::vector<Frame> stack_;
 };
@@ -139,8 +145,7 @@ json parse_checked(const std::string& where, Parse&& parse) {
     // A number literal too large for a double (e.g. 1e999): nlohmann refuses it while parsing.
     std::string what = e.what();
     auto open = what.find('\''), close = what.rfind('\'');
-    std::string literal =
-        open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
+    std::string literal = open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
     std::string path = at.path();
     throw InputError(where + ": " + (path.empty() ? "" : path + ": ") + "expected a finite number, got " +
                      quote_prefix(literal));
@@ -206,8 +211,7 @@ std::string type_name(const json& j) { return j.type_name(); }
 }  // namespace
 
 ObjectReader::ObjectReader(const json& j, std::string where) : j_(j), where_(std::move(where)) {
-  if (!j_.is_object())
-    throw InputError(where_ + ": expected a JSON object, got " + type_name(j_));
+  if (!j_.is_object()) throw InputError(where_ + ": expected a JSON object, got " + type_name(j_));
 }
 
 std::string ObjectReader::path(const std::string& key) const {
@@ -238,20 +242,18 @@ double ObjectReader::number(const std::string& key, double fallback) {
 
 long ObjectReader::integer(const std::string& key, long lo, long hi) {
   const json& v = required(key);
-  if (!v.is_number_integer())
-    throw InputError(path(key) + ": expected an integer, got " + quote_prefix(v.dump()));
+  if (!v.is_number_integer()) throw InputError(path(key) + ": expected an integer, got " + quote_prefix(v.dump()));
   // Compare in the literal's own signedness: get<long>() would wrap a huge unsigned literal.
   bool in_range;
   if (v.is_number_unsigned()) {
     auto u = v.get<std::uint64_t>();
-    in_range = hi >= 0 && u <= static_cast<std::uint64_t>(hi) &&
-               (lo <= 0 || u >= static_cast<std::uint64_t>(lo));
+    in_range = hi >= 0 && u <= static_cast<std::uint64_t>(hi) && (lo <= 0 || u >= static_cast<std::uint64_t>(lo));
   } else {
     in_range = v.get<long>() >= lo && v.get<long>() <= hi;
   }
   if (!in_range)
-    throw InputError(path(key) + ": expected an integer in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got " + v.dump());
+    throw InputError(path(key) + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "], got " + v.dump());
   long x = v.get<long>();
   return x;
 }
@@ -279,8 +281,7 @@ bool ObjectReader::boolean(const std::string& key, bool fallback) {
 
 void ObjectReader::finish() const {
   for (auto it = j_.begin(); it != j_.end(); ++it)
-    if (!seen_.count(it.key()))
-      throw InputError(path(quote_prefix(it.key())) + ": unknown field");
+    if (!seen_.count(it.key())) throw InputError(path(quote_prefix(it.key())) + ": unknown field");
 }
 
 const json& require_array(const json& j, const std::string& where) {
@@ -300,21 +301,18 @@ double require_number(const json& j, const std::string& where) {
 Vector require_vector(const json& j, const std::string& where, int n) {
   require_array(j, where);
   if (n >= 0 && static_cast<int>(j.size()) != n)
-    throw InputError(where + ": expected " + std::to_string(n) + " numbers, got " +
-                     std::to_string(j.size()));
+    throw InputError(where + ": expected " + std::to_string(n) + " numbers, got " + std::to_string(j.size()));
   Vector v(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i)
     v[static_cast<Eigen::Index>(i)] = require_number(j[i], where + "[" + std::to_string(i) + "]");
   return v;
 }
 
-Vector require_named_vector(const json& j, const std::string& where,
-                            const std::vector<std::string>& names) {
+Vector require_named_vector(const json& j, const std::string& where, const std::vector<std::string>& names) {
   if (j.is_array()) return require_vector(j, where, static_cast<int>(names.size()));
   ObjectReader r(j, where);
   Vector v(static_cast<Eigen::Index>(names.size()));
-  for (std::size_t i = 0; i < names.size(); ++i)
-    v[static_cast<Eigen::Index>(i)] = r.number(names[i]);
+  for (std::size_t i = 0; i < names.size(); ++i) v[static_cast<Eigen::Index>(i)] = r.number(names[i]);
   r.finish();
   return v;
 }

@@ -24,8 +24,8 @@ InputError cannot_write(const std::string& flag, const std::string& path, const 
 // The path was fine (it opened) but the system failed, e.g. a full disk: not bad input
 // (SystemError, exit 3), with the system's reason.
 SystemError write_failed(const std::string& flag, const std::string& path, int reason) {
-  return SystemError((flag.empty() ? "" : flag + ": ") + "cannot write " + path + ": write failed: " +
-                     (reason ? std::strerror(reason) : "unknown reason"));
+  return SystemError((flag.empty() ? "" : flag + ": ") + "cannot write " + path +
+                     ": write failed: " + (reason ? std::strerror(reason) : "unknown reason"));
 }
 
 }  // namespace
@@ -154,8 +154,9 @@ void OutputFiles::commit() {
     fs::rename(o.temporary, o.target, ec);
     if (ec) {
       remove_temporaries();
-      throw cannot_write(o.flag, o.path, "cannot replace the file: " + ec.message() +
-                                             (replaced.empty() ? "" : " (already replaced:" + replaced + ")"));
+      throw cannot_write(o.flag, o.path,
+                         "cannot replace the file: " + ec.message() +
+                             (replaced.empty() ? "" : " (already replaced:" + replaced + ")"));
     }
     o.temporary.clear();
     replaced += " " + o.path;

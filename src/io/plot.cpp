@@ -31,7 +31,8 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
   for (int p = 0; p < n; ++p) {
     double col_min = INFINITY, col_max = -INFINITY;
     for (Eigen::Index t = 0; t < report.regret.rows(); ++t)
-      if (std::isfinite(report.regret(t, p))) col_min = std::min(col_min, report.regret(t, p)), col_max = std::max(col_max, report.regret(t, p));
+      if (std::isfinite(report.regret(t, p)))
+        col_min = std::min(col_min, report.regret(t, p)), col_max = std::max(col_max, report.regret(t, p));
     if (!std::isfinite(mean[p])) mean[p] = 0, sd[p] = 0, col_min = col_max = 0;
     if (!std::isfinite(sd[p])) sd[p] = 0;
     lo[p] = std::max(mean[p] - sd[p], col_min);
@@ -58,7 +59,8 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
   for (int t = 0; t <= ticks; ++t) {
     double v = ymin + step * t;
     os << "<line x1='" << left - 4 << "' x2='" << width - 20 << "' y1='" << y(v) << "' y2='" << y(v)
-       << "' stroke='#ddd'/><text x='" << left - 8 << "' y='" << y(v) + 4 << "' text-anchor='end'>" << fmt(v) << "</text>\n";
+       << "' stroke='#ddd'/><text x='" << left - 8 << "' y='" << y(v) + 4 << "' text-anchor='end'>" << fmt(v)
+       << "</text>\n";
   }
   os << "<text transform='translate(18," << (top + bottom) / 2 << ") rotate(-90)' text-anchor='middle'>"
      << "regret (mean, ±1 sd)</text>\n";
@@ -66,8 +68,8 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
   for (int p = 0; p < n; ++p) {
     double x = left + 30 + 120.0 * p, w = 70;
     os << "<rect x='" << x << "' y='" << std::min(y(mean[p]), y(0)) << "' width='" << w << "' height='"
-       << std::abs(y(0) - y(mean[p])) << "' fill='" << kPalette[p % 7] << "'><title>"
-       << xml_escape(report.policies[p]) << ": " << fmt(mean[p]) << " ± " << fmt(sd[p]) << "</title></rect>\n";
+       << std::abs(y(0) - y(mean[p])) << "' fill='" << kPalette[p % 7] << "'><title>" << xml_escape(report.policies[p])
+       << ": " << fmt(mean[p]) << " ± " << fmt(sd[p]) << "</title></rect>\n";
     double cx = x + w / 2;
     os << "<line x1='" << cx << "' x2='" << cx << "' y1='" << y(lo[p]) << "' y2='" << y(hi[p])
        << "' stroke='black'/>\n";
@@ -78,7 +80,8 @@ std::string regret_svg(const RegretReport& report, const std::string& title) {
     if (comma != std::string::npos) second = name.substr(comma + 2), name = name.substr(0, comma);
     os << "<text x='" << cx << "' y='" << bottom + 18 << "' text-anchor='middle'>" << xml_escape(name) << "</text>\n";
     if (!second.empty())
-      os << "<text x='" << cx << "' y='" << bottom + 33 << "' text-anchor='middle'>" << xml_escape(second) << "</text>\n";
+      os << "<text x='" << cx << "' y='" << bottom + 33 << "' text-anchor='middle'>" << xml_escape(second)
+         << "</text>\n";
   }
   os << "</svg>\n";
   return os.str();
@@ -96,7 +99,8 @@ std::string posterior_svg(const std::vector<std::string>& features, const std::v
   // Legend.
   for (std::size_t q = 0; q < posteriors.size(); ++q)
     os << "<rect x='" << gap + 200.0 * q << "' y='32' width='12' height='12' fill='" << kPalette[q % 7]
-       << "' opacity='0.6'/><text x='" << gap + 200.0 * q + 16 << "' y='42'>" << xml_escape(posteriors[q].label) << "</text>\n";
+       << "' opacity='0.6'/><text x='" << gap + 200.0 * q + 16 << "' y='42'>" << xml_escape(posteriors[q].label)
+       << "</text>\n";
   os << "<line x1='" << gap + 200.0 * posteriors.size() << "' x2='" << gap + 200.0 * posteriors.size() + 14
      << "' y1='38' y2='38' stroke='black' stroke-width='2'/><text x='" << gap + 200.0 * posteriors.size() + 18
      << "' y='42'>true weight</text>\n";
@@ -118,16 +122,16 @@ std::string posterior_svg(const std::vector<std::string>& features, const std::v
     for (std::size_t q = 0; q < posteriors.size(); ++q)
       for (int b = 0; b < bins; ++b) {
         double h = dens[q][b] / dmax * (ph - 5);
-        os << "<rect x='" << x0 + b * pw / bins << "' y='" << top + ph - h << "' width='" << pw / bins
-           << "' height='" << h << "' fill='" << kPalette[q % 7] << "' opacity='0.55'/>\n";
+        os << "<rect x='" << x0 + b * pw / bins << "' y='" << top + ph - h << "' width='" << pw / bins << "' height='"
+           << h << "' fill='" << kPalette[q % 7] << "' opacity='0.55'/>\n";
       }
     if (d < truth.size() && std::isfinite(truth[d])) {
       double tx = x0 + (truth[d] - lo) / (hi - lo) * pw;
       os << "<line x1='" << tx << "' x2='" << tx << "' y1='" << top << "' y2='" << top + ph
          << "' stroke='black' stroke-width='2'/>\n";
     }
-    os << "<text x='" << x0 << "' y='" << top + ph + 14 << "'>" << fmt(lo) << "</text><text x='" << x0 + pw
-       << "' y='" << top + ph + 14 << "' text-anchor='end'>" << fmt(hi) << "</text>\n";
+    os << "<text x='" << x0 << "' y='" << top + ph + 14 << "'>" << fmt(lo) << "</text><text x='" << x0 + pw << "' y='"
+       << top + ph + 14 << "' text-anchor='end'>" << fmt(hi) << "</text>\n";
     os << "<text x='" << x0 + pw / 2 << "' y='" << top + ph + 34 << "' text-anchor='middle' font-size='13'>"
        << xml_escape(features[d]) << "</text>\n";
   }

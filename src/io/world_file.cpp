@@ -48,8 +48,9 @@ std::shared_ptr<const Domain> make_domain(const json& spec, const std::string& w
   }
   if (factory) return factory(spec, where);
   if (expected.empty())  // a program that forgot the registration, not bad input
-    throw std::logic_error("no domain kinds are registered: call ird::register_builtin_domains() "
-                           "(ird/domains/builtin.hpp) at start");
+    throw std::logic_error(
+        "no domain kinds are registered: call ird::register_builtin_domains() "
+        "(ird/domains/builtin.hpp) at start");
   throw InputError(r.path("kind") + ": unknown domain \"" + kind + "\" (expected one of " + expected + ")");
 }
 

@@ -65,7 +65,8 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
   r.feasible = feasible_sets(envs, tables, c.truth, domain.feasible_epsilon());
   Rng test_rng(derive_seed(c.seed, "tests"));
   EnvironmentSet tests;
-  for (int t = 0; t < c.test_count; ++t) tests.push_back(domain.random_environment(test_rng, "test-" + std::to_string(t + 1)));
+  for (int t = 0; t < c.test_count; ++t)
+    tests.push_back(domain.random_environment(test_rng, "test-" + std::to_string(t + 1)));
 
   for (int i = 0; i < c.designers; ++i) {
     // 1. One participant designs independently and jointly.
@@ -94,12 +95,15 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
     const FeatureMatrix* aug = &run.augmented.posterior.draws;
     const Vector joint = run.joint_proxy;
     policies.push_back({"nominal joint", [joint](const Environment& e) { return e.plan(joint); }});
-    policies.push_back({"augmented joint, mean", [aug_mean](const Environment& e) { return plan_with_mean(e, aug_mean); }});
-    policies.push_back({"augmented joint, risk-averse",
-                        [aug, aug_mean, risk](const Environment& e) { return plan_risk_averse(e, *aug, aug_mean, risk); }});
+    policies.push_back(
+        {"augmented joint, mean", [aug_mean](const Environment& e) { return plan_with_mean(e, aug_mean); }});
+    policies.push_back({"augmented joint, risk-averse", [aug, aug_mean, risk](const Environment& e) {
+                          return plan_risk_averse(e, *aug, aug_mean, risk);
+                        }});
     policies.push_back({"independent, mean", [ind_mean](const Environment& e) { return plan_with_mean(e, ind_mean); }});
-    policies.push_back({"independent, risk-averse",
-                        [ind, ind_mean, risk](const Environment& e) { return plan_risk_averse(e, *ind, ind_mean, risk); }});
+    policies.push_back({"independent, risk-averse", [ind, ind_mean, risk](const Environment& e) {
+                          return plan_risk_averse(e, *ind, ind_mean, risk);
+                        }});
   }
   RegretReport all = evaluate_regret(tests, c.truth, policies, execution);
   // Rows (designer, test environment), designer-major; columns the five methods.
@@ -142,8 +146,9 @@ json experiment_result_json(const ExperimentResult& r, const World& training, co
     for (std::size_t e = 0; e < training.environments.size(); ++e)
       ind[training.environments[e]->name()] = named_vector(run.independent_proxies[e], names);
     designers.push_back({{"proxies", {{"independent", ind}, {"joint", named_vector(run.joint_proxy, names)}}},
-                         {"posteriors", {{"independent", posterior_summary(run.independent, names)},
-                                         {"augmented_joint", posterior_summary(run.augmented, names)}}}});
+                         {"posteriors",
+                          {{"independent", posterior_summary(run.independent, names)},
+                           {"augmented_joint", posterior_summary(run.augmented, names)}}}});
   }
   json regret = json::array();
   Vector mean = r.regret.mean(), sd = r.regret.sd();
@@ -182,7 +187,8 @@ json experiment_result_json(const ExperimentResult& r, const World& training, co
 json regret_reference_json(const RegretReport& r) {
   const double n = std::max<double>(1.0, static_cast<double>(r.planned.size()));
   const double shortfall = mean_of_finite(r.reference - r.planned);  // NaN where the plan under θ* is infeasible
-  return {{"beaten_fraction", r.reference_improved() / n}, {"mean_shortfall", std::isfinite(shortfall) ? shortfall : 0.0}};
+  return {{"beaten_fraction", r.reference_improved() / n},
+          {"mean_shortfall", std::isfinite(shortfall) ? shortfall : 0.0}};
 }
 
 std::string regret_table(const RegretReport& r) {
@@ -192,8 +198,8 @@ std::string regret_table(const RegretReport& r) {
   std::snprintf(line, sizeof line, "%-32s %10s %10s\n", "method", "regret", "sd");
   os << line;
   for (std::size_t p = 0; p < r.policies.size(); ++p) {
-    std::snprintf(line, sizeof line, "%-32s %10.4f %10.4f\n", r.policies[p].c_str(),
-                  mean[static_cast<Eigen::Index>(p)], sd[static_cast<Eigen::Index>(p)]);
+    std::snprintf(line, sizeof line, "%-32s %10.4f %10.4f\n", r.policies[p].c_str(), mean[static_cast<Eigen::Index>(p)],
+                  sd[static_cast<Eigen::Index>(p)]);
     os << line;
   }
   os << regret_status_note(r);

@@ -28,8 +28,8 @@ SliderDesigner::SliderDesigner(const Domain& domain, const EnvironmentSet& envs,
   std::string error;
   if (!options.IsValid(&error)) throw InputError("slider designer: " + error);
   if (options.sliders_per_run > domain.num_features())
-    throw InputError("slider designer: sliders_per_run: expected at most the " +
-                     std::to_string(domain.num_features()) + " features");
+    throw InputError("slider designer: sliders_per_run: expected at most the " + std::to_string(domain.num_features()) +
+                     " features");
   if (envs.empty()) throw InputError("slider designer: expected at least one training environment");
   check_in_box(truth, domain.proxy_space(), "slider designer: true weights");
   const Box& box = domain.proxy_space();

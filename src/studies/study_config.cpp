@@ -14,10 +14,14 @@ namespace ird {
 // --- names ------------------------------------------------------------------------------------
 const char* study_kind_name(StudyKind k) {
   switch (k) {
-    case StudyKind::kMain: return "main";
-    case StudyKind::kEnvironments: return "environments";
-    case StudyKind::kFeatures: return "features";
-    case StudyKind::kFactorial: return "factorial";
+    case StudyKind::kMain:
+      return "main";
+    case StudyKind::kEnvironments:
+      return "environments";
+    case StudyKind::kFeatures:
+      return "features";
+    case StudyKind::kFactorial:
+      return "factorial";
   }
   return "?";
 }
@@ -48,7 +52,8 @@ std::vector<T> parse_list(const json& j, const std::string& where, F parse) {
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string at = where + "[" + std::to_string(i) + "]";
     if (!j[i].is_string()) throw InputError(at + ": expected a string");
-    if (!seen.insert(j[i].get<std::string>()).second) throw InputError(at + ": \"" + j[i].get<std::string>() + "\" repeated");
+    if (!seen.insert(j[i].get<std::string>()).second)
+      throw InputError(at + ": \"" + j[i].get<std::string>() + "\" repeated");
     out.push_back(parse(j[i].get<std::string>(), at));
   }
   return out;
@@ -66,7 +71,8 @@ std::vector<int> parse_ints(const json& j, const std::string& where, int lo, int
     if (v < lo || v > hi)
       throw InputError(at + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + why +
                        ", got " + std::to_string(v));
-    if (std::count(out.begin(), out.end(), static_cast<int>(v))) throw InputError(at + ": " + std::to_string(v) + " repeated");
+    if (std::count(out.begin(), out.end(), static_cast<int>(v)))
+      throw InputError(at + ": " + std::to_string(v) + " repeated");
     out.push_back(static_cast<int>(v));
   }
   return out;
@@ -76,11 +82,10 @@ std::vector<int> parse_ints(const json& j, const std::string& where, int lo, int
 SliderDesignerOptions parse_slider(const json& j, const std::string& where, SliderDesignerOptions o, int features) {
   o = read_settings<SliderDesignerOptions>(j, where, o);
   if (o.sliders_per_run > features)
-    throw InputError(where + ".sliders_per_run: expected at most the domain's " + std::to_string(features) + " features, got " +
-                     std::to_string(o.sliders_per_run));
+    throw InputError(where + ".sliders_per_run: expected at most the domain's " + std::to_string(features) +
+                     " features, got " + std::to_string(o.sliders_per_run));
   return o;
 }
-
 
 bool domain_reports_presence(const Domain& d, std::uint64_t seed) {
   Rng rng(seed);
@@ -124,7 +129,8 @@ StudyConfig read_study_config(const std::string& path) {
   // The generator's count is each cell's; the features study sets the presence rules per cell.
   if (const json* g = r.optional("generator"); g && g->is_object()) {
     std::vector<std::string> per_cell{"count"};
-    if (c.kind == StudyKind::kFeatures) per_cell.insert(per_cell.end(), {"features_present", "allow_all_features", "allow_alike"});
+    if (c.kind == StudyKind::kFeatures)
+      per_cell.insert(per_cell.end(), {"features_present", "allow_all_features", "allow_alike"});
     for (const auto& key : per_cell)
       if (g->contains(key))
         throw InputError(r.path("generator") + "." + key + ": set per cell by the " + study_kind_name(c.kind) +
@@ -144,16 +150,18 @@ StudyConfig read_study_config(const std::string& path) {
     if (!presence && c.kind == StudyKind::kFeatures)
       throw InputError(r.path("features_per_environment") + ": the " + domain.kind() +
                        " domain's environments always show every feature; no cell can vary them");
-    c.features_per_environment =
-        parse_ints(*f, r.path("features_per_environment"), 1, k, " (the domain has " + std::to_string(k) + " features)");
+    c.features_per_environment = parse_ints(*f, r.path("features_per_environment"), 1, k,
+                                            " (the domain has " + std::to_string(k) + " features)");
   } else if (c.kind == StudyKind::kFeatures && !presence) {
-    throw InputError(r.path("kind") + ": the " + domain.kind() +
-                     " domain's environments always show every feature; a features study needs a domain that varies them");
+    throw InputError(
+        r.path("kind") + ": the " + domain.kind() +
+        " domain's environments always show every feature; a features study needs a domain that varies them");
   }
   if (c.kind == StudyKind::kFeatures)
     for (int f : c.features_per_environment)
-      if (f > k) throw InputError(r.path("features_per_environment") + ": " + std::to_string(f) +
-                                  " features per environment, but the domain has " + std::to_string(k));
+      if (f > k)
+        throw InputError(r.path("features_per_environment") + ": " + std::to_string(f) +
+                         " features per environment, but the domain has " + std::to_string(k));
   if (const json* f = r.optional("factorial")) {
     ObjectReader fr(*f, r.path("factorial"));
     c.factorial_samples = static_cast<int>(fr.integer("samples", c.factorial_samples, 4, 100000));
@@ -162,8 +170,8 @@ StudyConfig read_study_config(const std::string& path) {
   if (c.kind == StudyKind::kEnvironments && presence)
     for (int n : c.environments)
       if (n > n_main && n > distinct_feature_sets(k, 0, false))
-        throw InputError(r.path("environments") + ": " + std::to_string(n) + " environments cannot show different sets of " +
-                         std::to_string(k) + " features");
+        throw InputError(r.path("environments") + ": " + std::to_string(n) +
+                         " environments cannot show different sets of " + std::to_string(k) + " features");
   r.finish();
   validate_settings(c, r);
   return c;

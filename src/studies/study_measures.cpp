@@ -31,7 +31,9 @@ json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr
 }  // namespace
 
 // --- names ------------------------------------------------------------------------------------
-const char* order_name(StudyOrder o) { return o == StudyOrder::kIndependentFirst ? "independent_first" : "counterbalanced"; }
+const char* order_name(StudyOrder o) {
+  return o == StudyOrder::kIndependentFirst ? "independent_first" : "counterbalanced";
+}
 
 StudyOrder parse_order(const std::string& s, const std::string& where) {
   if (s == "independent_first") return StudyOrder::kIndependentFirst;
@@ -46,11 +48,16 @@ std::array<DesignMode, 2> condition_order(StudyOrder order, int index) {
 
 const char* event_type_name(StudyEvent::Type t) {
   switch (t) {
-    case StudyEvent::Type::kStart: return "start";
-    case StudyEvent::Type::kSlider: return "slider";
-    case StudyEvent::Type::kRun: return "run";
-    case StudyEvent::Type::kSubmit: return "submit";
-    case StudyEvent::Type::kQuestionnaire: return "questionnaire";
+    case StudyEvent::Type::kStart:
+      return "start";
+    case StudyEvent::Type::kSlider:
+      return "slider";
+    case StudyEvent::Type::kRun:
+      return "run";
+    case StudyEvent::Type::kSubmit:
+      return "submit";
+    case StudyEvent::Type::kQuestionnaire:
+      return "questionnaire";
   }
   return "?";
 }
@@ -64,10 +71,14 @@ StudyEvent::Type parse_event_type(const std::string& s, const std::string& where
 
 const char* regret_state_name(RegretState::State s) {
   switch (s) {
-    case RegretState::State::kPending: return "pending";
-    case RegretState::State::kRunning: return "running";
-    case RegretState::State::kDone: return "done";
-    case RegretState::State::kFailed: return "failed";
+    case RegretState::State::kPending:
+      return "pending";
+    case RegretState::State::kRunning:
+      return "running";
+    case RegretState::State::kDone:
+      return "done";
+    case RegretState::State::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -75,8 +86,7 @@ const char* regret_state_name(RegretState::State s) {
 // --- measures from the log ----------------------------------------------------------------------
 std::array<ConditionMeasures, 2> derive_measures(const std::vector<StudyEvent>& log,
                                                  const std::array<DesignMode, 2>& order,
-                                                 const std::vector<std::string>& features,
-                                                 const Vector& initial) {
+                                                 const std::vector<std::string>& features, const Vector& initial) {
   IRD_CHECK(initial.size() == static_cast<Eigen::Index>(features.size()), "initial sliders match the features");
   std::array<ConditionMeasures, 2> out;
   for (int p = 0; p < 2; ++p) {
@@ -236,8 +246,8 @@ bool scored(const ExportRow& r) { return submitted(r) && r.regret.state == Regre
 std::string export_csv(const std::vector<ExportRow>& rows, const std::vector<std::string>& environments,
                        const std::vector<std::string>& features) {
   // 1. Header: fixed columns, then one per environment or feature.
-  std::vector<std::string> head{"study", "participant", "participant_index", "stage", "condition", "position",
-                                "started_at", "submitted_at", "total_seconds"};
+  std::vector<std::string> head{"study",    "participant", "participant_index", "stage",        "condition",
+                                "position", "started_at",  "submitted_at",      "total_seconds"};
   for (const auto& e : environments) head.push_back("seconds_" + e);
   head.insert(head.end(), {"unattributed_seconds", "runs_total"});
   for (const auto& e : environments) head.push_back("runs_" + e);
@@ -256,9 +266,15 @@ std::string export_csv(const std::vector<ExportRow>& rows, const std::vector<std
   for (const ExportRow& r : rows) {
     const ConditionMeasures& m = r.measures;
     const bool joint = m.condition == DesignMode::kJoint;
-    std::vector<std::string> c{r.study, r.participant, std::to_string(r.participant_index), r.stage,
-                               mode_name(m.condition), std::to_string(m.position), iso_time(m.started_ms),
-                               iso_time(m.submitted_ms), number_text(m.total_seconds)};
+    std::vector<std::string> c{r.study,
+                               r.participant,
+                               std::to_string(r.participant_index),
+                               r.stage,
+                               mode_name(m.condition),
+                               std::to_string(m.position),
+                               iso_time(m.started_ms),
+                               iso_time(m.submitted_ms),
+                               number_text(m.total_seconds)};
     for (const auto& e : environments) {
       auto it = m.seconds.find(e);
       c.push_back(!submitted(r) || joint ? "" : number_text(it == m.seconds.end() ? 0.0 : it->second));

@@ -122,8 +122,8 @@ std::string fixed(double x, int digits) {
 }
 
 // Draws the sweep's training sets (the generator's rules; names train-1...).
-EnvironmentSet generated(const StudyConfig& c, TrainingSetOptions t, const std::string& cell, const EnvironmentSet* base,
-                         json& summary, const Execution& execution) {
+EnvironmentSet generated(const StudyConfig& c, TrainingSetOptions t, const std::string& cell,
+                         const EnvironmentSet* base, json& summary, const Execution& execution) {
   auto [set, s] = generate_training_set(*c.training.domain, c.truth, t, base, execution.quiet());
   if (!s.success)
     throw InputError("study: cell " + cell + ": no training set: " + s.message +
@@ -154,7 +154,7 @@ struct ParticipantResult {
   std::array<ConditionMeasures, 2> measures;
   std::array<std::vector<Vector>, 2> proxies;  ///< by Condition (0 independent, 1 joint)
   SubmissionScore independent;
-  std::vector<SubmissionScore> joint;          ///< per joint normaliser
+  std::vector<SubmissionScore> joint;  ///< per joint normaliser
 };
 
 }  // namespace
@@ -199,15 +199,18 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
   //    from the main set's domain (one distribution for every cell) and the proxy sample.
   std::vector<Variant> variants;
   switch (c.kind) {
-    case StudyKind::kMain: variants.push_back({"main", json::object(), 0}); break;
+    case StudyKind::kMain:
+      variants.push_back({"main", json::object(), 0});
+      break;
     case StudyKind::kEnvironments:
       for (int n : c.environments)
-        variants.push_back({"environments-" + std::to_string(n), json{{"environments", n}}, static_cast<std::uint64_t>(n)});
+        variants.push_back(
+            {"environments-" + std::to_string(n), json{{"environments", n}}, static_cast<std::uint64_t>(n)});
       break;
     case StudyKind::kFeatures:
       for (int f : c.features_per_environment)
-        variants.push_back({"features-" + std::to_string(f), json{{"features_per_environment", f}},
-                            static_cast<std::uint64_t>(f)});
+        variants.push_back(
+            {"features-" + std::to_string(f), json{{"features_per_environment", f}}, static_cast<std::uint64_t>(f)});
       break;
     case StudyKind::kFactorial:
       for (const char* fsz : {"small", "large"})
@@ -220,7 +223,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
   EnvironmentSet tests;
   {
     Rng rng(derive_seed(c.seed, "tests"));
-    for (int t = 0; t < c.test_count; ++t) tests.push_back(domain.random_environment(rng, "test-" + std::to_string(t + 1)));
+    for (int t = 0; t < c.test_count; ++t)
+      tests.push_back(domain.random_environment(rng, "test-" + std::to_string(t + 1)));
   }
   const ProxySamples proxy_sample = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, "proxies"));
   bool concurrent = true;
@@ -271,7 +275,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
     Rng rng(derive_seed(c.seed, "quadrant choice"));
     for (int q = 0; q < 4; ++q) {
       if (quadrant[q].empty()) continue;
-      const int pick = quadrant[q][std::uniform_int_distribution<int>(0, static_cast<int>(quadrant[q].size()) - 1)(rng)];
+      const int pick =
+          quadrant[q][std::uniform_int_distribution<int>(0, static_cast<int>(quadrant[q].size()) - 1)(rng)];
       quadrant_pick[q] = static_cast<int>(factorial_sets.size());
       factorial_sets.push_back(std::move(sets[ok[pick]]));
       factorial_summaries.push_back({{"sampled_sets", s_count},
@@ -284,7 +289,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
   };
 
   StudySummary summary;
-  Progress progress("study: designers", static_cast<long>(variants.size() * c.models.size()) * c.designers, execution.progress);
+  Progress progress("study: designers", static_cast<long>(variants.size() * c.models.size()) * c.designers,
+                    execution.progress);
   for (const Variant& v : variants) {
     // 3. Cells of this variant already on disk are kept; the rest run now.
     std::vector<DesignerModel> todo;
@@ -404,10 +410,12 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
                         export_csv(rows, env_names, features));
       }
       // The cell's record last: its presence marks the cell finished.
-      write_json_file((dir / "cells" / (id + ".json")).string(),
-                      {{"format", "ird.study_cell"}, {"id", id}, {"model", designer_model_name(m)},
-                       {"factors", v.factors}, {"training", training},
-                       {"training_set", world_json(domain, envs)}});
+      write_json_file((dir / "cells" / (id + ".json")).string(), {{"format", "ird.study_cell"},
+                                                                  {"id", id},
+                                                                  {"model", designer_model_name(m)},
+                                                                  {"factors", v.factors},
+                                                                  {"training", training},
+                                                                  {"training_set", world_json(domain, envs)}});
     };
 
     const std::uint64_t variant_seed = derive_seed(c.seed, "variant", static_cast<std::uint64_t>(v.index));
@@ -501,7 +509,8 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
         const fs::path file = dir / "cells" / (cell.id + "-" + joint_normaliser_name(n) + ".csv");
         parts.push_back({&cell, parse_csv(read_text(file), file.string())});
         for (const auto& e : cell.training_summary.at("environments"))
-          if (!std::count(env_union.begin(), env_union.end(), e.get<std::string>())) env_union.push_back(e.get<std::string>());
+          if (!std::count(env_union.begin(), env_union.end(), e.get<std::string>()))
+            env_union.push_back(e.get<std::string>());
       }
       std::vector<std::string> head = parse_csv(export_csv({}, env_union, features), "header")[0];
       std::vector<std::string> factor_names;
@@ -511,9 +520,11 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
         h.insert(h.end(), factor_names.begin(), factor_names.end());
         return h;
       }());
-      const std::string label = std::string(designer_model_name(m)) + " designer, joint normaliser " + joint_normaliser_name(n);
-      report << "\n## " << label << "\n\n| cell | condition | n | seconds | runs | slider events | reversals | regret nominal | "
-                                      "regret augmented | regret risk-averse |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      const std::string label =
+          std::string(designer_model_name(m)) + " designer, joint normaliser " + joint_normaliser_name(n);
+      report << "\n## " << label
+             << "\n\n| cell | condition | n | seconds | runs | slider events | reversals | regret nominal | "
+                "regret augmented | regret risk-averse |\n|---|---|---|---|---|---|---|---|---|---|\n";
       for (const auto& part : parts) {
         const StudyCell* cell = part.first;
         const auto& rows = part.second;
@@ -530,11 +541,13 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
           std::vector<int> which;
           for (std::size_t r = 1; r < rows.size(); ++r)
             if (rows[r][col["condition"]] == cond) which.push_back(static_cast<int>(r));
-          auto mean = [&](const char* name, int digits) { return fixed(column_mean(rows, col[name], which).first, digits); };
-          report << "| " << cell->id << " | " << cond << " | " << which.size() << " | " << mean("total_seconds", 1) << " | "
-                 << mean("runs_total", 1) << " | " << mean("slider_events", 1) << " | " << mean("reversals_total", 1)
-                 << " | " << mean("regret_nominal", 3) << " | " << mean("regret_augmented", 3) << " | "
-                 << mean("regret_risk_averse", 3) << " |\n";
+          auto mean = [&](const char* name, int digits) {
+            return fixed(column_mean(rows, col[name], which).first, digits);
+          };
+          report << "| " << cell->id << " | " << cond << " | " << which.size() << " | " << mean("total_seconds", 1)
+                 << " | " << mean("runs_total", 1) << " | " << mean("slider_events", 1) << " | "
+                 << mean("reversals_total", 1) << " | " << mean("regret_nominal", 3) << " | "
+                 << mean("regret_augmented", 3) << " | " << mean("regret_risk_averse", 3) << " |\n";
         }
       }
       const fs::path file = csv_file(m, n);
@@ -546,8 +559,11 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   json cells = json::array();
   for (const StudyCell& cell : summary.cells)
-    cells.push_back({{"id", cell.id}, {"model", designer_model_name(cell.model)}, {"factors", cell.factors},
-                     {"training", cell.training_summary}, {"resumed", cell.resumed}});
+    cells.push_back({{"id", cell.id},
+                     {"model", designer_model_name(cell.model)},
+                     {"factors", cell.factors},
+                     {"training", cell.training_summary},
+                     {"resumed", cell.resumed}});
   json files = json::array();
   for (const auto& f : summary.csv_files) files.push_back(fs::path(f).filename().string());
   const json record = {{"format", "ird.study_result"}, {"config", settings}, {"cells", cells}, {"csv", files}};

@@ -12,15 +12,16 @@ bool TrainingSetOptions::IsValid(std::string* error) const {
   // Contradictory bounds would reject every set, slowly, for max_attempts sets.
   auto ordered = [error](double lo, double hi, const char* lo_name, const char* hi_name) {
     if (lo <= hi) return true;
-    if (error) *error = std::string(lo_name) + ": expected at most " + hi_name + " (" + json(hi).dump() + "), got " + json(lo).dump();
+    if (error)
+      *error =
+          std::string(lo_name) + ": expected at most " + hi_name + " (" + json(hi).dump() + "), got " + json(lo).dump();
     return false;
   };
   return ordered(min_feasible, max_feasible, "min_feasible", "max_feasible") &&
          ordered(min_intersection, max_intersection, "min_intersection", "max_intersection");
 }
 
-std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain,
-                                                                    const Vector& truth,
+std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain, const Vector& truth,
                                                                     const TrainingSetOptions& o,
                                                                     const EnvironmentSet* base,
                                                                     const Execution& execution) {
@@ -29,7 +30,8 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
   if (o.features_present > domain.num_features())
     throw InputError("training set: features_present: expected 0 (any) or 1.." + std::to_string(domain.num_features()));
   const int fixed = base ? static_cast<int>(base->size()) : 0;
-  if (fixed > o.count) throw InputError("training set: count: expected at least the " + std::to_string(fixed) + " given environments");
+  if (fixed > o.count)
+    throw InputError("training set: count: expected at least the " + std::to_string(fixed) + " given environments");
   check_in_box(truth, domain.proxy_space(), "training set: true weights");
   // The presence rules, where the domain reports presence.
   auto allowed = [&](const std::vector<bool>& present) {
@@ -90,8 +92,8 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
       if (!o.allow_alike && !present.empty() && shown.count(present)) {
         // Every draw repeats a feature set already shown: there are not enough distinct ones.
         if (++alike_in_a_row >= 1000) {
-          summary.message = "could not find " + std::to_string(o.count) +
-                            " environments that show different sets of features";
+          summary.message =
+              "could not find " + std::to_string(o.count) + " environments that show different sets of features";
           return {std::move(envs), summary};
         }
         continue;

@@ -1,7 +1,7 @@
 // The designer's routes: each parses its request, calls the DesignerService and replies.
 #include "http.hpp"
-#include "ird/studio/designer.hpp"
 #include "ird/io/formats.hpp"
+#include "ird/studio/designer.hpp"
 
 namespace ird::studio {
 
@@ -12,9 +12,8 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
 
   // Projects ------------------------------------------------------------------------------
   http.Get("/api/projects", [&d](Req, Res res) { send_json(res, d.projects()); });
-  http.Get(R"(/api/projects/([^/]+))", [&studio](Req req, Res res) {
-    send_json(res, studio.project(req.matches[1]).detail_json());
-  });
+  http.Get(R"(/api/projects/([^/]+))",
+           [&studio](Req req, Res res) { send_json(res, studio.project(req.matches[1]).detail_json()); });
 
   // The goal: {"weights"} planned in every training environment, no session.
   http.Post(R"(/api/projects/([^/]+)/plan)", [&d, &studio](Req req, Res res) {
@@ -74,7 +73,8 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
     send_json_text(res, std::move(*status));
   });
 
-  http.Get(R"(/api/sessions/([^/]+)/export)", [&d](Req req, Res res) { send_json(res, d.export_session(req.matches[1])); });
+  http.Get(R"(/api/sessions/([^/]+)/export)",
+           [&d](Req req, Res res) { send_json(res, d.export_session(req.matches[1])); });
   http.Post(R"(/api/sessions/([^/]+)/import)", [&d](Req req, Res res) {
     const std::string id = req.matches[1];
     send_json(res, d.import(id, read_body(req, "(an ird.weights, ird.proxies or ird.posterior file)"), "body"));

@@ -22,8 +22,8 @@ json session_json(const SessionRow& s) {
     proxies[name] = p.weights_json(s.proxies[e]);
     runs[name] = s.runs[e];
   }
-  return {{"session", s.id}, {"project", p.id}, {"proxies", proxies}, {"joint", p.weights_json(s.joint)},
-          {"runs", runs}, {"joint_runs", s.joint_runs}};
+  return {{"session", s.id}, {"project", p.id},           {"proxies", proxies}, {"joint", p.weights_json(s.joint)},
+          {"runs", runs},    {"joint_runs", s.joint_runs}};
 }
 
 json plan_json(const Project& p, const Plan& plan) {
@@ -48,7 +48,9 @@ json marginals_json(const Project& p, const PosteriorSamples& post) {
       const int b = std::clamp(static_cast<int>(std::floor((post.draws(i, k) - lo) / width)), 0, bins - 1);
       ++counts[static_cast<std::size_t>(b)];
     }
-    out.push_back({{"feature", p.features()[static_cast<std::size_t>(k)]}, {"mean", mean[k]}, {"sd", sd[k]},
+    out.push_back({{"feature", p.features()[static_cast<std::size_t>(k)]},
+                   {"mean", mean[k]},
+                   {"sd", sd[k]},
                    {"histogram", {{"edges", edges}, {"counts", counts}}}});
   }
   return out;
@@ -171,8 +173,10 @@ std::string DesignerService::combine(const std::string& id, DesignMode mode) {
         json brief = posterior;
         brief["draw_count"] = brief.contains("draws") ? brief["draws"].size() : 0;
         brief.erase("draws");
-        return json{{"posterior", brief}, {"marginals", marginals_json(*p, combined.posterior.posterior)},
-                    {"previews", previews}, {"plan_status", plan_status}};
+        return json{{"posterior", brief},
+                    {"marginals", marginals_json(*p, combined.posterior.posterior)},
+                    {"previews", previews},
+                    {"plan_status", plan_status}};
       },
       id);
 }
@@ -207,8 +211,10 @@ json DesignerService::import(const std::string& id, const json& body, const std:
       save_proxies(s, session);
     } else if (f == "ird.proxies") {
       ProxySet set = parse_proxies(body, where, p.environment_names(), p.features(), box);
-      if (set.mode == DesignMode::kIndependent) session.proxies = set.proxies;
-      else session.joint = set.proxies.at(0);
+      if (set.mode == DesignMode::kIndependent)
+        session.proxies = set.proxies;
+      else
+        session.joint = set.proxies.at(0);
       save_proxies(s, session);
     } else {
       throw InputError(where + ".format: expected \"ird.posterior\", \"ird.weights\" or \"ird.proxies\"");

@@ -15,7 +15,8 @@ std::vector<std::string> designer_schema() {
       "environment TEXT NOT NULL, weights TEXT NOT NULL, runs INTEGER NOT NULL DEFAULT 0, "
       "PRIMARY KEY (session, environment))",
       // Every slider change, run and import, timestamped (seconds since the epoch).
-      "CREATE TABLE IF NOT EXISTS session_events (id INTEGER PRIMARY KEY, session TEXT NOT NULL REFERENCES sessions(id), "
+      "CREATE TABLE IF NOT EXISTS session_events (id INTEGER PRIMARY KEY, session TEXT NOT NULL REFERENCES "
+      "sessions(id), "
       "time REAL NOT NULL, type TEXT NOT NULL, environment TEXT, feature TEXT, value REAL, weights TEXT)",
       "CREATE INDEX IF NOT EXISTS session_events_by_session ON session_events(session, id)",
   };
@@ -83,8 +84,10 @@ void save_slider(Store& s, const SessionRow& session, int e, const Vector& w) {
 void save_proxies(Store& store, const SessionRow& s) {
   const Project& p = *s.project;
   for (std::size_t e = 0; e < s.proxies.size(); ++e)
-    store.query("INSERT INTO session_proxies (session, environment, weights, runs) VALUES (?, ?, ?, 0) "
-                "ON CONFLICT (session, environment) DO UPDATE SET weights = excluded.weights")
+    store
+        .query(
+            "INSERT INTO session_proxies (session, environment, weights, runs) VALUES (?, ?, ?, 0) "
+            "ON CONFLICT (session, environment) DO UPDATE SET weights = excluded.weights")
         .bind_all(s.id, p.world.environments[e]->name(), p.weights_json(s.proxies[e]).dump())
         .run();
   store.query("UPDATE sessions SET joint = ? WHERE id = ?").bind_all(p.weights_json(s.joint).dump(), s.id).run();
@@ -101,8 +104,9 @@ int count_run(Store& s, const SessionRow& session, int e, const Vector& w) {
     return q.step() ? static_cast<int>(q.integer(0)) : 0;
   }
   const std::string& env = p.world.environments[static_cast<std::size_t>(e)]->name();
-  s.query("INSERT INTO session_proxies (session, environment, weights, runs) VALUES (?, ?, ?, 1) "
-          "ON CONFLICT (session, environment) DO UPDATE SET weights = excluded.weights, runs = runs + 1")
+  s.query(
+       "INSERT INTO session_proxies (session, environment, weights, runs) VALUES (?, ?, ?, 1) "
+       "ON CONFLICT (session, environment) DO UPDATE SET weights = excluded.weights, runs = runs + 1")
       .bind_all(id, env, text)
       .run();
   Statement& q = s.query("SELECT runs FROM session_proxies WHERE session = ? AND environment = ?");
@@ -118,14 +122,21 @@ void log_session_event(Store& store, const std::string& session, const std::stri
                        const std::string& environment, const std::string& feature, double value,
                        const std::string& weights) {
   Statement& st = store.query(
-      "INSERT INTO session_events (session, time, type, environment, feature, value, weights) VALUES (?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO session_events (session, time, type, environment, feature, value, weights) VALUES (?, ?, ?, ?, ?, "
+      "?, ?)");
   st.bind_all(session, now_seconds(), type);
-  if (environment.empty()) st.bind_null(4);
-  else st.bind(4, environment);
-  if (feature.empty()) st.bind_null(5), st.bind_null(6);
-  else st.bind(5, feature), st.bind(6, value);
-  if (weights.empty()) st.bind_null(7);
-  else st.bind(7, weights);
+  if (environment.empty())
+    st.bind_null(4);
+  else
+    st.bind(4, environment);
+  if (feature.empty())
+    st.bind_null(5), st.bind_null(6);
+  else
+    st.bind(5, feature), st.bind(6, value);
+  if (weights.empty())
+    st.bind_null(7);
+  else
+    st.bind(7, weights);
   st.run();
 }
 

@@ -1,16 +1,16 @@
 #include "ird/studio/project.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <filesystem>
 #include <map>
 
 #include "ird/core/data_dir.hpp"
+#include "ird/core/parallel.hpp"
 #include "ird/io/json_reader.hpp"
 #include "ird/io/settings_json.hpp"
-#include "ird/core/parallel.hpp"
 
 namespace ird::studio {
 
@@ -93,7 +93,8 @@ int Project::environment_field(ObjectReader& r) const {
   std::string names;
   for (const auto& n : environment_names()) names += (names.empty() ? "" : ", ") + n;
   if (!e.is_string())
-    throw InputError(r.path("environment") + ": expected a training environment's name (" + names + ") or null (joint)");
+    throw InputError(r.path("environment") + ": expected a training environment's name (" + names +
+                     ") or null (joint)");
   const int i = environment_index(e.get<std::string>());
   if (i < 0) {
     std::string name = e.get<std::string>();
@@ -114,8 +115,7 @@ std::string number_text(double x) {
 SliderEvent parse_slider_event(const Project& p, const json& j, const std::string& where) {
   ObjectReader r(j, where);
   const std::string type = r.string("type");
-  if (type != "slider")
-    throw InputError(r.path("type") + ": expected \"slider\", got \"" + type.substr(0, 200) + "\"");
+  if (type != "slider") throw InputError(r.path("type") + ": expected \"slider\", got \"" + type.substr(0, 200) + "\"");
   SliderEvent ev;
   ev.environment = p.environment_field(r);
   const std::string feature = r.string("feature");
@@ -180,12 +180,12 @@ Vector Project::default_weights() const {
 json Project::summary_json() const {
   const Box& box = domain().proxy_space();
   json j = {{"id", id},
-          {"title", title},
-          {"kind", domain().kind()},
-          {"features", features()},
-          {"proxy_space", {{"lo", weights_json(box.lower)}, {"hi", weights_json(box.upper)}}},
-          {"environments", environment_names()},
-          {"feature_info", feature_info(domain())}};
+            {"title", title},
+            {"kind", domain().kind()},
+            {"features", features()},
+            {"proxy_space", {{"lo", weights_json(box.lower)}, {"hi", weights_json(box.upper)}}},
+            {"environments", environment_names()},
+            {"feature_info", feature_info(domain())}};
   add_terrains(j, domain());
   return j;
 }

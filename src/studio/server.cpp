@@ -1,8 +1,8 @@
 #include "http.hpp"
 
 #include <signal.h>
-#include <zlib.h>
 #include <sys/socket.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,8 +15,8 @@
 #include <set>
 #include <sstream>
 
-#include "ird/core/data_dir.hpp"
 #include "designer_store.hpp"
+#include "ird/core/data_dir.hpp"
 #include "ird/io/json_text.hpp"
 #include "ird/studio/designer.hpp"
 #include "ird/studio/study.hpp"
@@ -29,28 +29,48 @@ namespace {
 
 const char* status_text(int status) {
   switch (status) {
-    case 400: return "bad request";
-    case 401: return "admin token missing or wrong (header Authorization: Bearer <token>)";
-    case 404: return "not found";
-    case 405: return "method not allowed";
-    case 409: return "wrong stage";
-    case 411: return "length required: send Content-Length (an empty body is Content-Length: 0)";
-    case 413: return "request body too large";
-    case 414: return "request URI too long";
-    case 500: return "internal error";
-    case 503: return "server stopping";
-    default: return "error";
+    case 400:
+      return "bad request";
+    case 401:
+      return "admin token missing or wrong (header Authorization: Bearer <token>)";
+    case 404:
+      return "not found";
+    case 405:
+      return "method not allowed";
+    case 409:
+      return "wrong stage";
+    case 411:
+      return "length required: send Content-Length (an empty body is Content-Length: 0)";
+    case 413:
+      return "request body too large";
+    case 414:
+      return "request URI too long";
+    case 500:
+      return "internal error";
+    case 503:
+      return "server stopping";
+    default:
+      return "error";
   }
 }
 
 std::string mime_type(const std::filesystem::path& p) {
-  static const std::map<std::string, std::string> types = {
-      {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
-      {".mjs", "text/javascript; charset=utf-8"}, {".css", "text/css; charset=utf-8"},
-      {".json", "application/json"}, {".svg", "image/svg+xml"}, {".png", "image/png"},
-      {".jpg", "image/jpeg"}, {".jpeg", "image/jpeg"}, {".ico", "image/x-icon"},
-      {".wasm", "application/wasm"}, {".map", "application/json"}, {".txt", "text/plain; charset=utf-8"},
-      {".woff2", "font/woff2"}, {".woff", "font/woff"}, {".glb", "model/gltf-binary"}};
+  static const std::map<std::string, std::string> types = {{".html", "text/html; charset=utf-8"},
+                                                           {".js", "text/javascript; charset=utf-8"},
+                                                           {".mjs", "text/javascript; charset=utf-8"},
+                                                           {".css", "text/css; charset=utf-8"},
+                                                           {".json", "application/json"},
+                                                           {".svg", "image/svg+xml"},
+                                                           {".png", "image/png"},
+                                                           {".jpg", "image/jpeg"},
+                                                           {".jpeg", "image/jpeg"},
+                                                           {".ico", "image/x-icon"},
+                                                           {".wasm", "application/wasm"},
+                                                           {".map", "application/json"},
+                                                           {".txt", "text/plain; charset=utf-8"},
+                                                           {".woff2", "font/woff2"},
+                                                           {".woff", "font/woff"},
+                                                           {".glb", "model/gltf-binary"}};
   auto it = types.find(p.extension().string());
   return it == types.end() ? "application/octet-stream" : it->second;
 }
@@ -157,8 +177,8 @@ void ProjectTables::start(const Project& project, const std::string& cache_dir, 
           sample_proxies(project.domain().proxy_space(), project.inference.proxies, project.inference.proxy_seed);
       // On the studio's pool (every core; one thread when the planner is not thread-safe).
       bool hit = false;
-      auto tables = std::make_shared<const std::vector<ProxyTable>>(cached_tables(
-          project.domain(), project.world.environments, proxies, execution, cache_dir, &hit));
+      auto tables = std::make_shared<const std::vector<ProxyTable>>(
+          cached_tables(project.domain(), project.world.environments, proxies, execution, cache_dir, &hit));
       seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!quiet)
         std::cerr << "ird studio: project " << project.id << ": proxy tables (" << project.inference.proxies
@@ -232,9 +252,12 @@ void add_static_routes(httplib::Server& http, const std::string& web_dir) {
     if (path.rfind("/api/", 0) == 0 || path == "/api") throw HttpError(404, "no route GET " + path.substr(0, 200));
     std::string rel;
     static const std::regex study(R"(/study/[A-Za-z0-9_-]{1,128}/?)");
-    if (path == "/" || path == "/index.html") rel = "index.html";
-    else if (path == "/admin" || path == "/admin/") rel = "admin.html";
-    else if (std::regex_match(path, study)) rel = "study.html";
+    if (path == "/" || path == "/index.html")
+      rel = "index.html";
+    else if (path == "/admin" || path == "/admin/")
+      rel = "admin.html";
+    else if (std::regex_match(path, study))
+      rel = "study.html";
     else {
       std::stringstream parts(path);
       std::string segment;
@@ -253,10 +276,11 @@ void add_static_routes(httplib::Server& http, const std::string& web_dir) {
     const auto [end, _] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
     if (ec || rel.empty() || end != root.end() || !fs::is_regular_file(file, ec)) {
       if (rel == "index.html" && !fs::is_directory(root, ec)) {
-        res.set_content("<!doctype html><title>ird studio</title><p>The front end is not built: run "
-                        "<code>cd web &amp;&amp; npm ci &amp;&amp; npm run build</code> (or <code>make build</code>), "
-                        "or pass <code>--web DIR</code>. The JSON API is at <code>/api/projects</code>.",
-                        "text/html; charset=utf-8");
+        res.set_content(
+            "<!doctype html><title>ird studio</title><p>The front end is not built: run "
+            "<code>cd web &amp;&amp; npm ci &amp;&amp; npm run build</code> (or <code>make build</code>), "
+            "or pass <code>--web DIR</code>. The JSON API is at <code>/api/projects</code>.",
+            "text/html; charset=utf-8");
         return;
       }
       throw HttpError(404, "no file " + path.substr(0, 200));
@@ -277,8 +301,8 @@ void add_static_routes(httplib::Server& http, const std::string& web_dir) {
       made->body = buffer.str();
       made->mtime = mtime;
       made->gzipped = made->body.size() > 1024 ? gzip(made->body, 9) : std::string();
-      made->etag = "\"" + std::to_string(made->body.size()) + "-" +
-                   std::to_string(mtime.time_since_epoch().count()) + "\"";
+      made->etag =
+          "\"" + std::to_string(made->body.size()) + "-" + std::to_string(mtime.time_since_epoch().count()) + "\"";
       std::lock_guard<std::mutex> lock(cache->first);
       cache->second[file.string()] = made;
       f = made;
@@ -366,30 +390,31 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)), http_(std:
   });
   // Every error is JSON: handlers that set a body keep it; httplib's own errors (404 of an
   // unknown route, 413 of a too-large body, 400 of a bad request line) get a message here.
-  http.set_error_handler(httplib::Server::HandlerWithResponse([max = options_.max_body](const httplib::Request&,
-                                                                                       httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    std::string message = status_text(res.status);
-    if (res.status == 413) message += " (at most " + std::to_string(max) + " bytes)";
-    send_json(res, {{"error", message}}, res.status);
-    return httplib::Server::HandlerResponse::Handled;
-  }));
-  http.set_exception_handler([quiet = options_.quiet](const httplib::Request& req, httplib::Response& res,
-                                                      std::exception_ptr ep) {
-    try {
-      std::rethrow_exception(ep);
-    } catch (const HttpError& e) {
-      send_json(res, {{"error", e.what()}}, e.status());
-    } catch (const InputError& e) {
-      send_json(res, {{"error", e.what()}}, 400);
-    } catch (const std::exception& e) {
-      // Never a stack trace or internals in the reply; the note goes to the server's stderr.
-      if (!quiet) std::cerr << "ird studio: internal error on " << req.method << " " << req.path << ": " << e.what() << "\n";
-      send_json(res, {{"error", "internal error"}}, 500);
-    } catch (...) {
-      send_json(res, {{"error", "internal error"}}, 500);
-    }
-  });
+  http.set_error_handler(
+      httplib::Server::HandlerWithResponse([max = options_.max_body](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        std::string message = status_text(res.status);
+        if (res.status == 413) message += " (at most " + std::to_string(max) + " bytes)";
+        send_json(res, {{"error", message}}, res.status);
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  http.set_exception_handler(
+      [quiet = options_.quiet](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+        try {
+          std::rethrow_exception(ep);
+        } catch (const HttpError& e) {
+          send_json(res, {{"error", e.what()}}, e.status());
+        } catch (const InputError& e) {
+          send_json(res, {{"error", e.what()}}, 400);
+        } catch (const std::exception& e) {
+          // Never a stack trace or internals in the reply; the note goes to the server's stderr.
+          if (!quiet)
+            std::cerr << "ird studio: internal error on " << req.method << " " << req.path << ": " << e.what() << "\n";
+          send_json(res, {{"error", "internal error"}}, 500);
+        } catch (...) {
+          send_json(res, {{"error", "internal error"}}, 500);
+        }
+      });
   // Before routing: the request's start (for the request log), a body without a length
   // refused at once (else httplib reads it until the read timeout), and the admin token, so
   // no /api/admin/ route can forget it.
@@ -399,8 +424,8 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)), http_(std:
     // from httplib. (The Request is httplib's own non-const object, handed over as const.)
     client_accepts_gzip = req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos;
     const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
-    if ((req.method == "POST" || req.method == "PUT" || req.method == "PATCH") &&
-        !req.has_header("Content-Length") && req.get_header_value("Transfer-Encoding") != "chunked") {
+    if ((req.method == "POST" || req.method == "PUT" || req.method == "PATCH") && !req.has_header("Content-Length") &&
+        req.get_header_value("Transfer-Encoding") != "chunked") {
       send_json(res, {{"error", status_text(411)}}, 411);
       return httplib::Server::HandlerResponse::Handled;
     }

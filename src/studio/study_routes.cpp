@@ -32,7 +32,8 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   // Admin ---------------------------------------------------------------------------------
   http.Post("/api/admin/studies", [&, admin](Req req, Res res) {
     admin(req);
-    const json body = read_body(req, R"({"title", "project", "truth", "order", "participants", "consent", "instructions"})");
+    const json body =
+        read_body(req, R"({"title", "project", "truth", "order", "participants", "consent", "instructions"})");
     ObjectReader r(body, "body");
     NewStudy in;
     in.title = r.string("title");
@@ -90,8 +91,12 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
     json rows = json::array();
     for (const auto& row : x.rows) rows.push_back(export_row_json(row));
     send_json(res, {{"format", "ird.study_export"},
-                    {"study", {{"id", x.id}, {"title", x.title}, {"project", x.project},
-                               {"order", order_name(x.order)}, {"truth", x.truth}}},
+                    {"study",
+                     {{"id", x.id},
+                      {"title", x.title},
+                      {"project", x.project},
+                      {"order", order_name(x.order)},
+                      {"truth", x.truth}}},
                     {"environments", p.environment_names()},
                     {"features", p.features()},
                     {"rows", rows}});
@@ -164,7 +169,8 @@ void add_study_routes(httplib::Server& http, Studio& studio) {
   http.Post(R"(/api/study/([^/]+)/submit)", [&](Req req, Res res) {
     const std::string token = req.matches[1];
     service.expect_stage(token, Stage::kCondition, "submit");
-    const json body = read_body(req, R"({"condition", "proxies": {environment: weights}} or {"condition": "joint", "proxy": weights})");
+    const json body = read_body(
+        req, R"({"condition", "proxies": {environment: weights}} or {"condition": "joint", "proxy": weights})");
     const Project& p = service.project_of(token);
     ObjectReader r(body, "body");
     StudySubmission sub;

@@ -13,10 +13,14 @@ namespace ird::studio {
 
 const char* stage_name(Stage s) {
   switch (s) {
-    case Stage::kInstructions: return "instructions";
-    case Stage::kCondition: return "condition";
-    case Stage::kQuestionnaire: return "questionnaire";
-    case Stage::kDone: return "done";
+    case Stage::kInstructions:
+      return "instructions";
+    case Stage::kCondition:
+      return "condition";
+    case Stage::kQuestionnaire:
+      return "questionnaire";
+    case Stage::kDone:
+      return "done";
   }
   return "done";
 }
@@ -30,12 +34,9 @@ Stage parse_stage(const std::string& s, const std::string& where) {
 
 const std::vector<std::string>& likert_questions() {
   static const std::vector<std::string> q{
-      "It was easy to complete [process].",
-      "I had a harder time with [process].",
-      "[process] was fast to complete.",
-      "[process] took fewer runs.",
-      "[process] was frustrating.",
-      "I went back and forth between different slider values a lot on [process].",
+      "It was easy to complete [process].", "I had a harder time with [process].",
+      "[process] was fast to complete.",    "[process] took fewer runs.",
+      "[process] was frustrating.",         "I went back and forth between different slider values a lot on [process].",
   };
   return q;
 }
@@ -44,7 +45,7 @@ const std::vector<std::string>& likert_questions() {
 // environments. Shared with the scoring jobs (which may outlive a request).
 struct StudyService::Cache {
   std::mutex mutex;
-  std::mutex desired_planning;  // held while desired trajectories are planned
+  std::mutex desired_planning;                                         // held while desired trajectories are planned
   std::map<std::string, json> desired;                                 // study id → desired plans
   std::map<std::string, std::shared_ptr<const EnvironmentSet>> tests;  // project id → test environments
 };
@@ -62,15 +63,20 @@ void require_stage(const ParticipantRow& pr, Stage stage, const std::string& act
 
 json project_view(const Project& p) {
   json d = p.detail_json();
-  return {{"kind", d["kind"]}, {"features", d["features"]}, {"proxy_space", d["proxy_space"]},
+  return {{"kind", d["kind"]},
+          {"features", d["features"]},
+          {"proxy_space", d["proxy_space"]},
           {"environments", d["environments"]}};
 }
 
 json study_summary_json(Store& s, const StudyRow& study) {
   const auto [participants, completed] = participant_counts(s, study.id);
-  return {{"study", study.id},        {"title", study.title},
-          {"project", study.project}, {"order", order_name(study.order)},
-          {"created_at", iso_time(study.created_ms)}, {"participants", participants},
+  return {{"study", study.id},
+          {"title", study.title},
+          {"project", study.project},
+          {"order", order_name(study.order)},
+          {"created_at", iso_time(study.created_ms)},
+          {"participants", participants},
           {"completed", completed}};
 }
 
@@ -123,7 +129,8 @@ std::vector<std::string> truth_warnings(const Project& p, const Vector& truth) {
     if (low || high)
       out.push_back("truth." + p.features()[static_cast<std::size_t>(k)] + " = " + number_text(truth[k]) +
                     " is on the edge of the proxy space [" + number_text(box.lower[k]) + ", " +
-                    number_text(box.upper[k]) + "]: the posterior mean lies inside it, so even a perfect "
+                    number_text(box.upper[k]) +
+                    "]: the posterior mean lies inside it, so even a perfect "
                     "independent design cannot reach zero regret");
   }
   return out;
@@ -194,8 +201,8 @@ json StudyService::detail(const std::string& id) {
 }
 
 json StudyService::add_participants(const std::string& id, int count) {
-  json list = studio_.store().transaction(
-      [&](Store& s) { return create_participants(s, load_study(studio_, s, id), count); });
+  json list =
+      studio_.store().transaction([&](Store& s) { return create_participants(s, load_study(studio_, s, id), count); });
   return {{"study", id}, {"participants", list}};
 }
 
@@ -441,8 +448,8 @@ json StudyService::submit(const std::string& token, const StudySubmission& sub) 
       throw InputError("submit: expected " + std::to_string(expected) + " proxies, got " +
                        std::to_string(sub.proxies.size()));
     // The submission is what the logged slider events produced, nothing else.
-    const auto logged = replay_proxies(load_events(s, token), sub.condition, p.environment_names(), p.features(),
-                                       p.default_weights());
+    const auto logged =
+        replay_proxies(load_events(s, token), sub.condition, p.environment_names(), p.features(), p.default_weights());
     const std::string diff = differs_from_log(p, sub.proxies, logged, sub.condition);
     if (!diff.empty())
       throw HttpError(409, "submit: the proxies differ from the sliders as logged (" + diff +
@@ -455,8 +462,10 @@ json StudyService::submit(const std::string& token, const StudySubmission& sub) 
     e.time_ms = t;
     e.condition = sub.condition;
     log_event(s, token, e, true, "");
-    if (pr.current == 0) pr.current = 1;
-    else pr.stage = Stage::kQuestionnaire;
+    if (pr.current == 0)
+      pr.current = 1;
+    else
+      pr.stage = Stage::kQuestionnaire;
     set_stage(s, token, pr.stage, pr.current);
     return participant_state(s, pr, study);
   });

@@ -152,7 +152,8 @@ void set_stage(Store& s, const std::string& token, Stage stage, int current) {
 
 std::vector<StudyEvent> load_events(Store& s, const std::string& participant) {
   Statement& st = s.query(
-      "SELECT type, time_ms, condition, environment, feature, value FROM study_events WHERE participant = ? ORDER BY id");
+      "SELECT type, time_ms, condition, environment, feature, value FROM study_events WHERE participant = ? ORDER BY "
+      "id");
   st.bind_all(participant);
   std::vector<StudyEvent> log;
   while (st.step()) {
@@ -174,23 +175,33 @@ void log_event(Store& s, const std::string& participant, const StudyEvent& e, bo
       "INSERT INTO study_events (participant, time_ms, type, condition, environment, feature, value, weights) "
       "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   st.bind_all(participant, e.time_ms, std::string(event_type_name(e.type)));
-  if (has_condition) st.bind(4, mode_name(e.condition));
-  else st.bind_null(4);
-  if (e.environment.empty()) st.bind_null(5);
-  else st.bind(5, e.environment);
-  if (e.feature.empty()) st.bind_null(6), st.bind_null(7);
-  else st.bind(6, e.feature), st.bind(7, e.value);
-  if (weights.empty()) st.bind_null(8);
-  else st.bind(8, weights);
+  if (has_condition)
+    st.bind(4, mode_name(e.condition));
+  else
+    st.bind_null(4);
+  if (e.environment.empty())
+    st.bind_null(5);
+  else
+    st.bind(5, e.environment);
+  if (e.feature.empty())
+    st.bind_null(6), st.bind_null(7);
+  else
+    st.bind(6, e.feature), st.bind(7, e.value);
+  if (weights.empty())
+    st.bind_null(8);
+  else
+    st.bind(8, weights);
   st.run();
 }
 
 int count_runs(Store& s, const std::string& participant, DesignMode c, const std::string& environment) {
   Statement& st = environment.empty()
-                      ? s.query("SELECT COUNT(*) FROM study_events WHERE participant = ? AND type = 'run' AND "
-                                "condition = ? AND environment IS NULL")
-                      : s.query("SELECT COUNT(*) FROM study_events WHERE participant = ? AND type = 'run' AND "
-                                "condition = ? AND environment = ?");
+                      ? s.query(
+                            "SELECT COUNT(*) FROM study_events WHERE participant = ? AND type = 'run' AND "
+                            "condition = ? AND environment IS NULL")
+                      : s.query(
+                            "SELECT COUNT(*) FROM study_events WHERE participant = ? AND type = 'run' AND "
+                            "condition = ? AND environment = ?");
   st.bind_all(participant, mode_name(c));
   if (!environment.empty()) st.bind(3, environment);
   st.step();
@@ -199,8 +210,9 @@ int count_runs(Store& s, const std::string& participant, DesignMode c, const std
 
 void insert_submission(Store& s, const std::string& participant, DesignMode c, const std::string& proxies,
                        std::int64_t time_ms) {
-  s.query("INSERT INTO study_submissions (participant, condition, proxies, time_ms, regret_state) VALUES (?, ?, ?, ?, "
-          "'pending')")
+  s.query(
+       "INSERT INTO study_submissions (participant, condition, proxies, time_ms, regret_state) VALUES (?, ?, ?, ?, "
+       "'pending')")
       .bind_all(participant, mode_name(c), proxies, time_ms)
       .run();
 }
@@ -221,8 +233,10 @@ void set_regret(Store& s, const std::string& participant, DesignMode c, const st
   Statement& u =
       s.query("UPDATE study_submissions SET regret_state = ?, regret = ? WHERE participant = ? AND condition = ?");
   u.bind_all(state);
-  if (regret.is_null()) u.bind_null(2);
-  else u.bind(2, regret.dump());
+  if (regret.is_null())
+    u.bind_null(2);
+  else
+    u.bind(2, regret.dump());
   u.bind(3, participant).bind(4, mode_name(c));
   u.run();
 }

@@ -4,9 +4,9 @@
 #include <optional>
 #include <unordered_map>
 
-#include "ird/io/world_file.hpp"
 #include "ird/core/parallel.hpp"
 #include "ird/core/progress.hpp"
+#include "ird/io/world_file.hpp"
 
 namespace ird {
 
@@ -31,8 +31,7 @@ struct RunTable {
   std::vector<int> assignment;  ///< per proxy of the run, in order
   void add(Plan plan, const Environment& env) {
     // A plan without any trajectory (a walled-off goal) has nothing a table could hold.
-    if (!plan.trajectory)
-      throw InputError("proxy tables: environment \"" + env.name() + "\": " + plan.message);
+    if (!plan.trajectory) throw InputError("proxy tables: environment \"" + env.name() + "\": " + plan.message);
     auto [it, inserted] = index.try_emplace(plan.trajectory->key(), static_cast<int>(distinct.size()));
     if (inserted) {
       distinct.push_back(std::move(plan));
@@ -157,11 +156,9 @@ json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tab
 }
 
 std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, const std::string& where,
-                                                              const Domain& domain,
-                                                              const EnvironmentSet& envs) {
+                                                              const Domain& domain, const EnvironmentSet& envs) {
   ObjectReader r(j, where);
-  if (r.string("format") != "ird.proxy_tables")
-    throw InputError(r.path("format") + ": expected \"ird.proxy_tables\"");
+  if (r.string("format") != "ird.proxy_tables") throw InputError(r.path("format") + ": expected \"ird.proxy_tables\"");
   const json& seed = r.required("proxy_seed");
   if (!seed.is_number_unsigned()) throw InputError(r.path("proxy_seed") + ": expected a non-negative integer");
   ProxySamples proxies;
@@ -189,9 +186,8 @@ std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, con
     t.environment = tr.string("environment");
     t.fingerprint = tr.string("fingerprint");
     if (t.environment != envs[e]->name() || t.fingerprint != fingerprint(*envs[e]))
-      throw InputError(tr.path("fingerprint") + ": table was built for environment \"" +
-                       t.environment + "\" as it was then, not for \"" + envs[e]->name() +
-                       "\" as it is now; rebuild the tables");
+      throw InputError(tr.path("fingerprint") + ": table was built for environment \"" + t.environment +
+                       "\" as it was then, not for \"" + envs[e]->name() + "\" as it is now; rebuild the tables");
     const json& trajs = require_array(tr.required("trajectories"), tr.path("trajectories"));
     t.features.resize(static_cast<Eigen::Index>(trajs.size()), k);
     long total = 0;
@@ -202,8 +198,8 @@ std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, con
       Vector phi = require_vector(rr.required("features"), rr.path("features"), k);
       // The stored features must be those of the stored trajectory: the likelihood uses them.
       if ((phi - envs[e]->features(*t.trajectories.back())).cwiseAbs().maxCoeff() > 1e-9)
-        throw InputError(rr.path("features") + ": do not match the trajectory's features in \"" +
-                         envs[e]->name() + "\"");
+        throw InputError(rr.path("features") + ": do not match the trajectory's features in \"" + envs[e]->name() +
+                         "\"");
       t.features.row(static_cast<Eigen::Index>(i)) = phi.transpose();
       t.counts.push_back(static_cast<int>(rr.integer("count", 1, m)));
       t.status.push_back(parse_plan_status(rr.string("status"), rr.path("status")));

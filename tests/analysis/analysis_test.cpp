@@ -93,7 +93,7 @@ TEST(Analysis, IncompleteParticipantsAreListedNotDropped) {
   std::vector<double> ease_ind, ease_joint;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const int v = static_cast<int>(i / 2) + 1, joint = rows[i].condition == "joint";
-    rows[i].likert = {std::to_string(v + 2 * joint), std::to_string(7 - v), std::to_string(v), "4",
+    rows[i].likert = {std::to_string(v + 2 * joint),       std::to_string(7 - v),    std::to_string(v), "4",
                       std::to_string(1 + joint + (i % 3)), std::to_string(v + joint)};
     double sum = 0;
     for (int q = 0; q < 6; ++q) {
@@ -173,7 +173,7 @@ TEST(Analysis, TooSmallIsReportedNeverNaN) {
 TEST(Analysis, FactorsLevelsContrastsAndPosthoc) {
   auto rows = random_study(18, 1, 2, {{"num_envs", {"9", "3", "10"}}, {"site", {"lab"}}});
   const StudyAnalysis a = analyze_study(parse_study_csv(csv(rows, {"num_envs", "site"}), "x.csv"));
-  ASSERT_EQ(a.factors.size(), 1u);  // site has one level: a note, no factor
+  ASSERT_EQ(a.factors.size(), 1u);                                             // site has one level: a note, no factor
   EXPECT_EQ(a.factors[0].levels, (std::vector<std::string>{"3", "9", "10"}));  // numeric order
   ASSERT_EQ(a.notes.size(), 1u);
   EXPECT_NE(a.notes[0].find("site"), std::string::npos);
@@ -212,7 +212,8 @@ TEST(Analysis, FactorsLevelsContrastsAndPosthoc) {
 }
 
 TEST(Analysis, RegressionsOnFeasibleSetColumns) {
-  auto rows = random_study(12, 1, 4, {{"feasible_size", {"12", "40", "25", "33"}}, {"intersection_size", {"large", "small"}}});
+  auto rows =
+      random_study(12, 1, 4, {{"feasible_size", {"12", "40", "25", "33"}}, {"intersection_size", {"large", "small"}}});
   const StudyAnalysis a = analyze_study(parse_study_csv(csv(rows, {"feasible_size", "intersection_size"}), "x.csv"));
   ASSERT_EQ(a.regressions.size(), 2u);
   const RegressionResult& r = a.regressions[0];
@@ -280,8 +281,9 @@ TEST(Figures, StarBracketOnlyWhenSignificant) {
 TEST(Figures, BarsAreTheMeansToScale) {
   const StudyAnalysis a = analyze_study(parse_study_csv(csv(random_study(12, 1, 9)), "x.csv"));
   const std::string svg = study_figures(a)[0].svg;
-  const std::regex bar("<rect x='[^']+' y='[^']+' width='[^']+' height='([^']+)' fill='[^']+'><title>(independent|joint): "
-                       "([^ ]+) ± [^(]+\\(n = ([0-9]+)\\)</title>");
+  const std::regex bar(
+      "<rect x='[^']+' y='[^']+' width='[^']+' height='([^']+)' fill='[^']+'><title>(independent|joint): "
+      "([^ ]+) ± [^(]+\\(n = ([0-9]+)\\)</title>");
   std::vector<double> heights, labels;
   std::vector<std::string> conditions;
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), bar); it != std::sregex_iterator(); ++it) {
@@ -301,7 +303,8 @@ TEST(Figures, BarsAreTheMeansToScale) {
   int compared = 0;
   for (const auto& [from, to] : panels)
     for (int i = from + 1; i < to; ++i) {
-      const double mi = a.measures[i / 2].overall.condition[i % 2].mean, m0 = a.measures[from / 2].overall.condition[0].mean;
+      const double mi = a.measures[i / 2].overall.condition[i % 2].mean,
+                   m0 = a.measures[from / 2].overall.condition[0].mean;
       EXPECT_NEAR(heights[i] / heights[from], mi / m0, 1e-4 * mi / m0) << "bar " << i;
       ++compared;
     }

@@ -14,15 +14,16 @@ namespace {
 struct TableValue {
   int k;
   double df;
-  double q;          // upper α point as printed
-  double tol = 6e-4; // half a unit of the last printed digit, and a little rounding
+  double q;           // upper α point as printed
+  double tol = 6e-4;  // half a unit of the last printed digit, and a little rounding
 };
 
 // Harter (1960), "Tables of range and studentized range", Ann. Math. Statist. 31(4), α = .05.
 const TableValue kUpper05[] = {
-    {2, 10, 3.151}, {3, 10, 3.877}, {4, 10, 4.327}, {5, 10, 4.654}, {10, 10, 5.60, 6e-3}, {3, 5, 4.602},
-    {3, 20, 3.578}, {4, 20, 3.958}, {5, 20, 4.232}, {10, 20, 5.008}, {4, 16, 4.046}, {5, 30, 4.102},
-    {2, 1, 17.97, 6e-3},  {2, INFINITY, 2.772}, {3, INFINITY, 3.314}, {5, INFINITY, 3.858}, {10, INFINITY, 4.474},
+    {2, 10, 3.151},       {3, 10, 3.877},        {4, 10, 4.327},      {5, 10, 4.654},       {10, 10, 5.60, 6e-3},
+    {3, 5, 4.602},        {3, 20, 3.578},        {4, 20, 3.958},      {5, 20, 4.232},       {10, 20, 5.008},
+    {4, 16, 4.046},       {5, 30, 4.102},        {2, 1, 17.97, 6e-3}, {2, INFINITY, 2.772}, {3, INFINITY, 3.314},
+    {5, INFINITY, 3.858}, {10, INFINITY, 4.474},
 };
 // The same tables, α = .01.
 const TableValue kUpper01[] = {{2, 10, 4.482}, {3, 10, 5.270}, {3, INFINITY, 4.120}, {2, INFINITY, 3.643}};
@@ -54,8 +55,7 @@ TEST(StudentizedRange, TwoMeansIsStudentsT) {
 
 TEST(StudentizedRange, RangeOfNormalsClosedFormForTwo) {
   // Range of two standard normals: |X1 − X2| ~ √2·|Z|, so P(range ≤ w) = 2Φ(w/√2) − 1.
-  for (double w : {0.1, 0.5, 1.0, 2.0, 3.5, 6.0})
-    EXPECT_NEAR(range_cdf(w, 2), std::erf(w / 2), 1e-12) << w;
+  for (double w : {0.1, 0.5, 1.0, 2.0, 3.5, 6.0}) EXPECT_NEAR(range_cdf(w, 2), std::erf(w / 2), 1e-12) << w;
 }
 
 TEST(StudentizedRange, MonotoneAndTendsToTheRange) {

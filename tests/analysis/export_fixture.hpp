@@ -41,8 +41,8 @@ inline std::string csv(const std::vector<Row>& rows, const std::vector<std::stri
     const bool joint = r.condition == "joint";
     os << "s1," << r.participant << "," << idx[r.participant] << "," << r.stage << "," << r.condition << ","
        << (joint ? 2 : 1) << ",2026-12-13T14:00:00.000Z,2026-12-13T14:05:00.000Z," << r.total_seconds << ","
-       << (joint ? "" : "40") << "," << (joint ? "" : "50") << ",10," << r.runs_total << "," << (joint ? "" : "2") << ","
-       << (joint ? "" : "3") << ",12,4,1," << r.regret_state << "," << r.nominal << "," << r.augmented << ","
+       << (joint ? "" : "40") << "," << (joint ? "" : "50") << ",10," << r.runs_total << "," << (joint ? "" : "2")
+       << "," << (joint ? "" : "3") << ",12,4,1," << r.regret_state << "," << r.nominal << "," << r.augmented << ","
        << r.risk_averse << "," << (r.regret_state == "done" ? "ok" : "");
     for (const auto& q : r.likert) os << "," << q;
     os << ",\"{\"\"format\"\": \"\"ird.proxies\"\"}\"";

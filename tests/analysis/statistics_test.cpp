@@ -16,10 +16,8 @@ namespace {
 // (Å/min) at four RF powers, five wafers each. Published: SS_treatments = 66,870.55,
 // SS_E = 5,339.20, F0 = 66.80 on (3, 16) df, MS_E = 333.70; Tukey (Example 3.7):
 // T_0.05 = q_0.05(4, 16)·sqrt(MS_E/5) = 4.05 · 8.17 = 33.09, every pair of powers differs.
-const double kEtch[4][5] = {{575, 542, 530, 539, 570},
-                            {565, 593, 590, 579, 610},
-                            {600, 651, 610, 637, 629},
-                            {725, 700, 715, 685, 710}};
+const double kEtch[4][5] = {
+    {575, 542, 530, 539, 570}, {565, 593, 590, 579, 610}, {600, 651, 610, 637, 629}, {725, 700, 715, 685, 710}};
 
 // Student's sleep data (Cushny & Peebles 1905; R's `sleep`): extra hours of sleep of 10
 // patients under two drugs. Published (R: t.test(paired = TRUE)): t = −4.0621, df = 9,

@@ -105,7 +105,8 @@ TEST(StudyExport, BadInputNamesRowAndColumn) {
   // A misspelt column: named, with the likely intended one.
   std::string bad = good;
   bad.replace(bad.find("total_seconds"), 13, "total_secnds");
-  EXPECT_NE(error_of(bad).find("row 1: missing column total_seconds (is \"total_secnds\" a misspelling"), std::string::npos)
+  EXPECT_NE(error_of(bad).find("row 1: missing column total_seconds (is \"total_secnds\" a misspelling"),
+            std::string::npos)
       << error_of(bad);
   // A missing column.
   bad = good;
@@ -163,8 +164,8 @@ TEST(StudyExport, BadJsonNamesTheField) {
       EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
     }
   };
-  json row = {{"participant", "p"}, {"condition", "joint"}, {"total_seconds", 3}, {"runs_total", 1},
-              {"regret", nullptr}, {"likert", nullptr}};
+  json row = {{"participant", "p"}, {"condition", "joint"}, {"total_seconds", 3},
+              {"runs_total", 1},    {"regret", nullptr},    {"likert", nullptr}};
   check({{"format", "ird.weights"}, {"rows", json::array()}}, "format: expected \"ird.study_export\"");
   json r = row;
   r["total_seconds"] = "3";

@@ -85,7 +85,8 @@ TEST(Collision, GradientsMatchFiniteDifferences) {
         Config qp = q, qm = q;
         qp[j] += h, qm[j] -= h;
         kin.forward(qp, dp), kin.forward(qm, dm);
-        const double up = check_clearance(kin, dp, s, c, nullptr, jac), down = check_clearance(kin, dm, s, c, nullptr, jac);
+        const double up = check_clearance(kin, dp, s, c, nullptr, jac),
+                     down = check_clearance(kin, dm, s, c, nullptr, jac);
         fd[j] = (up - down) / (2 * h);
         // A kink (closest point jumping between ends or box faces): skip this pair.
         if (std::abs((up - v) - (v - down)) > 1e-8) smooth = false;
@@ -117,8 +118,7 @@ TEST(Collision, BaseAndSelfClearancesMatchBruteForce) {
         b0 = d.frame[o.frame] * o.a, b1 = d.frame[o.frame] * o.b, rb = o.radius;
       }
       double brute = INFINITY;
-      for (int i = 0; i <= 400; ++i)
-        brute = std::min(brute, distance_to_segment(a0 + (a1 - a0) * (i / 400.0), b0, b1));
+      for (int i = 0; i <= 400; ++i) brute = std::min(brute, distance_to_segment(a0 + (a1 - a0) * (i / 400.0), b0, b1));
       EXPECT_NEAR(check_clearance(kin, d, Scene{}, c, nullptr, jac), brute - a.radius - rb, 2e-3 * (a1 - a0).norm())
           << check_label(c);
       ++n;
@@ -200,9 +200,9 @@ TEST(Collision, PlansAreCollisionFreeBetweenWaypoints) {
       for (const CollisionCheck& c : collision_checks()) {
         dense = std::min(dense, brute_segment(kin, s, c, p.waypoints[t], p.waypoints[t + 1], 40));
         // The planner's rows skip the fixed endpoints' own clearances (valid scenes have ≥ 5 cm).
-        rows_violation = std::max(
-            rows_violation,
-            o.margin - segment_clearance(kin, s, c, p.waypoints[t], p.waypoints[t + 1], o.collision_substeps, nullptr, nullptr));
+        rows_violation =
+            std::max(rows_violation, o.margin - segment_clearance(kin, s, c, p.waypoints[t], p.waypoints[t + 1],
+                                                                  o.collision_substeps, nullptr, nullptr));
       }
     const bool is_infeasible = p.summary.status == PlannerSummary::Status::kInfeasible;
     colliding += dense < 0;

@@ -84,10 +84,10 @@ TEST(FeatureValues, AtHandPlacedObjects) {
   const Vec3 ee = end_effector(kin, q);
   Scene s;
   s.name = "hand-placed";
-  s.head = Sphere{ee + Vec3(0.3, 0, 0), 0.1};                                        // d = 0.3
-  s.torso = Capsule{ee + Vec3(0, 0.2, -0.5), ee + Vec3(0, 0.2, 0.5), 0.15};          // d = 0.2
-  s.vase = Capsule{ee + Vec3(-0.1, 0, -0.3), ee + Vec3(-0.1, 0, 0.05), 0.05};        // d = 0.1
-  s.table = AlignedBox{ee - Vec3(0, 0, 0.25 + 0.4), Vec3(1, 1, 0.4)};               // 0.25 below
+  s.head = Sphere{ee + Vec3(0.3, 0, 0), 0.1};                                  // d = 0.3
+  s.torso = Capsule{ee + Vec3(0, 0.2, -0.5), ee + Vec3(0, 0.2, 0.5), 0.15};    // d = 0.2
+  s.vase = Capsule{ee + Vec3(-0.1, 0, -0.3), ee + Vec3(-0.1, 0, 0.05), 0.05};  // d = 0.1
+  s.table = AlignedBox{ee - Vec3(0, 0, 0.25 + 0.4), Vec3(1, 1, 0.4)};          // 0.25 below
   FeatureVec phi;
   KinematicsData data;
   kin.forward(q, data);

@@ -70,8 +70,8 @@ TEST(Kinematics, ZeroConfigurationFirstFrameByHand) {
   // Joint origins as in the URDF: translation and fixed-axis rpy of the end-effector mount.
   const Eigen::Isometry3d& mount = kin.joint_origin(kDof);
   EXPECT_TRUE(mount.translation().isApprox(Vec3(0, 0, -0.16)));
-  const Eigen::Matrix3d r = (Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()) * Eigen::AngleAxisd(kPi, Vec3::UnitX()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()) * Eigen::AngleAxisd(kPi, Vec3::UnitX())).toRotationMatrix();
   EXPECT_TRUE(mount.linear().isApprox(r));
 }
 
@@ -169,8 +169,8 @@ TEST(Kinematics, FirstJointRotatesAboutBaseVertical) {
     const Vec3 expected = Eigen::AngleAxisd(alpha, -Vec3::UnitZ()) * data.frame[kEndEffector].translation();
     EXPECT_LT((turned.frame[kEndEffector].translation() - expected).norm(), 1e-12) << "trial " << trial;
     // Orientation turns the same way.
-    const Eigen::Matrix3d r = Eigen::AngleAxisd(alpha, -Vec3::UnitZ()).toRotationMatrix() *
-                              data.frame[kEndEffector].linear();
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(alpha, -Vec3::UnitZ()).toRotationMatrix() * data.frame[kEndEffector].linear();
     EXPECT_LT((turned.frame[kEndEffector].linear() - r).norm(), 1e-12) << "trial " << trial;
   }
 }

@@ -40,7 +40,8 @@ TEST(ArmPlanner, ConvergesWithoutViolationOnRandomScenes) {
     ASSERT_EQ(p.waypoints.size(), 25u);
     EXPECT_TRUE(p.waypoints.front() == s.start && p.waypoints.back() == s.goal);  // fixed endpoints
     for (const Config& q : p.waypoints)
-      EXPECT_TRUE((q.array() >= kin.limits().lower.array() - 1e-9).all() && (q.array() <= kin.limits().upper.array() + 1e-9).all());
+      EXPECT_TRUE((q.array() >= kin.limits().lower.array() - 1e-9).all() &&
+                  (q.array() <= kin.limits().upper.array() + 1e-9).all());
     // Independent check of the summary: clearance and features recomputed from the waypoints.
     double clearance = min_clearance(kin, s, p.waypoints);
     // The summary covers the swept constraints (collision_test.cpp recomputes them), which
@@ -65,10 +66,12 @@ TEST(ArmPlanner, ImprovesOnTheStraightLine) {
     const Scene& s = dynamic_cast<const ArmEnvironment&>(*env).scene();
     ArmPlan p = plan_trajectory(kin, s, theta, o);
     std::vector<Config> line;
-    for (int t = 0; t < o.waypoints; ++t) line.push_back(s.start + (s.goal - s.start) * (double(t) / (o.waypoints - 1)));
+    for (int t = 0; t < o.waypoints; ++t)
+      line.push_back(s.start + (s.goal - s.start) * (double(t) / (o.waypoints - 1)));
     double smooth = 0;
     for (int t = 0; t + 1 < o.waypoints; ++t) smooth += (line[t + 1] - line[t]).squaredNorm();
-    double line_objective = o.smoothness_weight * smooth - theta.dot(Vector(trajectory_features(kin, s, o.features, line)));
+    double line_objective =
+        o.smoothness_weight * smooth - theta.dot(Vector(trajectory_features(kin, s, o.features, line)));
     double line_violation = std::max(0.0, o.margin - min_clearance(kin, s, line));
     if (line_violation <= o.constraint_tolerance) {
       EXPECT_LE(p.summary.objective, line_objective + 1e-9);
@@ -271,8 +274,12 @@ TEST(ArmDomain, PlanStatusIsThePlannerSummarysStatus) {
       Plan p = e->plan(starved.proxy_space().sample(rng));
       const auto& summary = dynamic_cast<const ArmTrajectory&>(*p.trajectory).summary();
       switch (summary.status) {
-        case PlannerSummary::Status::kConverged: EXPECT_EQ(p.status, PlanStatus::kLocallyOptimal); break;
-        case PlannerSummary::Status::kIterationLimit: EXPECT_EQ(p.status, PlanStatus::kNotConverged); break;
+        case PlannerSummary::Status::kConverged:
+          EXPECT_EQ(p.status, PlanStatus::kLocallyOptimal);
+          break;
+        case PlannerSummary::Status::kIterationLimit:
+          EXPECT_EQ(p.status, PlanStatus::kNotConverged);
+          break;
         case PlannerSummary::Status::kInfeasible:
           EXPECT_EQ(p.status, PlanStatus::kInfeasible);
           EXPECT_GT(summary.max_violation, spec.planner.constraint_tolerance);
@@ -336,7 +343,8 @@ TEST(ArmDomain, FixedRewardIsTheSmoothnessThePlannerTradesAgainstTheWeights) {
     // Judged by θ*·φ alone the scaled plan wins; with the smoothness the truth's own plan does.
     EXPECT_GT(reward(truth, q.features), reward(truth, p.features)) << env->name();
     EXPECT_GT(reward(truth, p.features) + env->fixed_reward(*p.trajectory),
-              reward(truth, q.features) + env->fixed_reward(*q.trajectory)) << env->name();
+              reward(truth, q.features) + env->fixed_reward(*q.trajectory))
+        << env->name();
   }
   // So regret, which includes it, ranks the truth's plan first in these scenes.
   RegretReport r = evaluate_regret(w.environments, truth,

@@ -25,9 +25,7 @@ Vec3 uniform_vec(Rng& rng, double lo, double hi) {
   return Vec3(uniform(rng, lo, hi), uniform(rng, lo, hi), uniform(rng, lo, hi));
 }
 
-AlignedBox random_box(Rng& rng) {
-  return AlignedBox{uniform_vec(rng, -0.3, 0.3), uniform_vec(rng, 0.05, 0.4)};
-}
+AlignedBox random_box(Rng& rng) { return AlignedBox{uniform_vec(rng, -0.3, 0.3), uniform_vec(rng, 0.05, 0.4)}; }
 
 // Points spread over the box's surface: an n × n grid on each of the six faces.
 std::vector<Vec3> box_surface(const AlignedBox& b, int n) {
@@ -196,7 +194,7 @@ TEST(SceneClearance, MatchesBruteForceWithConsistentWitnesses) {
       const double gap = (on_link - on_object).norm();
       switch (obj) {
         case kTable:
-          EXPECT_NEAR(std::abs(box_signed(on_link, s.table)) , gap, 1e-12);
+          EXPECT_NEAR(std::abs(box_signed(on_link, s.table)), gap, 1e-12);
           EXPECT_NEAR((box_signed(on_link, s.table) < 0 ? -gap : gap) - r, c, 1e-12);
           break;
         case kHead:
@@ -210,7 +208,8 @@ TEST(SceneClearance, MatchesBruteForceWithConsistentWitnesses) {
           EXPECT_NEAR(gap - r - cap.radius, c, 1e-12);
           break;
         }
-        case kNumObjects: break;
+        case kNumObjects:
+          break;
       }
 
       // n = (on_link − on_object)/|·| is the direction that increases the clearance at unit
@@ -233,23 +232,20 @@ TEST(SceneClearance, MatchesBruteForceWithConsistentWitnesses) {
 }
 
 TEST(SceneClearance, SignsAndSpecialCases) {
-  const Scene s = scene_with(AlignedBox{Vec3(0, 0, -0.5), Vec3(1, 1, 0.5)},   // top at z = 0
-                             Capsule{Vec3(0, 0, 0.1), Vec3(0, 0, 0.4), 0.05},   // vertical
+  const Scene s = scene_with(AlignedBox{Vec3(0, 0, -0.5), Vec3(1, 1, 0.5)},    // top at z = 0
+                             Capsule{Vec3(0, 0, 0.1), Vec3(0, 0, 0.4), 0.05},  // vertical
                              Sphere{Vec3(1, 0, 1), 0.1}, Capsule{Vec3(-1, 0, 0.2), Vec3(-1, 0, 0.8), 0.15});
   // Horizontal link 0.3 above the table: clearance 0.3 − r, witness straight below.
   Vec3 on_link, on_object;
-  EXPECT_NEAR(clearance(Vec3(-0.2, 0.5, 0.3), Vec3(0.2, 0.5, 0.3), 0.05, s, kTable, &on_link, &on_object), 0.25,
-              1e-9);
+  EXPECT_NEAR(clearance(Vec3(-0.2, 0.5, 0.3), Vec3(0.2, 0.5, 0.3), 0.05, s, kTable, &on_link, &on_object), 0.25, 1e-9);
   EXPECT_NEAR(on_object.z(), 0.0, 1e-12);
   EXPECT_NEAR((on_link - on_object).normalized().z(), 1.0, 1e-12);
   // A link dipping 0.1 into the table: clearance −0.1 − r; the direction still points up.
-  EXPECT_NEAR(clearance(Vec3(0.3, 0.5, 0.2), Vec3(0.3, 0.5, -0.1), 0.05, s, kTable, &on_link, &on_object), -0.15,
-              1e-9);
+  EXPECT_NEAR(clearance(Vec3(0.3, 0.5, 0.2), Vec3(0.3, 0.5, -0.1), 0.05, s, kTable, &on_link, &on_object), -0.15, 1e-9);
   EXPECT_NEAR(on_link.z(), -0.1, 1e-9);
   EXPECT_NEAR((on_link - on_object).normalized().z(), 1.0, 1e-9);
   // ... and lifting the link by δ raises the clearance by δ.
-  EXPECT_NEAR(clearance(Vec3(0.3, 0.5, 0.21), Vec3(0.3, 0.5, -0.09), 0.05, s, kTable, nullptr, nullptr), -0.14,
-              1e-9);
+  EXPECT_NEAR(clearance(Vec3(0.3, 0.5, 0.21), Vec3(0.3, 0.5, -0.09), 0.05, s, kTable, nullptr, nullptr), -0.14, 1e-9);
   // A tilted link entering through the table's side face near its top edge: the side is the
   // nearest face of its deepest point.
   const double side = clearance(Vec3(1.2, 0.0, -0.3), Vec3(0.95, 0.0, -0.35), 0.05, s, kTable, &on_link, &on_object);
@@ -453,8 +449,8 @@ TEST(SceneParse, ConfigurationsOutsideLimitsOrInCollision) {
 
   // A goal with the hand inside the table (found by IK with the collision check off).
   const Scene s = parse_scene(valid_scene(), kWhere, kin);
-  const auto in_table = solve_position_ik(kin, s, Vec3(0.5, -0.2, -0.05), upright(), 1e-3,
-                                          -std::numeric_limits<double>::infinity());
+  const auto in_table =
+      solve_position_ik(kin, s, Vec3(0.5, -0.2, -0.05), upright(), 1e-3, -std::numeric_limits<double>::infinity());
   ASSERT_TRUE(in_table.has_value());
   ASSERT_LT(configuration_clearance(kin, s, *in_table), 0.0);
   j = valid_scene();

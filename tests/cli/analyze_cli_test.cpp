@@ -7,9 +7,9 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <map>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "analysis/export_fixture.hpp"
@@ -73,13 +73,15 @@ class Analyze : public ::testing::Test {
     const Result r = run("bad.csv --out-dir out");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
-    for (const auto& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in: " << r.err;
+    for (const auto& e : expected)
+      EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in: " << r.err;
     EXPECT_EQ(listing("out"), before_) << "the output folder changed on a failure";
   }
   std::vector<std::string> listing(const std::string& sub) const {
     std::vector<std::string> names;
     std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir_ / sub, ec)) names.push_back(e.path().filename().string() + ":" + slurp(e.path()));
+    for (const auto& e : fs::directory_iterator(dir_ / sub, ec))
+      names.push_back(e.path().filename().string() + ":" + slurp(e.path()));
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -111,17 +113,26 @@ TEST_F(Analyze, WritesAnalysisFiguresAndReport) {
   const std::string html = slurp(dir_ / "out/report.html");
   EXPECT_NE(html.find("<!DOCTYPE html>"), std::string::npos);
   // No temporaries left behind.
-  for (const auto& e : fs::directory_iterator(dir_ / "out")) EXPECT_EQ(e.path().filename().string()[0] == '.', false) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_ / "out"))
+    EXPECT_EQ(e.path().filename().string()[0] == '.', false) << e.path();
   // The same export as JSON gives the same analysis (the source name aside).
   ird::json rows = ird::json::array();
   for (const auto& row : rows_) {
     ird::json likert = ird::json::object();
     for (int q = 0; q < 6; ++q) likert["q" + std::to_string(q + 1)] = std::stoi(row.likert[q]);
-    ird::json regret = {{"state", "done"}, {"nominal", std::stod(row.nominal)}, {"risk_averse", std::stod(row.risk_averse)},
-                        {"augmented", row.augmented.empty() ? ird::json(nullptr) : ird::json(std::stod(row.augmented))}};
-    rows.push_back({{"participant", row.participant}, {"condition", row.condition}, {"stage", "done"},
-                    {"total_seconds", std::stod(row.total_seconds)}, {"runs_total", std::stoi(row.runs_total)},
-                    {"regret", regret}, {"likert", likert}, {"num_envs", std::stoi(row.factors.at("num_envs"))}});
+    ird::json regret = {
+        {"state", "done"},
+        {"nominal", std::stod(row.nominal)},
+        {"risk_averse", std::stod(row.risk_averse)},
+        {"augmented", row.augmented.empty() ? ird::json(nullptr) : ird::json(std::stod(row.augmented))}};
+    rows.push_back({{"participant", row.participant},
+                    {"condition", row.condition},
+                    {"stage", "done"},
+                    {"total_seconds", std::stod(row.total_seconds)},
+                    {"runs_total", std::stoi(row.runs_total)},
+                    {"regret", regret},
+                    {"likert", likert},
+                    {"num_envs", std::stoi(row.factors.at("num_envs"))}});
   }
   write("study.json", ird::json{{"format", "ird.study_export"}, {"rows", rows}}.dump());
   ASSERT_EQ(run("--json study.json --out-dir out2").code, 0);
@@ -256,7 +267,8 @@ TEST_F(Analyze, ASimulatedStudysExport) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "study.txt");
   const Result r = run("sim/study-boltzmann-product.csv --out-dir out");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("12 complete participants, 0 excluded; factor environments (2 levels)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("12 complete participants, 0 excluded; factor environments (2 levels)"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("12 participant(s) did not answer the questionnaire"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" and 2 more"), std::string::npos) << r.out;  // ten named
   EXPECT_NE(r.out.find("ease_of_use: independent n/a, joint n/a"), std::string::npos) << r.out;

@@ -3,9 +3,9 @@
 // hang or a half-written output file; and the happy paths must work and be reproducible.
 #include <gtest/gtest.h>
 
-#include <map>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <map>
 
 #include <atomic>
 #include <cmath>
@@ -47,27 +47,24 @@ std::string environment(const std::string& name, const std::vector<std::string>&
                         const std::string& start = "[0, 0]", const std::string& goal = "[1, 3]") {
   std::string r;
   for (const auto& row : rows) r += (r.empty() ? "\"" : ", \"") + row + "\"";
-  return R"({"name": ")" + name + R"(", "rows": [)" + r + R"(], "start": )" + start +
-         R"(, "goal": )" + goal + "}";
+  return R"({"name": ")" + name + R"(", "rows": [)" + r + R"(], "start": )" + start + R"(, "goal": )" + goal + "}";
 }
 
 std::string world(const std::string& environments) {
-  return R"({"format": "ird.environments", "domain": {"kind": "grid"}, "environments": [)" +
-         environments + "]}";
+  return R"({"format": "ird.environments", "domain": {"kind": "grid"}, "environments": [)" + environments + "]}";
 }
 
 std::string weights_body(double road, double grass, double sand, double water, double lava) {
   std::ostringstream os;
   os.precision(17);
-  os << R"({"road": )" << road << R"(, "grass": )" << grass << R"(, "sand": )" << sand
-     << R"(, "water": )" << water << R"(, "lava": )" << lava << "}";
+  os << R"({"road": )" << road << R"(, "grass": )" << grass << R"(, "sand": )" << sand << R"(, "water": )" << water
+     << R"(, "lava": )" << lava << "}";
   return os.str();
 }
 
-std::string weights(double road = -0.1, double grass = -0.35, double sand = -0.5,
-                    double water = -0.7, double lava = -0.95) {
-  return R"({"format": "ird.weights", "weights": )" + weights_body(road, grass, sand, water, lava) +
-         "}";
+std::string weights(double road = -0.1, double grass = -0.35, double sand = -0.5, double water = -0.7,
+                    double lava = -0.95) {
+  return R"({"format": "ird.weights", "weights": )" + weights_body(road, grass, sand, water, lava) + "}";
 }
 
 const std::string kTrain5 = std::string(IRD_DATA_DIR) + "/examples/grid/train5.json";
@@ -80,13 +77,11 @@ class Cli : public ::testing::Test {
     static std::atomic<int> counter{0};
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
-           ("ird-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-            info->name());
+           ("ird-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + info->name());
     fs::remove_all(dir_);
     ASSERT_TRUE(fs::create_directories(dir_));
     // The valid files most tests start from.
-    write("world.json", world(environment("a", {"rrrr", "rrrr"}) + ", " +
-                              environment("b", {"rgrr", "rrlr"})));
+    write("world.json", world(environment("a", {"rrrr", "rrrr"}) + ", " + environment("b", {"rgrr", "rrlr"})));
     write("weights.json", weights());
   }
   void TearDown() override {
@@ -100,8 +95,8 @@ class Cli : public ::testing::Test {
 
   /// Runs `ird <args>` in the test directory; a hang is cut off by `timeout` (exit 124).
   Result run(const std::string& args) const {
-    std::string cmd = "cd '" + dir_.string() + "' && timeout -k 10 300 '" + std::string(IRD_CLI) +
-                      "' " + args + " >stdout.txt 2>stderr.txt";
+    std::string cmd = "cd '" + dir_.string() + "' && timeout -k 10 300 '" + std::string(IRD_CLI) + "' " + args +
+                      " >stdout.txt 2>stderr.txt";
     int status = std::system(cmd.c_str());
     Result r;
     if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
@@ -117,7 +112,8 @@ class Cli : public ::testing::Test {
     EXPECT_EQ(r.code, 2) << "stderr: " << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("terminate called"), std::string::npos) << r.err;
-    for (const auto& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in stderr: " << r.err;
+    for (const auto& e : expected)
+      EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in stderr: " << r.err;
   }
 
   fs::path dir_;
@@ -145,11 +141,13 @@ TEST_F(Cli, ArrayWhereObjectExpected) {
 
 TEST_F(Cli, EnvironmentWithoutStart) {
   write("w.json", world(R"({"name": "a", "rows": ["rrrr", "rrrr"], "goal": [1, 3]})"));
-  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].start", "missing required field"});
+  expect_input_error("plan -w w.json --weights weights.json",
+                     {"w.json: environments[0].start", "missing required field"});
 }
 
 TEST_F(Cli, UnknownFieldIsRejected) {
-  write("w.json", world(R"({"name": "a", "rows": ["rrrr", "rrrr"], "start": [0, 0], "strat": [0, 0], "goal": [1, 3]})"));
+  write("w.json",
+        world(R"({"name": "a", "rows": ["rrrr", "rrrr"], "start": [0, 0], "strat": [0, 0], "goal": [1, 3]})"));
   expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].strat", "unknown field"});
   // The typo alone: the real field is then missing.
   write("w2.json", world(R"({"name": "a", "rows": ["rrrr", "rrrr"], "strat": [0, 0], "goal": [1, 3]})"));
@@ -169,7 +167,9 @@ TEST_F(Cli, WrongTypeNamesField) {
   expect_input_error("plan -w w3.json --weights weights.json", {"w3.json: environments[0].start", "[row, col]"});
   write("w4.json", world(R"({"name": "a", "rows": ["rrrr"], "start": [0, 0.5], "goal": [0, 3]})"));
   expect_input_error("plan -w w4.json --weights weights.json", {"w4.json: environments[0].start", "integers"});
-  write("ws.json", R"({"format": "ird.weights", "weights": {"road": "-0.1", "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5}})");
+  write(
+      "ws.json",
+      R"({"format": "ird.weights", "weights": {"road": "-0.1", "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5}})");
   expect_input_error("plan -w world.json --weights ws.json", {"ws.json: weights.road", "expected a number"});
 }
 
@@ -181,12 +181,15 @@ TEST_F(Cli, WrongFormatTag) {
 // --- dimensions ------------------------------------------------------------------------------
 
 TEST_F(Cli, WeightsMissingFeature) {
-  write("w.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4}})");
+  write("w.json",
+        R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4}})");
   expect_input_error("plan -w world.json --weights w.json", {"w.json: weights.lava", "missing"});
 }
 
 TEST_F(Cli, WeightsExtraFeature) {
-  write("w.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5, "ice": -0.5}})");
+  write(
+      "w.json",
+      R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5, "ice": -0.5}})");
   expect_input_error("plan -w world.json --weights w.json", {"w.json: weights.ice", "unknown field"});
 }
 
@@ -200,9 +203,13 @@ TEST_F(Cli, WeightsArrayOfWrongLength) {
 // --- numbers ---------------------------------------------------------------------------------
 
 TEST_F(Cli, NonFiniteWeight) {
-  write("inf.json", R"({"format": "ird.weights", "weights": {"road": 1e999, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5}})");
+  write(
+      "inf.json",
+      R"({"format": "ird.weights", "weights": {"road": 1e999, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5}})");
   expect_input_error("plan -w world.json --weights inf.json", {"inf.json: weights.road", "finite"});
-  write("ninf.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -1e999, "water": -0.4, "lava": -0.5}})");
+  write(
+      "ninf.json",
+      R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -1e999, "water": -0.4, "lava": -0.5}})");
   expect_input_error("plan -w world.json --weights ninf.json", {"ninf.json: weights.sand", "finite"});
   write("ainf.json", R"({"format": "ird.weights", "weights": [-0.1, -0.2, -0.3, 1e400, -0.5]})");
   expect_input_error("plan -w world.json --weights ainf.json", {"ainf.json: weights[3]", "finite"});
@@ -215,7 +222,8 @@ TEST_F(Cli, NonFiniteNumberInWorld) {
 
 TEST_F(Cli, WeightsOutsideTheProxyBox) {
   write("pos.json", weights(-0.1, 0.5, -0.3, -0.4, -0.5));
-  expect_input_error("plan -w world.json --weights pos.json", {"pos.json: weights", "outside the proxy space", "[-1, -0.05]"});
+  expect_input_error("plan -w world.json --weights pos.json",
+                     {"pos.json: weights", "outside the proxy space", "[-1, -0.05]"});
   write("neg.json", weights(-0.1, -0.2, -0.3, -0.4, -2));
   expect_input_error("plan -w world.json --weights neg.json", {"neg.json: weights", "outside the proxy space"});
   write("zero.json", weights(-0.1, -0.2, 0.0, -0.4, -0.5));  // just above the box: steps must cost
@@ -228,7 +236,8 @@ TEST_F(Cli, WeightsOutsideTheProxyBox) {
 
 TEST_F(Cli, StartOrGoalOutsideTheGrid) {
   write("s.json", world(environment("a", {"rrrr", "rrrr"}, "[2, 0]", "[1, 3]")));
-  expect_input_error("plan -w s.json --weights weights.json", {"s.json: environments[0].start", "outside the 2x4 grid"});
+  expect_input_error("plan -w s.json --weights weights.json",
+                     {"s.json: environments[0].start", "outside the 2x4 grid"});
   write("g.json", world(environment("a", {"rrrr", "rrrr"}, "[0, 0]", "[1, -1]")));
   expect_input_error("plan -w g.json --weights weights.json", {"g.json: environments[0].goal", "outside"});
   write("g4.json", world(environment("a", {"rrrr", "rrrr"}, "[0, 0]", "[0, 4]")));
@@ -238,7 +247,8 @@ TEST_F(Cli, StartOrGoalOutsideTheGrid) {
 TEST_F(Cli, HugeCoordinateIsNotWrappedIntoTheGrid) {
   // 2^32 + 3 would wrap to 3 in a 32-bit int, a cell inside the grid.
   write("g.json", world(environment("a", {"rrrr", "rrrr"}, "[0, 0]", "[1, 4294967299]")));
-  expect_input_error("plan -w g.json --weights weights.json", {"g.json: environments[0].goal", "4294967299", "outside"});
+  expect_input_error("plan -w g.json --weights weights.json",
+                     {"g.json: environments[0].goal", "4294967299", "outside"});
 }
 
 TEST_F(Cli, GoalOnAWall) {
@@ -259,12 +269,14 @@ TEST_F(Cli, UnreachableGoal) {
 
 TEST_F(Cli, UnknownTerrainLetter) {
   write("w.json", world(environment("a", {"rrrr", "rrxr"})));
-  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].rows[1]", "unknown terrain letter 'x'", "column 2"});
+  expect_input_error("plan -w w.json --weights weights.json",
+                     {"w.json: environments[0].rows[1]", "unknown terrain letter 'x'", "column 2"});
 }
 
 TEST_F(Cli, RowsOfUnequalLength) {
   write("w.json", world(environment("a", {"rrrr", "rrr"}, "[0, 0]", "[1, 2]")));
-  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[0].rows[1]", "expected 4 letters, got 3"});
+  expect_input_error("plan -w w.json --weights weights.json",
+                     {"w.json: environments[0].rows[1]", "expected 4 letters, got 3"});
   write("e.json", world(environment("a", {"", ""}, "[0, 0]", "[1, 0]")));
   expect_input_error("plan -w e.json --weights weights.json", {"e.json: environments[0].rows[0]", "at least one"});
   write("n.json", world(R"({"name": "a", "rows": [], "start": [0, 0], "goal": [1, 3]})"));
@@ -281,14 +293,13 @@ TEST_F(Cli, EmptyWorldAndBadDomain) {
   write("empty.json", world(""));
   expect_input_error("plan -w empty.json --weights weights.json", {"empty.json: environments", "at least one"});
   write("dom.json", R"({"format": "ird.environments", "domain": {"kind": "hexgrid"}, "environments": []})");
-  expect_input_error("plan -w dom.json --weights weights.json", {"dom.json: domain.kind", "unknown domain \"hexgrid\""});
+  expect_input_error("plan -w dom.json --weights weights.json",
+                     {"dom.json: domain.kind", "unknown domain \"hexgrid\""});
 }
 
 // --- flags -----------------------------------------------------------------------------------
 
-TEST_F(Cli, UnknownFlag) {
-  expect_input_error("plan -w world.json --weights weights.json --bogus", {"--bogus"});
-}
+TEST_F(Cli, UnknownFlag) { expect_input_error("plan -w world.json --weights weights.json --bogus", {"--bogus"}); }
 
 TEST_F(Cli, NonNumericSeed) {
   expect_input_error("generate -n 2 --seed abc", {"--seed", "abc"});
@@ -356,7 +367,8 @@ TEST_F(Cli, FlagRangesAreTheFieldListsAndReadAsTheJsonErrors) {
     EXPECT_EQ(by_flag.code, 2) << c.flag;
     EXPECT_NE(by_flag.err.find(c.flag + ": " + c.range), std::string::npos) << by_flag.err;
     write("exp2.json", R"({"format": "ird.experiment", "training": "train5.json",
-      "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}, )" + c.json_field + "}");
+      "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}, )" +
+                           c.json_field + "}");
     Result by_file = run("demo --config exp2.json --out-dir out");
     EXPECT_EQ(by_file.code, 2) << c.path;
     EXPECT_NE(by_file.err.find("exp2.json: " + c.path + ": " + c.range), std::string::npos) << by_file.err;
@@ -367,7 +379,8 @@ TEST_F(Cli, FlagRangesAreTheFieldListsAndReadAsTheJsonErrors) {
   expect_input_error("infer -w world.json -p p.json --max-rhat 0.5", {"--max-rhat: expected a number >= 1, got 0.5"});
   expect_input_error("infer -w world.json -p p.json --min-acceptance 1",
                      {"--min-acceptance: expected a number in [0, 1), got 1"});
-  expect_input_error("infer -w world.json -p p.json --initial-scale 0", {"--initial-scale: expected a number > 0, got 0"});
+  expect_input_error("infer -w world.json -p p.json --initial-scale 0",
+                     {"--initial-scale: expected a number > 0, got 0"});
   // Help text shows the range.
   Result help = run("infer --help");
   EXPECT_NE(help.out.find("an integer in [1, 1024]"), std::string::npos) << help.out;
@@ -375,12 +388,15 @@ TEST_F(Cli, FlagRangesAreTheFieldListsAndReadAsTheJsonErrors) {
 
 TEST_F(Cli, NotANumberInDoubleFlags) {
   // CLI::Range lets NaN through (every comparison with NaN is false); each double flag must not.
-  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile nan",
-                     {"--risk-averse-quantile", "nan"});
-  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile inf",
-                     {"--risk-averse-quantile", "inf"});
-  expect_input_error("evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile 1.5",
-                     {"--risk-averse-quantile", "[0, 1]"});
+  expect_input_error(
+      "evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile nan",
+      {"--risk-averse-quantile", "nan"});
+  expect_input_error(
+      "evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile inf",
+      {"--risk-averse-quantile", "inf"});
+  expect_input_error(
+      "evaluate -w world.json --truth weights.json --weights weights.json -n 1 --risk-averse-quantile 1.5",
+      {"--risk-averse-quantile", "[0, 1]"});
   for (const char* flag : {"--min-feasible", "--max-feasible", "--min-intersection", "--max-intersection"})
     expect_input_error(std::string("generate --training --truth weights.json ") + flag + " nan", {flag, "nan"});
   expect_input_error("infer -w world.json -p p.json --beta nan", {"--beta", "nan"});
@@ -400,17 +416,18 @@ TEST_F(Cli, FlagErrorsReadLikeOtherErrors) {
 TEST_F(Cli, SamplerDrawsThatWouldNotFitInMemory) {
   // 1024 chains x 100000 kept draws x 5 weights x 8 bytes = 4 GB: refused before any work
   // (p.json does not even exist), naming the flag.
-  expect_input_error("infer -w world.json -p p.json --chains 1024 --samples 100000",
-                     {"infer: --samples", "50000000"});
+  expect_input_error("infer -w world.json -p p.json --chains 1024 --samples 100000", {"infer: --samples", "50000000"});
   expect_input_error("infer -w world.json -p p.json --chains 500 --samples 100001", {"--samples"});
 }
 
 TEST_F(Cli, BetaSoLargeThatTheLikelihoodOverflows) {
-  write("p.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  write("p.json",
+        R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
   expect_input_error("infer -w world.json -p p.json -m 20 --beta 1e308 --samples 8 --warmup 8 --chains 1 -o post.json",
                      {"beta", "1e+308", "not finite"});
   EXPECT_FALSE(fs::exists(path("post.json")));
-  EXPECT_EQ(run("infer -w world.json -p p.json -m 20 --beta 1e3 --samples 8 --warmup 8 --chains 1 -o post.json").code, 0);
+  EXPECT_EQ(run("infer -w world.json -p p.json -m 20 --beta 1e3 --samples 8 --warmup 8 --chains 1 -o post.json").code,
+            0);
 }
 
 TEST_F(Cli, MissingOrUnknownSubcommand) {
@@ -428,22 +445,25 @@ TEST_F(Cli, ContradictoryTrainingBoundsFailFast) {
 
 TEST_F(Cli, TablesFromAnotherWorldAreRejected) {
   ASSERT_EQ(run("tables -w world.json -m 20 -o tables.json").code, 0);
-  write("proxies.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" +
-                            weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  write("proxies.json",
+        R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
   // Same names, one cell changed: the fingerprint no longer matches.
   write("other.json", world(environment("a", {"rrrr", "rrrr"}) + ", " + environment("b", {"rgrr", "rrsr"})));
   expect_input_error("infer -w other.json -t tables.json -p proxies.json --samples 8 --warmup 8",
                      {"tables.json: tables[1].fingerprint", "rebuild"});
-  expect_input_error("feasible -w other.json -t tables.json --truth weights.json", {"tables.json: tables[1].fingerprint"});
+  expect_input_error("feasible -w other.json -t tables.json --truth weights.json",
+                     {"tables.json: tables[1].fingerprint"});
   // A different number of environments.
   write("one.json", world(environment("a", {"rrrr", "rrrr"})));
-  expect_input_error("feasible -w one.json -t tables.json --truth weights.json", {"tables.json: tables", "expected 1 tables"});
+  expect_input_error("feasible -w one.json -t tables.json --truth weights.json",
+                     {"tables.json: tables", "expected 1 tables"});
   // The world the tables were built for is accepted.
   EXPECT_EQ(run("feasible -w world.json -t tables.json --truth weights.json").code, 0);
 }
 
 TEST_F(Cli, TablesFileWithWrongFormat) {
-  expect_input_error("feasible -w world.json -t weights.json --truth weights.json", {"weights.json: format", "ird.proxy_tables"});
+  expect_input_error("feasible -w world.json -t weights.json --truth weights.json",
+                     {"weights.json: format", "ird.proxy_tables"});
 }
 
 // --- proxies ---------------------------------------------------------------------------------
@@ -456,7 +476,8 @@ class CliProxies : public Cli {
   }
   std::string proxies(const std::string& mode, const std::vector<std::string>& envs) {
     std::string per;
-    for (const auto& e : envs) per += (per.empty() ? "\"" : ", \"") + e + "\": " + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5);
+    for (const auto& e : envs)
+      per += (per.empty() ? "\"" : ", \"") + e + "\": " + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5);
     return R"({"format": "ird.proxies", "mode": ")" + mode + R"(", "proxies": {)" + per + "}}";
   }
   std::string infer(const std::string& proxies_file) {
@@ -480,7 +501,8 @@ TEST_F(CliProxies, ModeDoesNotMatchContent) {
   write("p.json", proxies("joint", {"a", "b"}));
   expect_input_error(infer("p.json"), {"p.json: proxy", "missing"});
   // Marked independent but written as one joint proxy.
-  write("q.json", R"({"format": "ird.proxies", "mode": "independent", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  write("q.json", R"({"format": "ird.proxies", "mode": "independent", "proxy": )" +
+                      weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
   expect_input_error(infer("q.json"), {"q.json: proxies", "missing"});
 }
 
@@ -495,7 +517,8 @@ TEST_F(CliProxies, ExtraEnvironment) {
 }
 
 TEST_F(CliProxies, ProxyOutsideTheBox) {
-  write("p.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, 0.5) + "}");
+  write("p.json",
+        R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, 0.5) + "}");
   expect_input_error(infer("p.json"), {"p.json: proxy", "outside the proxy space"});
 }
 
@@ -541,7 +564,9 @@ TEST_F(Cli, AFullDiskIsASystemErrorNotBadInput) {
     SCOPED_TRACE(args);
     Result r = run(args);
     EXPECT_EQ(r.code, 3) << r.err;
-    EXPECT_NE(r.err.find("ird: system error: --out: cannot write /dev/full: write failed: No space left on device"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("ird: system error: --out: cannot write /dev/full: write failed: No space left on device"),
+              std::string::npos)
+        << r.err;
   }
   // Standard output on a full disk: the same.
   const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(IRD_CLI) +
@@ -549,13 +574,16 @@ TEST_F(Cli, AFullDiskIsASystemErrorNotBadInput) {
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(status != -1 && WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 3);
-  EXPECT_NE(read("stderr.txt").find("ird: system error: --out: cannot write standard output: write failed: No space left on device"), std::string::npos)
+  EXPECT_NE(read("stderr.txt")
+                .find("ird: system error: --out: cannot write standard output: write failed: No space left on device"),
+            std::string::npos)
       << read("stderr.txt");
 }
 
 TEST_F(Cli, PlotPathThatCannotBeWritten) {
   ASSERT_EQ(run("tables -w world.json -m 20 -o tables.json").code, 0);
-  write("p.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
+  write("p.json",
+        R"({"format": "ird.proxies", "mode": "joint", "proxy": )" + weights_body(-0.1, -0.2, -0.3, -0.4, -0.5) + "}");
   fs::create_directories(path("plotdir"));
   write("file", "x");
   expect_input_error("infer -w world.json -t tables.json -p p.json --samples 8 --warmup 8 --chains 1 --plot plotdir",
@@ -577,7 +605,8 @@ TEST_F(Cli, DemoOutDirThatIsAFileFailsBeforeTheStudy) {
   write("file", "x");
   for (const char* out : {"file", "file/sub"}) {
     SCOPED_TRACE(out);
-    expect_input_error(std::string("demo -n 2 --designers 1 --out-dir ") + out, {"--out-dir", "file is a file, expected a directory"});
+    expect_input_error(std::string("demo -n 2 --designers 1 --out-dir ") + out,
+                       {"--out-dir", "file is a file, expected a directory"});
     EXPECT_EQ(run(std::string("demo -n 2 --designers 1 --out-dir ") + out).out, "");  // the study never started
   }
   EXPECT_EQ(read("file"), "x");
@@ -587,8 +616,11 @@ TEST_F(Cli, DuplicateKeysAreRejected) {
   // nlohmann would keep the last "start" silently; the file must be fixed instead.
   write("w.json", world(environment("a", {"rrrr", "rrrr"}) + R"(, {"name": "b", "rows": ["rrrr", "rrrr"],
                         "start": [0, 0], "goal": [1, 3], "start": [1, 0]})"));
-  expect_input_error("plan -w w.json --weights weights.json", {"w.json: environments[1].start", "duplicate key \"start\""});
-  write("wd.json", R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5, "road": -0.9}})");
+  expect_input_error("plan -w w.json --weights weights.json",
+                     {"w.json: environments[1].start", "duplicate key \"start\""});
+  write(
+      "wd.json",
+      R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.2, "sand": -0.3, "water": -0.4, "lava": -0.5, "road": -0.9}})");
   expect_input_error("plan -w world.json --weights wd.json", {"wd.json: weights.road", "duplicate key"});
 }
 
@@ -671,7 +703,8 @@ TEST_F(Cli, PlanRewardIsWeightsDotFeatures) {
     EXPECT_EQ(p["status"], "optimal");
     EXPECT_EQ(p["message"], "");
   }
-  EXPECT_EQ(out["plan_status"], (ird::json{{"optimal", 5}, {"locally_optimal", 0}, {"not_converged", 0}, {"infeasible", 0}}));
+  EXPECT_EQ(out["plan_status"],
+            (ird::json{{"optimal", 5}, {"locally_optimal", 0}, {"not_converged", 0}, {"infeasible", 0}}));
   EXPECT_EQ(r.err, "");
   // Without -o the same plans go to standard output.
   Result s = run("plan -w '" + kTrain5 + "' --weights truth.json");
@@ -719,7 +752,8 @@ TEST_F(Cli, FullPipeline) {
       EXPECT_LE(x.get<double>(), -0.05);
     }
 
-  Result eval = run("evaluate " + w + " --truth truth.json --posterior posterior.json --weights truth.json -n 5 -o regret.json");
+  Result eval =
+      run("evaluate " + w + " --truth truth.json --posterior posterior.json --weights truth.json -n 5 -o regret.json");
   ASSERT_EQ(eval.code, 0) << eval.err;
   // A header and one row per policy: the truth as is, the posterior's mean and risk-averse plans.
   std::vector<std::string> lines;
@@ -750,7 +784,8 @@ TEST_F(Cli, FullPipeline) {
 const std::string kArm3 = std::string(IRD_DATA_DIR) + "/examples/arm/train3.json";
 
 TEST_F(Cli, ArmPlanExportsEverythingAViewerNeeds) {
-  write("arm_weights.json", R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": -0.5, "table": -0.1}})");
+  write("arm_weights.json",
+        R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": -0.5, "table": -0.1}})");
   Result r = run("plan -w '" + kArm3 + "' --weights arm_weights.json");
   ASSERT_EQ(r.code, 0) << r.err;
   ird::json out = ird::json::parse(r.out);
@@ -774,7 +809,8 @@ TEST_F(Cli, ArmPlanReportsHowEachPlanWent) {
   ird::json w = ird::json::parse(slurp(kArm3));
   w["domain"]["planner"] = {{"max_convexify_iterations", 1}, {"max_penalty_iterations", 1}};
   write("starved.json", w.dump());
-  write("arm_weights.json", R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": -0.5, "table": -0.1}})");
+  write("arm_weights.json",
+        R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": -0.5, "table": -0.1}})");
   Result r = run("plan -w starved.json --weights arm_weights.json");
   ASSERT_EQ(r.code, 0) << r.err;
   ird::json out = ird::json::parse(r.out);
@@ -797,12 +833,15 @@ TEST_F(Cli, ArmPlanReportsHowEachPlanWent) {
 }
 
 TEST_F(Cli, ArmBadInputIsNamed) {
-  write("arm_weights.json", R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": 2.5, "table": -0.1}})");
-  expect_input_error("plan -w '" + kArm3 + "' --weights arm_weights.json", {"arm_weights.json", "weights", "outside the proxy space"});
+  write("arm_weights.json",
+        R"({"format": "ird.weights", "weights": {"head": -0.8, "torso": -0.3, "vase": 2.5, "table": -0.1}})");
+  expect_input_error("plan -w '" + kArm3 + "' --weights arm_weights.json",
+                     {"arm_weights.json", "weights", "outside the proxy space"});
   ird::json w = ird::json::parse(slurp(kArm3));
   w["environments"][0]["person"]["head"]["radius"] = -0.1;
   write("bad_arm.json", w.dump());
-  expect_input_error("plan -w bad_arm.json --weights weights.json", {"bad_arm.json", "environments[0].person.head.radius"});
+  expect_input_error("plan -w bad_arm.json --weights weights.json",
+                     {"bad_arm.json", "environments[0].person.head.radius"});
   w = ird::json::parse(slurp(kArm3));
   w["domain"]["planner"] = {{"waypoints", 1}};
   write("bad_spec.json", w.dump());
@@ -823,10 +862,17 @@ TEST_F(Cli, ArmScenesThatCannotBePlannedAreNamed) {
   };
   // An object overlapping the robot's base.
   expect_scene_error([](ird::json& e) { e["vase"]["base"] = {0.1, 0.0, 0.0}; }, {"vase", "robot's base"});
-  expect_scene_error([](ird::json& e) { e["person"]["torso"]["base"] = {0.1, 0.1, 0.1}; }, {"person.torso", "robot's base"});
+  expect_scene_error(
+      [](ird::json& e) {
+        e["person"]["torso"]["base"] = {0.1, 0.1, 0.1};
+      },
+      {"person.torso", "robot's base"});
   // A goal inside an object, and one out of reach.
-  expect_scene_error([](ird::json& e) { e["goal"] = {{"end_effector", {e["vase"]["base"][0], e["vase"]["base"][1], 0.1}}}; },
-                     {"goal.end_effector", "inverse kinematics"});
+  expect_scene_error(
+      [](ird::json& e) {
+        e["goal"] = {{"end_effector", {e["vase"]["base"][0], e["vase"]["base"][1], 0.1}}};
+      },
+      {"goal.end_effector", "inverse kinematics"});
   expect_scene_error([](ird::json& e) { e["goal"] = {{"end_effector", {2.5, 0.0, 0.4}}}; }, {"goal.end_effector"});
   // Infeasible starts: outside a joint limit; the arm folded into itself; the hand in the base.
   expect_scene_error([](ird::json& e) { e["start"][1] = 0.3; }, {"start[1]", "outside its limits"});
@@ -849,7 +895,8 @@ TEST_F(Cli, ArmScenesThatCannotBePlannedAreNamed) {
       kin.forward(q, d);
       bool objects_clear = true;
       for (int k = 0; k < ird::arm::kNumObjectChecks; ++k)
-        objects_clear = objects_clear && ird::arm::check_clearance(kin, d, scene, ird::arm::collision_checks()[k], nullptr, jac) > 0;
+        objects_clear = objects_clear &&
+                        ird::arm::check_clearance(kin, d, scene, ird::arm::collision_checks()[k], nullptr, jac) > 0;
       if (!objects_clear) continue;
       ++found;
       expect_scene_error([&](ird::json& e) { e["start"] = std::vector<double>(q.data(), q.data() + ird::arm::kDof); },

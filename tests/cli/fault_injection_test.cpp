@@ -44,7 +44,7 @@ Arg out(const std::string& flag, const std::string& file) { return {Arg::kOutput
 struct Command {
   std::string name;
   std::vector<Arg> args;
-  bool runs_forever = false;  ///< studio: no valid run to check, faults must stop it at start
+  bool runs_forever = false;                ///< studio: no valid run to check, faults must stop it at start
   std::vector<std::string> outputs_in_dir;  ///< demo: files inside its --out-dir output
 };
 
@@ -52,7 +52,8 @@ const std::string kData = IRD_DATA_DIR;
 
 // Small valid inputs, written into every case's folder.
 std::map<std::string, std::string> input_files() {
-  const std::string truth = R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}})";
+  const std::string truth =
+      R"({"format": "ird.weights", "weights": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95}})";
   const std::string world = R"({"format": "ird.environments", "domain": {"kind": "grid"}, "environments": [
     {"name": "a", "rows": ["rrrr", "rgsr"], "start": [0, 0], "goal": [1, 3]},
     {"name": "b", "rows": ["rgrr", "rrlw"], "start": [0, 0], "goal": [1, 3]}]})";
@@ -60,9 +61,11 @@ std::map<std::string, std::string> input_files() {
       {"world.json", world},
       {"weights.json", truth},
       {"spec.json", R"({"kind": "grid", "random": {"rows": 5, "cols": 5, "patches": 5}})"},
-      {"proxies.json", R"({"format": "ird.proxies", "mode": "joint", "proxy": {"road": -0.2, "grass": -0.3, "sand": -0.5, "water": -0.7, "lava": -0.9}})"},
+      {"proxies.json",
+       R"({"format": "ird.proxies", "mode": "joint", "proxy": {"road": -0.2, "grass": -0.3, "sand": -0.5, "water": -0.7, "lava": -0.9}})"},
       {"prior.json", R"({"kind": "uniform"})"},
-      {"experiment.json", R"({"format": "ird.experiment", "training": "world.json", "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95},
+      {"experiment.json",
+       R"({"format": "ird.experiment", "training": "world.json", "truth": {"road": -0.1, "grass": -0.35, "sand": -0.5, "water": -0.7, "lava": -0.95},
           "designers": 1, "designer": {"candidates": 20}, "proxies": 20, "test_count": 2,
           "sampler": {"chains": 1, "warmup": 10, "samples": 10, "thin": 1}})"},
       {"project.json", R"({"format": "ird.project", "id": "p", "title": "p", "world": "world.json"})"},
@@ -76,21 +79,43 @@ std::map<std::string, std::string> input_files() {
 std::vector<Command> commands() {
   return {
       {"generate", {text("generate -n 2"), in("--spec", "spec.json"), out("-o", "out.json")}, false, {}},
-      {"plan", {text("plan"), in("-w", "world.json"), in("--weights", "weights.json"), out("-o", "out.json")}, false, {}},
+      {"plan",
+       {text("plan"), in("-w", "world.json"), in("--weights", "weights.json"), out("-o", "out.json")},
+       false,
+       {}},
       {"tables", {text("tables -m 5"), in("-w", "world.json"), out("-o", "out.json")}, false, {}},
-      {"design", {text("design --candidates 20"), in("-w", "world.json"), in("--truth", "weights.json"), out("-o", "out.json")}, false, {}},
-      {"infer", {text("infer --chains 1 --warmup 8 --samples 8 --thin 1"), in("-w", "world.json"), in("-p", "proxies.json"),
-                 in("-t", "tables.json"), in("--prior", "prior.json"), out("-o", "out.json"), out("--plot", "plot.svg")}, false, {}},
-      {"evaluate", {text("evaluate"), in("-w", "world.json"), in("--truth", "weights.json"), in("--test", "world.json"),
-                    in("--weights", "proxies.json"), in("--posterior", "posterior.json"), out("-o", "out.json"),
-                    out("--plot", "plot.svg")}, false, {}},
-      {"feasible", {text("feasible"), in("-w", "world.json"), in("--truth", "weights.json"), in("-t", "tables.json"),
-                    out("-o", "out.json")}, false, {}},
-      {"demo", {text("demo"), in("--config", "experiment.json"), out("--out-dir", "res")}, false,
+      {"design",
+       {text("design --candidates 20"), in("-w", "world.json"), in("--truth", "weights.json"), out("-o", "out.json")},
+       false,
+       {}},
+      {"infer",
+       {text("infer --chains 1 --warmup 8 --samples 8 --thin 1"), in("-w", "world.json"), in("-p", "proxies.json"),
+        in("-t", "tables.json"), in("--prior", "prior.json"), out("-o", "out.json"), out("--plot", "plot.svg")},
+       false,
+       {}},
+      {"evaluate",
+       {text("evaluate"), in("-w", "world.json"), in("--truth", "weights.json"), in("--test", "world.json"),
+        in("--weights", "proxies.json"), in("--posterior", "posterior.json"), out("-o", "out.json"),
+        out("--plot", "plot.svg")},
+       false,
+       {}},
+      {"feasible",
+       {text("feasible"), in("-w", "world.json"), in("--truth", "weights.json"), in("-t", "tables.json"),
+        out("-o", "out.json")},
+       false,
+       {}},
+      {"demo",
+       {text("demo"), in("--config", "experiment.json"), out("--out-dir", "res")},
+       false,
        {"results.json", "regret.svg", "posterior.svg"}},
-      {"study", {text("study --quiet"), in("--config", "mystudy.json"), out("--out-dir", "res")}, false,
+      {"study",
+       {text("study --quiet"), in("--config", "mystudy.json"), out("--out-dir", "res")},
+       false,
        {"study.json", "report.md", "study-boltzmann-product.csv"}},
-      {"analyze", {text("analyze"), in("", "export.csv"), out("--out-dir", "res")}, false, {"analysis.json", "report.html", "conditions.svg"}},
+      {"analyze",
+       {text("analyze"), in("", "export.csv"), out("--out-dir", "res")},
+       false,
+       {"analysis.json", "report.html", "conditions.svg"}},
       {"studio", {text("studio --port 0"), in("--project", "project.json"), out("--db", "studio.db")}, true, {}},
   };
 }
@@ -121,7 +146,11 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
     if (made_.empty()) {
       // The inputs other commands write: tables, a posterior and a study's CSV (made once, then copied).
       EXPECT_EQ(run(dir, "tables -w world.json -m 20 -o tables.json").code, 0);
-      EXPECT_EQ(run(dir, "infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json").code, 0);
+      EXPECT_EQ(
+          run(dir,
+              "infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json")
+              .code,
+          0);
       EXPECT_EQ(run(dir, "study --quiet --config mystudy.json --out-dir made-study").code, 0);
       made_["tables.json"] = slurp(dir / "tables.json");
       made_["posterior.json"] = slurp(dir / "posterior.json");
@@ -148,7 +177,8 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
     for (std::size_t i = 0; i < c.args.size(); ++i) {
       const Arg& a = c.args[i];
       const std::string flag = a.text.empty() ? "" : a.text + " ";  // empty: a positional argument
-      s += (s.empty() ? "" : " ") + (a.kind == Arg::kText ? a.text : flag + "'" + (static_cast<int>(i) == replaced ? value : a.file) + "'");
+      s += (s.empty() ? "" : " ") +
+           (a.kind == Arg::kText ? a.text : flag + "'" + (static_cast<int>(i) == replaced ? value : a.file) + "'");
     }
     return s;
   }
@@ -159,7 +189,8 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
     if (c.runs_forever) return files;  // the studio's database: a sentinel text would not be one
     for (const Arg& a : c.args)
       if (a.kind == Arg::kOutput) {
-        if (c.outputs_in_dir.empty()) files.push_back(dir / a.file);
+        if (c.outputs_in_dir.empty())
+          files.push_back(dir / a.file);
         else
           for (const auto& f : c.outputs_in_dir) files.push_back(dir / a.file / f);
       }
@@ -189,7 +220,7 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
     // A full device is the system failing (exit 3), unless the command refuses the path first (2).
     const bool allowed = system_fault ? (o.code == 2 || o.code == 3) : (o.code == 0 || o.code == 2);
     EXPECT_TRUE(allowed) << "exit " << o.code << (o.code == 124 || o.code == 137 ? " (timed out)" : "")
-                                            << "; stderr: " << o.err;
+                         << "; stderr: " << o.err;
     EXPECT_EQ(o.err.find("internal error"), std::string::npos) << o.err;
     if (o.code != 0) {
       ++failures_;
@@ -316,14 +347,21 @@ TEST(FailedCommands, LeaveEveryOutputAsItWas) {
   };
   ASSERT_EQ(ird("tables -w world.json -m 20 -o tables.json"), 0);
   spit(dir / "plot.svg", "old plot\n");
-  EXPECT_EQ(ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o outdir --plot plot.svg"), 2);
+  EXPECT_EQ(ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o outdir --plot "
+                "plot.svg"),
+            2);
   EXPECT_EQ(slurp(dir / "plot.svg"), "old plot\n");
-  EXPECT_EQ(ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json"), 0);
-  EXPECT_EQ(ird("evaluate -w world.json --truth weights.json --posterior posterior.json -n 2 -o /dev/full --plot plot.svg"), 3);
+  EXPECT_EQ(
+      ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json"), 0);
+  EXPECT_EQ(
+      ird("evaluate -w world.json --truth weights.json --posterior posterior.json -n 2 -o /dev/full --plot plot.svg"),
+      3);
   EXPECT_EQ(slurp(dir / "plot.svg"), "old plot\n");
   EXPECT_NE(slurp(dir / "stderr.txt").find("/dev/full"), std::string::npos) << slurp(dir / "stderr.txt");
   // The same commands with good outputs replace both.
-  EXPECT_EQ(ird("evaluate -w world.json --truth weights.json --posterior posterior.json -n 2 -o regret.json --plot plot.svg"), 0);
+  EXPECT_EQ(
+      ird("evaluate -w world.json --truth weights.json --posterior posterior.json -n 2 -o regret.json --plot plot.svg"),
+      0);
   EXPECT_NE(slurp(dir / "plot.svg"), "old plot\n");
   fs::remove_all(dir);
 }

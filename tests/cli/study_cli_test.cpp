@@ -62,7 +62,8 @@ class StudyCli : public ::testing::Test {
     Result r = run("study --config bad.json --out-dir out");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
-    for (const auto& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in " << r.err;
+    for (const auto& e : expected)
+      EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in " << r.err;
   }
   fs::path dir_;
 };

@@ -13,7 +13,8 @@ namespace {
 
 TEST(ParallelFor, EveryIndexOnceWithOwnThreadsOrAPool) {
   ThreadPool pool(3);
-  for (const Execution& e : {Execution{1, false}, Execution{4, false}, Execution{4, false, &pool}, Execution{0, false, &pool}}) {
+  for (const Execution& e :
+       {Execution{1, false}, Execution{4, false}, Execution{4, false, &pool}, Execution{0, false, &pool}}) {
     std::vector<std::atomic<int>> hits(1000);
     parallel_for(1000, e, [&](int i) { hits[static_cast<std::size_t>(i)]++; });
     for (const auto& h : hits) ASSERT_EQ(h.load(), 1);

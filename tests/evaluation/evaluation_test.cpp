@@ -7,9 +7,9 @@
 #include <functional>
 #include <set>
 
-#include "ird/studies/designer.hpp"
-#include "ird/io/world_file.hpp"
 #include "ird/evaluation/posterior_planning.hpp"
+#include "ird/io/world_file.hpp"
+#include "ird/studies/designer.hpp"
 #include "ird/studies/training_set.hpp"
 
 namespace ird {
@@ -29,8 +29,9 @@ TEST(Regret, ZeroForTheTruthAndNonNegativeForAnyWeights) {
   EnvironmentSet tests;
   for (int i = 0; i < 20; ++i) tests.push_back(w.domain->random_environment(rng, "t"));
   Vector other = w.domain->proxy_space().sample(rng);
-  RegretReport r = evaluate_regret(tests, truth(), {{"truth", [](const Environment& e) { return e.plan(truth()); }},
-                                                    {"other", [other](const Environment& e) { return e.plan(other); }}},
+  RegretReport r = evaluate_regret(tests, truth(),
+                                   {{"truth", [](const Environment& e) { return e.plan(truth()); }},
+                                    {"other", [other](const Environment& e) { return e.plan(other); }}},
                                    {2, false});
   EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GE(r.regret.col(1).minCoeff(), -1e-12);  // exact planner: never better than optimal
@@ -46,7 +47,9 @@ class PoorPlanner final : public Environment {
  public:
   PoorPlanner(std::unique_ptr<Environment> inner, Vector bias) : inner_(std::move(inner)), bias_(std::move(bias)) {}
   const std::string& name() const override { return inner_->name(); }
-  Plan plan(const Vector& theta, PlannerWorkspace* ws = nullptr) const override { return inner_->plan(0.5 * (theta + bias_), ws); }
+  Plan plan(const Vector& theta, PlannerWorkspace* ws = nullptr) const override {
+    return inner_->plan(0.5 * (theta + bias_), ws);
+  }
   Vector features(const Trajectory& t) const override { return inner_->features(t); }
   double distance(const Trajectory& a, const Trajectory& b) const override { return inner_->distance(a, b); }
   std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override {
@@ -66,13 +69,15 @@ TEST(Regret, MeasuredAgainstTheBestPlanKnownWhenThePlannerIsNotExact) {
   EnvironmentSet tests;
   Vector bias(5);
   bias << -0.95, -0.05, -0.05, -0.05, -0.05;  // drawn to roads whatever they cost
-  for (int i = 0; i < 30; ++i) tests.push_back(std::make_unique<PoorPlanner>(w.domain->random_environment(rng, "t"), bias));
+  for (int i = 0; i < 30; ++i)
+    tests.push_back(std::make_unique<PoorPlanner>(w.domain->random_environment(rng, "t"), bias));
   Vector other = w.domain->proxy_space().sample(rng);
   auto exact = [](const Environment& e) { return static_cast<const PoorPlanner&>(e).exact(truth()); };
-  RegretReport r = evaluate_regret(tests, truth(), {{"exact", exact}, {"other", [other](const Environment& e) {
-                                                      return static_cast<const PoorPlanner&>(e).exact(other);
-                                                    }}},
-                                   {2, false});
+  RegretReport r = evaluate_regret(
+      tests, truth(),
+      {{"exact", exact},
+       {"other", [other](const Environment& e) { return static_cast<const PoorPlanner&>(e).exact(other); }}},
+      {2, false});
   // The exact optimum is the best plan known, so its regret is 0 and nothing is negative.
   EXPECT_EQ(r.regret.col(0).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GE(r.regret.minCoeff(), 0.0);

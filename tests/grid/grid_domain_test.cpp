@@ -263,14 +263,24 @@ TEST(GridEnvironmentFormat, ErrorsNameTheField) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(R"([{"name": "a", "rows": ["rxs"], "start": [0, 0], "goal": [0, 2]}])").find("environments[0].rows[0]: unknown terrain letter 'x'"), std::string::npos);
-  EXPECT_NE(message(R"([{"name": "a", "rows": ["rgs"], "start": [0, 5], "goal": [0, 2]}])").find("environments[0].start"), std::string::npos);
-  EXPECT_NE(message(R"([{"name": "a", "rows": ["r#s"], "start": [0, 0], "goal": [0, 2]}])").find("unreachable"), std::string::npos);
-  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg", "r"], "start": [0, 0], "goal": [0, 1]}])").find("rows[1]"), std::string::npos);
-  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg"], "strat": [0, 0], "start": [0, 0], "goal": [0, 1]}])").find("strat: unknown field"), std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rxs"], "start": [0, 0], "goal": [0, 2]}])")
+                .find("environments[0].rows[0]: unknown terrain letter 'x'"),
+            std::string::npos);
+  EXPECT_NE(
+      message(R"([{"name": "a", "rows": ["rgs"], "start": [0, 5], "goal": [0, 2]}])").find("environments[0].start"),
+      std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["r#s"], "start": [0, 0], "goal": [0, 2]}])").find("unreachable"),
+            std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg", "r"], "start": [0, 0], "goal": [0, 1]}])").find("rows[1]"),
+            std::string::npos);
+  EXPECT_NE(message(R"([{"name": "a", "rows": ["rg"], "strat": [0, 0], "start": [0, 0], "goal": [0, 1]}])")
+                .find("strat: unknown field"),
+            std::string::npos);
   EXPECT_NE(message(R"([{"name": "a", "rows": ["rg"], "goal": [0, 1]}])").find("start: missing"), std::string::npos);
   EXPECT_NE(message(R"([{"name": "a", "rows": ["rg"], "start": [0, 0], "goal": [0, 1]},
-                        {"name": "a", "rows": ["rg"], "start": [0, 0], "goal": [0, 1]}])").find("used twice"), std::string::npos);
+                        {"name": "a", "rows": ["rg"], "start": [0, 0], "goal": [0, 1]}])")
+                .find("used twice"),
+            std::string::npos);
 }
 
 TEST(GridEnvironmentFormat, RoundTripsThroughJson) {
@@ -340,11 +350,12 @@ TEST(GridDomain, SpecValidation) {
 // Issue 15, finding 1: a weight_max in (-5e-13, 0) used to pass validation and make the walk
 // back from the goal oscillate between two cells, growing the path without bound.
 World world_with_weights(double weight_min, double weight_max) {
-  return parse_world(json{{"format", "ird.environments"},
-                          {"domain", {{"kind", "grid"}, {"weight_min", weight_min}, {"weight_max", weight_max}}},
-                          {"environments", json::array({{{"name", "a"}, {"rows", {"rgs", "wlr"}},
-                                                         {"start", {0, 0}}, {"goal", {1, 2}}}})}},
-                     "w.json");
+  return parse_world(
+      json{{"format", "ird.environments"},
+           {"domain", {{"kind", "grid"}, {"weight_min", weight_min}, {"weight_max", weight_max}}},
+           {"environments",
+            json::array({{{"name", "a"}, {"rows", {"rgs", "wlr"}}, {"start", {0, 0}}, {"goal", {1, 2}}}})}},
+      "w.json");
 }
 
 TEST(GridDomain, RejectsWeightsTooCloseToZeroForThePlanner) {

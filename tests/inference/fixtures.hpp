@@ -18,7 +18,8 @@ inline World two_feature_world() {
     "environments": [
       {"name": "a", "rows": ["rrrrr", "rgggr", "rgggr", "rgggr", "rrrrr"], "start": [0, 0], "goal": [4, 4]},
       {"name": "b", "rows": ["rgrgr", "ggrgg", "rrgrr", "ggrgg", "rgrgr"], "start": [0, 0], "goal": [4, 3]}
-    ]})"), "two-feature world");
+    ]})"),
+                     "two-feature world");
 }
 
 inline constexpr int kBins = 20;

@@ -11,8 +11,8 @@ namespace ird {
 namespace {
 
 // log P straight from the paper's formula over all M proxies, in long double, no dedup.
-long double naive_loglik(const std::vector<ProxyTable>& tables, const std::vector<Observation>& obs,
-                         double beta, const Vector& theta) {
+long double naive_loglik(const std::vector<ProxyTable>& tables, const std::vector<Observation>& obs, double beta,
+                         const Vector& theta) {
   long double total = 0;
   for (const auto& o : obs) {
     const ProxyTable& t = tables[o.table];

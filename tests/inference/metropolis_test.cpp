@@ -25,7 +25,8 @@ struct TinyPosterior {
     Vector a(2), b(2);
     a << -0.15, -0.8;
     b << -0.5, -0.35;
-    return LogLikelihood(tables, observe_proxies(*world.domain, world.environments, {a, b}, DesignMode::kIndependent), 8.0);
+    return LogLikelihood(tables, observe_proxies(*world.domain, world.environments, {a, b}, DesignMode::kIndependent),
+                         8.0);
   }
 };
 
@@ -63,7 +64,7 @@ TEST(Metropolis, BoxEdgesAreRejectionsNotRedraws) {
   LogLikelihood flat(tables, {}, 1.0);
   Prior prior = Prior::uniform(w.domain->proxy_space());
   SamplerOptions o = test_options();
-  o.warmup = 0;               // keep the large fixed scale: many proposals leave the box
+  o.warmup = 0;  // keep the large fixed scale: many proposals leave the box
   o.initial_scale = 0.5;
   SamplerResult r = sample_posterior(flat, prior, o);
   EXPECT_LT(r.summary.mean_acceptance(), 0.8);  // edge proposals were rejected

@@ -18,8 +18,7 @@ json world_of_kind(const std::string& kind) {
 TEST(DomainKinds, TheBuiltInKindsAreRegistered) {
   const std::vector<std::string> kinds = domain_kinds();
   EXPECT_TRUE(std::is_sorted(kinds.begin(), kinds.end()));
-  for (const char* kind : {"arm", "grid"})
-    EXPECT_NE(std::find(kinds.begin(), kinds.end(), kind), kinds.end()) << kind;
+  for (const char* kind : {"arm", "grid"}) EXPECT_NE(std::find(kinds.begin(), kinds.end(), kind), kinds.end()) << kind;
   EXPECT_EQ(parse_world(world_of_kind("grid"), "w.json").domain->kind(), "grid");
 }
 

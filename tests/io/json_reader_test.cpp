@@ -43,8 +43,10 @@ TEST(JsonInput, NonFiniteNumbersAndVectors) {
   EXPECT_NE(error_of([&] { require_number(inf[0], "w"); }).find("w: expected a finite number"), std::string::npos);
   EXPECT_EQ(error_of([] { require_vector(json::parse("[1, 2]"), "v", 3); }), "v: expected 3 numbers, got 2");
   std::vector<std::string> names{"a", "b"};
-  EXPECT_EQ(error_of([&] { require_named_vector(json::parse(R"({"a": 1})"), "w", names); }), "w: b: missing required field");
-  EXPECT_EQ(error_of([&] { require_named_vector(json::parse(R"({"a": 1, "b": 2, "c": 3})"), "w", names); }), "w: c: unknown field");
+  EXPECT_EQ(error_of([&] { require_named_vector(json::parse(R"({"a": 1})"), "w", names); }),
+            "w: b: missing required field");
+  EXPECT_EQ(error_of([&] { require_named_vector(json::parse(R"({"a": 1, "b": 2, "c": 3})"), "w", names); }),
+            "w: c: unknown field");
   Vector v = require_named_vector(json::parse(R"({"b": 2, "a": 1})"), "w", names);
   EXPECT_EQ(v[0], 1);
   EXPECT_EQ(v[1], 2);
@@ -57,7 +59,8 @@ TEST(JsonFiles, MalformedAndMissingFilesAreNamed) {
   std::ofstream(dir / "bad.json") << "{\"a\": [1, 2";
   std::string e = error_of([&] { read_json_file((dir / "bad.json").string()); });
   EXPECT_NE(e.find("bad.json: malformed JSON at byte"), std::string::npos) << e;
-  EXPECT_NE(error_of([&] { read_json_file((dir / "none.json").string()); }).find("none.json: cannot open"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_json_file((dir / "none.json").string()); }).find("none.json: cannot open"),
+            std::string::npos);
   std::ofstream(dir / "huge.json") << "{\"w\": 1e999}";
   e = error_of([&] { read_json_file((dir / "huge.json").string()); });
   EXPECT_NE(e.find("huge.json: "), std::string::npos) << e;
@@ -76,14 +79,20 @@ TEST(JsonFiles, DuplicateKeysAreRejectedWithTheirPath) {
     return error_of([&] { read_json_file((dir / "dup.json").string()); });
   };
   const std::string file = (dir / "dup.json").string();
-  EXPECT_EQ(error_in(R"({"a": 1, "a": 2})"), file + ": a: duplicate key \"a\" (a key may appear only once in an object)");
-  EXPECT_EQ(error_in(R"({"x": {"b": [1, {"c": 1, "d": 2, "c": 3}]}})").rfind(file + ": x.b[1].c: duplicate key \"c\"", 0), 0u);
-  EXPECT_NE(error_in(R"({"e": [{"n": 1}, {"n": 1, "m": [1, 2], "m": 3}]})").find(": e[1].m: duplicate key \"m\""), std::string::npos);
+  EXPECT_EQ(error_in(R"({"a": 1, "a": 2})"),
+            file + ": a: duplicate key \"a\" (a key may appear only once in an object)");
+  EXPECT_EQ(
+      error_in(R"({"x": {"b": [1, {"c": 1, "d": 2, "c": 3}]}})").rfind(file + ": x.b[1].c: duplicate key \"c\"", 0),
+      0u);
+  EXPECT_NE(error_in(R"({"e": [{"n": 1}, {"n": 1, "m": [1, 2], "m": 3}]})").find(": e[1].m: duplicate key \"m\""),
+            std::string::npos);
   // The same key in different objects, or the same value twice, is fine.
   EXPECT_EQ(error_in(R"({"a": {"k": 1}, "b": {"k": 1}, "c": [{"k": 1}, {"k": 2}], "k": [1, 1]})"), "no error");
   EXPECT_EQ(read_json_file(file)["c"][1]["k"], 2);
   // Paths of too-large numbers are still found.
-  EXPECT_NE(error_in(R"({"e": [{"n": 1}, {"n": [0, 1e999]}]})").find(": e[1].n[1]: expected a finite number, got 1e999"), std::string::npos);
+  EXPECT_NE(
+      error_in(R"({"e": [{"n": 1}, {"n": [0, 1e999]}]})").find(": e[1].n[1]: expected a finite number, got 1e999"),
+      std::string::npos);
 }
 
 TEST(JsonFiles, ADirectoryIsNamedAsSuch) {

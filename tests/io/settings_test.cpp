@@ -1,7 +1,7 @@
 // The field lists and their JSON archives: generic checks for every settings struct of the
 // library (tests/support/settings_checks.hpp), and the mechanism's own behaviour.
-#include "ird/config.hpp"
 #include "ird/core/settings.hpp"
+#include "ird/config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include "ird/evaluation/posterior_planning.hpp"
 #include "ird/grid/grid_domain.hpp"
 #include "ird/inference/metropolis.hpp"
+#include "ird/io/settings_json.hpp"
 #include "ird/studies/designer.hpp"
 #include "ird/studies/experiment.hpp"
 #include "ird/studies/training_set.hpp"
-#include "ird/io/settings_json.hpp"
 #include "support/settings_checks.hpp"
 
 namespace ird {
@@ -36,7 +36,10 @@ TEST(Settings, EveryStructRoundTripsAndEnforcesEveryBound) {
 TEST(Settings, NestedStructsKeepTheirOwnChecks) {
   // ExperimentConfig has no IsValid of its own; its sampler's (chains x samples) still applies.
   const json j = {{"sampler", {{"chains", 1024}, {"samples", 100000}}}};
-  EXPECT_EQ(error_of([&] { read_settings<ExperimentConfig>(j, "e.json"); }).rfind("e.json: sampler.samples: chains x samples", 0), 0u);
+  EXPECT_EQ(error_of([&] {
+              read_settings<ExperimentConfig>(j, "e.json");
+            }).rfind("e.json: sampler.samples: chains x samples", 0),
+            0u);
   arm::ArmSpec spec;
   spec.planner.min_trust = 1;
   std::string error;
@@ -51,9 +54,12 @@ TEST(Settings, NestedStructsKeepTheirOwnChecks) {
   EXPECT_EQ(settings_json(read)["planner"]["method"], "nlp");
 #else
   EXPECT_EQ(error_of([&] { read_settings<arm::ArmSpec>(nlp, "w.json: domain"); }),
-            "w.json: domain.planner.method: \"nlp\" needs Ipopt, and this ird was built without it (IRD_WITH_IPOPT); use \"sco\"");
+            "w.json: domain.planner.method: \"nlp\" needs Ipopt, and this ird was built without it (IRD_WITH_IPOPT); "
+            "use \"sco\"");
 #endif
-  EXPECT_EQ(error_of([] { read_settings<arm::ArmSpec>(json{{"planner", {{"method", "fast"}}}}, "w.json: domain"); }),
+  EXPECT_EQ(error_of([] {
+              read_settings<arm::ArmSpec>(json{{"planner", {{"method", "fast"}}}}, "w.json: domain");
+            }),
             "w.json: domain.planner.method: expected \"sco\" or \"nlp\", got \"fast\"");
   // Bounds between two fields are the struct's own check, naming the first.
   TrainingSetOptions t;
@@ -121,8 +127,9 @@ TEST(Settings, CheckFieldsFindsValuesBuiltInCode) {
   o.samples = 100000;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(error.rfind("samples: chains x samples", 0), 0u) << error;
-  EXPECT_NE(error_of([&] { read_settings<SamplerOptions>(json{{"chains", 1024}, {"samples", 100000}}, "f.json: sampler"); })
-                .find("f.json: sampler.samples: chains x samples"),
+  EXPECT_NE(error_of([&] {
+              read_settings<SamplerOptions>(json{{"chains", 1024}, {"samples", 100000}}, "f.json: sampler");
+            }).find("f.json: sampler.samples: chains x samples"),
             std::string::npos);
 }
 

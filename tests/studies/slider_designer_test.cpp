@@ -47,7 +47,8 @@ TEST(SliderDesigner, LogReadsBackAsTheStudioMeasuresIt) {
     // The submissions are what the log replays to.
     EXPECT_EQ(replay_proxies(log, DesignMode::kIndependent, names(w.environments), features, designer.initial()),
               ind.proxies);
-    EXPECT_EQ(replay_proxies(log, DesignMode::kJoint, names(w.environments), features, designer.initial()), joint.proxies);
+    EXPECT_EQ(replay_proxies(log, DesignMode::kJoint, names(w.environments), features, designer.initial()),
+              joint.proxies);
     // An environment counted as matched really gives the desired trajectory (checked by the planner).
     int matched = 0;
     for (std::size_t e = 0; e < w.environments.size(); ++e) {

@@ -152,8 +152,7 @@ TEST(StudyMeasures, RandomLogsMatchLocalExtremaAndTimeAddsUp) {
       for (double v : values)
         if (u.empty() || u.back() != v) u.push_back(v);
       int extrema = 0;
-      for (std::size_t i = 1; i + 1 < u.size(); ++i)
-        extrema += (u[i] > u[i - 1]) == (u[i] > u[i + 1]);
+      for (std::size_t i = 1; i + 1 < u.size(); ++i) extrema += (u[i] > u[i - 1]) == (u[i] > u[i + 1]);
       EXPECT_EQ(m.reversals.at(key.first).at(key.second), extrema);
       expected_total += extrema;
     }
@@ -330,8 +329,7 @@ TEST(StudyScoring, MatchesDirectRegretAndTruthScoresZero) {
 
   Vector flat = Vector::Constant(5, -0.525);
   double direct = 0;
-  for (const auto& e : tests)
-    direct += reward(truth, e->plan(truth).features) - reward(truth, e->plan(flat).features);
+  for (const auto& e : tests) direct += reward(truth, e->plan(truth).features) - reward(truth, e->plan(flat).features);
   direct /= static_cast<double>(tests.size());
   ASSERT_GT(direct, 0);  // the flat proxy must be wrong somewhere, or this test proves nothing
 
@@ -355,7 +353,7 @@ TEST(StudyScoring, MatchesDirectRegretAndTruthScoresZero) {
 }
 
 }  // namespace
-}  // namespace ird::studio
+}  // namespace ird
 
 namespace ird {
 namespace {
@@ -364,10 +362,8 @@ namespace {
 // seconds, gaps of 0.1 s and 0.11 s made 0.21000000000000002.
 TEST(StudyMeasures, TimesAreExactMillisecondsWithoutFloatingNoise) {
   const auto I = DesignMode::kIndependent, J = DesignMode::kJoint;
-  const std::vector<StudyEvent> log{ev(Type::kStart, 0),
-                                    ev(Type::kSlider, 100, I, "A", "road", -0.3),
-                                    ev(Type::kRun, 210, I, "A"),
-                                    ev(Type::kSubmit, 3330, I),
+  const std::vector<StudyEvent> log{ev(Type::kStart, 0), ev(Type::kSlider, 100, I, "A", "road", -0.3),
+                                    ev(Type::kRun, 210, I, "A"), ev(Type::kSubmit, 3330, I),
                                     ev(Type::kSubmit, 4000, J)};
   auto m = derive_measures(log, condition_order(StudyOrder::kIndependentFirst, 0), kFeatures, initial());
   EXPECT_EQ(m[0].seconds.at("A"), 0.21);  // exactly the double nearest 0.21

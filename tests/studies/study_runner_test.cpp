@@ -125,10 +125,11 @@ TEST_F(Study, EnvironmentsStudyRemovesAndAddsEnvironments) {
 TEST_F(Study, CellWithoutATrainingSetIsNamedAndFinishedCellsStay) {
   // environments-3 needs no generator; environments-7 cannot meet impossible bounds
   // (an intersection of 0.9 where no environment may be solved by more than half the proxies).
-  StudyConfig c = read_study_config(config({{"kind", "environments"},
-                                            {"environments", {3, 7}},
-                                            {"models", {"boltzmann"}},
-                                            {"generator", {{"proxies", 100}, {"min_intersection", 0.9}, {"max_intersection", 1.0}, {"max_attempts", 2}}}}));
+  StudyConfig c = read_study_config(config(
+      {{"kind", "environments"},
+       {"environments", {3, 7}},
+       {"models", {"boltzmann"}},
+       {"generator", {{"proxies", 100}, {"min_intersection", 0.9}, {"max_intersection", 1.0}, {"max_attempts", 2}}}}));
   try {
     run_study(c, (dir_ / "out").string(), kQuiet);
     FAIL() << "expected the environments-7 cell to fail";

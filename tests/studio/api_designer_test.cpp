@@ -17,11 +17,11 @@
 #include <sstream>
 #include <thread>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <sqlite3.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
-#include <netinet/in.h>
-#include <arpa/inet.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -236,10 +236,12 @@ TEST(StudioEvents, SliderUpdatesTheProxyAndBadInputIsRefused) {
   expect_error(post(c, path, event("train-1", "mud", -0.3)), 400, "mud");
   expect_error(post(c, path, event("train-1", "sand", "NaN")), 400, "value");
   expect_error(post(c, path, event("train-1", "sand", "-0.3")), 400, "value");
-  expect_error(post(c, path, std::string(R"({"type": "slider", "environment": null, "feature": "sand", "value": 1e999})")),
-               400, "value");
-  expect_error(post(c, path, std::string(R"({"type": "slider", "environment": null, "feature": "sand", "value": NaN})")),
-               400, "malformed");
+  expect_error(
+      post(c, path, std::string(R"({"type": "slider", "environment": null, "feature": "sand", "value": 1e999})")), 400,
+      "value");
+  expect_error(
+      post(c, path, std::string(R"({"type": "slider", "environment": null, "feature": "sand", "value": NaN})")), 400,
+      "malformed");
   expect_error(post(c, path, event("train-1", "sand", 0.5)), 400, "proxy space");
   expect_error(post(c, path, event("train-1", "sand", -1.01)), 400, "proxy space");
   expect_error(post(c, path, json{{"type", "drag"}, {"environment", nullptr}, {"feature", "sand"}, {"value", -0.3}}),
@@ -308,8 +310,9 @@ TEST(StudioRun, CountsRunsAndEqualsIrdPlan) {
   json text = w;
   text["sand"] = "inf";
   expect_error(post(c, path, json{{"environment", "train-1"}, {"weights", text}}), 400, "sand");
-  expect_error(post(c, path, std::string(R"({"environment": "train-1", "weights": {"road": -0.1, "grass": -0.35, )"
-                                          R"("sand": -1e400, "water": -0.7, "lava": -0.95}})")),
+  expect_error(post(c, path,
+                    std::string(R"({"environment": "train-1", "weights": {"road": -0.1, "grass": -0.35, )"
+                                R"("sand": -1e400, "water": -0.7, "lava": -0.95}})")),
                400, "sand");
   expect_error(post(c, path, json{{"environment", "train-1"}, {"weights", json::array({-0.1, -0.2})}}), 400, "weights");
   expect_error(post(c, path, json{{"environment", "lab"}, {"weights", w}}), 400, "lab");
@@ -446,10 +449,10 @@ TEST(StudioStatic, PagesAndNoPathEscape) {
   EXPECT_EQ(body("/study/0123abcd"), "200 <p>study");
   EXPECT_EQ(body("/assets/app.js"), "200 export {};");
   EXPECT_EQ(c.Get("/assets/app.js")->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
-  for (const std::string p : {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt",
-                              "/assets/%2e%2e/%2e%2e/secret.txt", "/%2E%2E/secret.txt", "/..%2fsecret.txt",
-                              "/assets/..%2F..%2Fsecret.txt", "/../webx/index.html", "/./index.html",
-                              "/study/../../secret.txt", "/nothing.js", "/assets", "/%00"}) {
+  for (const std::string p :
+       {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt", "/assets/%2e%2e/%2e%2e/secret.txt",
+        "/%2E%2E/secret.txt", "/..%2fsecret.txt", "/assets/..%2F..%2Fsecret.txt", "/../webx/index.html",
+        "/./index.html", "/study/../../secret.txt", "/nothing.js", "/assets", "/%00"}) {
     Reply r = get(c, p);
     EXPECT_EQ(r.status, 404) << p << ": " << r.raw;
     EXPECT_EQ(r.raw.find("SECRET"), std::string::npos) << p;
@@ -519,17 +522,20 @@ TEST(StudioProjects, BadProjectFilesAreInputErrors) {
     return (tmp.path / name).string();
   };
   const std::string world = kData + "/examples/grid/train5.json";
-  EXPECT_THROW(ird::studio::read_project(write("a.json", R"({"format": "ird.project", "id": "Bad Id", "world": ")" + world + "\"}")),
+  EXPECT_THROW(ird::studio::read_project(
+                   write("a.json", R"({"format": "ird.project", "id": "Bad Id", "world": ")" + world + "\"}")),
                ird::InputError);
-  EXPECT_THROW(ird::studio::read_project(write("b.json", R"({"format": "ird.project", "id": "b", "world": "missing.json"})")),
-               ird::InputError);
+  EXPECT_THROW(
+      ird::studio::read_project(write("b.json", R"({"format": "ird.project", "id": "b", "world": "missing.json"})")),
+      ird::InputError);
   EXPECT_THROW(ird::studio::read_project(write("c.json", R"({"format": "ird.project", "id": "c", "world": ")" + world +
-                                                               R"(", "inference": {"beta": -1}})")),
+                                                             R"(", "inference": {"beta": -1}})")),
                ird::InputError);
-  EXPECT_THROW(ird::studio::read_project(write("d.json", R"({"format": "ird.project", "id": "d", "world": ")" + world +
-                                                               R"(", "typo": 1})")),
+  EXPECT_THROW(ird::studio::read_project(
+                   write("d.json", R"({"format": "ird.project", "id": "d", "world": ")" + world + R"(", "typo": 1})")),
                ird::InputError);
-  auto ok = ird::studio::read_project(write("e.json", R"({"format": "ird.project", "id": "e", "world": ")" + world + "\"}"));
+  auto ok =
+      ird::studio::read_project(write("e.json", R"({"format": "ird.project", "id": "e", "world": ")" + world + "\"}"));
   EXPECT_EQ(ok->title, "e");
   EXPECT_EQ(ok->previews.size(), 3u);
   // Two projects with one id.
@@ -545,8 +551,8 @@ TEST(StudioProjects, BadProjectFilesAreInputErrors) {
 TEST(StudioCommand, BadFlagsExitWithTwo) {
   TempDir tmp;
   auto code = [&](const std::string& args) {
-    const std::string cmd = std::string(IRD_CLI) + " studio " + args + " --db " + (tmp.path / "x.db").string() +
-                            " >" + (tmp.path / "out").string() + " 2>" + (tmp.path / "err").string();
+    const std::string cmd = std::string(IRD_CLI) + " studio " + args + " --db " + (tmp.path / "x.db").string() + " >" +
+                            (tmp.path / "out").string() + " 2>" + (tmp.path / "err").string();
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
@@ -561,7 +567,7 @@ TEST(StudioCommand, BadFlagsExitWithTwo) {
   std::ofstream(tmp.path / "bad.json") << R"({"format": "ird.project", "id": "x"})";
   EXPECT_EQ(code("--port 0 --project " + (tmp.path / "bad.json").string()), 2);
   EXPECT_NE(slurp(tmp.path / "err").find("world"), std::string::npos) << slurp(tmp.path / "err");
-  EXPECT_EQ(slurp(tmp.path / "out"), "");  // no URL before the server can serve
+  EXPECT_EQ(slurp(tmp.path / "out"), "");             // no URL before the server can serve
   EXPECT_EQ(code("--port 0 --host 203.0.113.9"), 2);  // not an address of this machine
   // A port another studio holds: refused (httplib's default SO_REUSEPORT would share it).
   ird::studio::StudioOptions o;
@@ -642,10 +648,12 @@ TEST(StudioStore, TheWalStaysBoundedOverManyCombinesAndEvents) {
     // (each stores a ~1 MB posterior).
     for (int combine = 0; combine < 3; ++combine) {
       for (int i = 0; i < 700; ++i) {
-        ASSERT_EQ(post(c, "/api/sessions/" + id + "/events",
-                       json{{"type", "slider"}, {"environment", "train-1"}, {"feature", "road"}, {"value", -0.1 - 0.0001 * i}})
-                      .status,
-                  200);
+        ASSERT_EQ(
+            post(
+                c, "/api/sessions/" + id + "/events",
+                json{{"type", "slider"}, {"environment", "train-1"}, {"feature", "road"}, {"value", -0.1 - 0.0001 * i}})
+                .status,
+            200);
         if (i % 50 == 0) {
           ASSERT_EQ(get(c, "/api/sessions/" + id).status, 200);
         }
@@ -825,12 +833,9 @@ TEST(StudioHttp, AnEmptyBodyIsA400NamingWhatTheRouteExpects) {
   auto& c = s.client();
   const std::string id = new_session(c);
   const std::vector<std::pair<std::string, std::string>> routes = {
-      {"/api/projects/grid/plan", "\"weights\""},
-      {"/api/sessions", "\"project\""},
-      {"/api/sessions/" + id + "/events", "\"slider\""},
-      {"/api/sessions/" + id + "/run", "\"environment\""},
-      {"/api/sessions/" + id + "/combine", "\"mode\""},
-      {"/api/sessions/" + id + "/import", "ird.proxies"},
+      {"/api/projects/grid/plan", "\"weights\""},        {"/api/sessions", "\"project\""},
+      {"/api/sessions/" + id + "/events", "\"slider\""}, {"/api/sessions/" + id + "/run", "\"environment\""},
+      {"/api/sessions/" + id + "/combine", "\"mode\""},  {"/api/sessions/" + id + "/import", "ird.proxies"},
   };
   for (const auto& [path, expected] : routes) {
     SCOPED_TRACE(path);
@@ -840,7 +845,8 @@ TEST(StudioHttp, AnEmptyBodyIsA400NamingWhatTheRouteExpects) {
     const Reply array = post(c, path, std::string("[]"));
     expect_error(array, 400, "got array");
     EXPECT_NE(array.body.value("error", "").find(expected), std::string::npos) << array.raw;
-    const std::string nolength = raw_exchange(s.port(), "POST " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 20);
+    const std::string nolength =
+        raw_exchange(s.port(), "POST " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 20);
     EXPECT_NE(nolength.find(" 411 "), std::string::npos) << nolength;
     EXPECT_NE(nolength.find("application/json"), std::string::npos) << nolength;
     EXPECT_NE(nolength.find("an empty body is Content-Length: 0"), std::string::npos) << nolength;

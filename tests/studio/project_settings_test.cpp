@@ -2,9 +2,9 @@
 // defaults as the experiments' (sampler, risk_averse), errors naming the JSON path.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "ird/studio/project.hpp"
 #include "support/settings_checks.hpp"
@@ -26,7 +26,8 @@ TEST(ProjectSettings, ProjectFilesUseTheExperimentsNamesAndDefaults) {
   fs::create_directories(dir);
   const std::string world = std::string(IRD_DATA_DIR) + "/examples/grid/train5.json";
   auto read = [&](const std::string& settings) {
-    std::ofstream(dir / "p.json") << R"({"format": "ird.project", "id": "p", "world": ")" + world + "\"" + settings + "}";
+    std::ofstream(dir / "p.json") << R"({"format": "ird.project", "id": "p", "world": ")" + world + "\"" + settings +
+                                         "}";
     return read_project((dir / "p.json").string());
   };
   auto error = [&](const std::string& settings) { return ird::testing::error_of([&] { read(settings); }); };
@@ -50,8 +51,8 @@ TEST(ProjectSettings, ProjectFilesUseTheExperimentsNamesAndDefaults) {
   const std::string file = (dir / "p.json").string();
   EXPECT_EQ(error(R"(, "inference": {"sampler": {"chains": 2000}})"),
             file + ": inference.sampler.chains: expected an integer in [1, 1024], got 2000");
-  EXPECT_EQ(error(R"(, "inference": {"sampler": {"chains": 1024, "samples": 100000}})").rfind(
-                file + ": inference.sampler.samples: chains x samples", 0),
+  EXPECT_EQ(error(R"(, "inference": {"sampler": {"chains": 1024, "samples": 100000}})")
+                .rfind(file + ": inference.sampler.samples: chains x samples", 0),
             0u);
   // The old flat spellings are gone, not aliases.
   EXPECT_EQ(error(R"(, "inference": {"risk_samples": 4})"), file + ": inference.risk_samples: unknown field");

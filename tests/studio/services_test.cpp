@@ -27,9 +27,12 @@ std::string small_project(const fs::path& dir) {
                            {"title", "grid (small)"},
                            {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
                            {"preview", {{"count", 1}, {"seed", 3}}},
-                           {"inference", {{"beta", 20}, {"proxies", 150}, {"seed", 1},
-                                          {"sampler", {{"chains", 2}, {"warmup", 200}, {"samples", 200}}},
-                                          {"risk_averse", {{"samples", 4}}}}},
+                           {"inference",
+                            {{"beta", 20},
+                             {"proxies", 150},
+                             {"seed", 1},
+                             {"sampler", {{"chains", 2}, {"warmup", 200}, {"samples", 200}}},
+                             {"risk_averse", {{"samples", 4}}}}},
                            {"study", {{"test_count", 4}, {"seed", 5}}}}
                           .dump();
   return p.string();

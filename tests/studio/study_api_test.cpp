@@ -33,9 +33,12 @@ std::string write_project(const fs::path& dir) {
                            {"title", "grid (small)"},
                            {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
                            {"preview", {{"count", 1}, {"seed", 3}}},
-                           {"inference", {{"beta", 20}, {"proxies", 150}, {"seed", 1},
-                                          {"sampler", {{"chains", 2}, {"warmup", 200}, {"samples", 200}}},
-                                          {"risk_averse", {{"samples", 4}}}}},
+                           {"inference",
+                            {{"beta", 20},
+                             {"proxies", 150},
+                             {"seed", 1},
+                             {"sampler", {{"chains", 2}, {"warmup", 200}, {"samples", 200}}},
+                             {"risk_averse", {{"samples", 4}}}}},
                            {"study", {{"test_count", 4}, {"seed", 5}}}}
                           .dump();
   return p.string();
@@ -43,8 +46,8 @@ std::string write_project(const fs::path& dir) {
 
 // Truth values that no slider, feature count or layout number of the flow below can equal.
 json truth_json() {
-  return {{"road", -0.1234567}, {"grass", -0.3456789}, {"sand", -0.5678912}, {"water", -0.7891234},
-          {"lava", -0.9123456}};
+  return {
+      {"road", -0.1234567}, {"grass", -0.3456789}, {"sand", -0.5678912}, {"water", -0.7891234}, {"lava", -0.9123456}};
 }
 
 struct Reply {
@@ -123,8 +126,9 @@ class StudyApi : public ::testing::Test {
 
   // Creates a study with n participants; returns (study id, [(id, token)]).
   std::pair<std::string, std::vector<std::pair<std::string, std::string>>> create(int n, const std::string& order) {
-    Reply r = admin("POST", "/api/admin/studies",
-                    {{"title", "t"}, {"project", "grid"}, {"truth", truth_json()}, {"order", order}, {"participants", n}});
+    Reply r =
+        admin("POST", "/api/admin/studies",
+              {{"title", "t"}, {"project", "grid"}, {"truth", truth_json()}, {"order", order}, {"participants", n}});
     EXPECT_EQ(r.status, 201) << r.body;
     std::vector<std::pair<std::string, std::string>> people;
     for (const auto& p : r.j["participants"]) {
@@ -187,9 +191,7 @@ json slider(const json& env, const std::string& feature, double value) {
   return {{"type", "slider"}, {"environment", env}, {"feature", feature}, {"value", value}};
 }
 
-json all_weights(double v) {
-  return {{"road", v}, {"grass", v}, {"sand", v}, {"water", v}, {"lava", v}};
-}
+json all_weights(double v) { return {{"road", v}, {"grass", v}, {"sand", v}, {"water", v}, {"lava", v}}; }
 
 TEST_F(StudyApi, EveryAdminRouteRejectsAMissingOrWrongToken) {
   auto [study, people] = create(1, "independent_first");
@@ -205,8 +207,8 @@ TEST_F(StudyApi, EveryAdminRouteRejectsAMissingOrWrongToken) {
       {"GET", "/api/admin/studies/" + study + "/report"},
       {"GET", "/api/admin/studies/no-such-study"}};
   for (const auto& [method, path] : routes)
-    for (const std::string& token : {std::string(), std::string("wrong"), participant_token, kAdmin + "x",
-                                     kAdmin.substr(0, kAdmin.size() - 1)}) {
+    for (const std::string& token :
+         {std::string(), std::string("wrong"), participant_token, kAdmin + "x", kAdmin.substr(0, kAdmin.size() - 1)}) {
       Reply r = call(method, path, json{{"count", 1}}.dump(), token);
       EXPECT_EQ(r.status, 401) << method << " " << path << " with \"" << token << "\"";
       EXPECT_EQ(r.body.find("-0.1234567"), std::string::npos);
@@ -216,12 +218,14 @@ TEST_F(StudyApi, EveryAdminRouteRejectsAMissingOrWrongToken) {
 }
 
 TEST_F(StudyApi, CreateValidatesItsInput) {
-  const json good = {{"title", "t"}, {"project", "grid"}, {"truth", truth_json()}, {"order", "counterbalanced"},
-                     {"participants", 2}};
+  const json good = {
+      {"title", "t"}, {"project", "grid"}, {"truth", truth_json()}, {"order", "counterbalanced"}, {"participants", 2}};
   auto with = [&](const std::string& key, const json& value) {
     json b = good;
-    if (value.is_discarded()) b.erase(key);
-    else b[key] = value;
+    if (value.is_discarded())
+      b.erase(key);
+    else
+      b[key] = value;
     return b;
   };
   const json gone = json::value_t::discarded;
@@ -233,11 +237,11 @@ TEST_F(StudyApi, CreateValidatesItsInput) {
   truth_extra["mud"] = -0.5;
   json truth_string = truth_json();
   truth_string["road"] = "-0.5";
-  for (const json& bad : {with("order", "random"), with("order", gone), with("project", "nope"), with("truth", gone),
-                          with("truth", truth_out), with("truth", truth_missing), with("truth", truth_extra),
-                          with("truth", truth_string), with("participants", 1001), with("participants", -1),
-                          with("participants", 2.5), with("title", ""), with("title", std::string(201, 'x')),
-                          with("extra", 1)}) {
+  for (const json& bad :
+       {with("order", "random"), with("order", gone), with("project", "nope"), with("truth", gone),
+        with("truth", truth_out), with("truth", truth_missing), with("truth", truth_extra), with("truth", truth_string),
+        with("participants", 1001), with("participants", -1), with("participants", 2.5), with("title", ""),
+        with("title", std::string(201, 'x')), with("extra", 1)}) {
     Reply r = admin("POST", "/api/admin/studies", bad);
     EXPECT_EQ(r.status, 400) << bad.dump() << " → " << r.body;
   }
@@ -287,10 +291,8 @@ TEST_F(StudyApi, AnEmptyBodyIsA400NamingWhatTheRouteExpects) {
   const std::string me = "/api/study/" + people[0].second;
   ASSERT_EQ(participant("POST", me + "/start").status, 200);  // to the condition stage
   const std::vector<std::pair<std::string, std::string>> routes = {
-      {"/api/admin/studies", "\"title\""},
-      {"/api/admin/studies/" + study + "/participants", "\"count\""},
-      {me + "/events", "\"slider\""},
-      {me + "/run", "\"environment\""},
+      {"/api/admin/studies", "\"title\""}, {"/api/admin/studies/" + study + "/participants", "\"count\""},
+      {me + "/events", "\"slider\""},      {me + "/run", "\"environment\""},
       {me + "/submit", "\"condition\""},
   };
   for (const auto& [path, expected] : routes) {
@@ -332,23 +334,40 @@ TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
   EXPECT_EQ(participant("POST", me + "/start").status, 409);
 
   // Independent condition: bad events, then good ones.
-  for (const json& bad : {slider(nullptr, "road", -0.5), slider("train-9", "road", -0.5), slider("train-1", "mud", -0.5),
-                          slider("train-1", "road", 0.0), slider("train-1", "road", -1.5),
-                          [] { json j = slider("train-1", "road", -0.5); j["value"] = "x"; return j; }(), json{{"type", "click"}, {"environment", "train-1"}},
-                          [] { json j = slider("train-1", "road", -0.5); j["extra"] = 1; return j; }(),
-                          json::array()})
+  for (const json& bad :
+       {slider(nullptr, "road", -0.5), slider("train-9", "road", -0.5), slider("train-1", "mud", -0.5),
+        slider("train-1", "road", 0.0), slider("train-1", "road", -1.5),
+        [] {
+          json j = slider("train-1", "road", -0.5);
+          j["value"] = "x";
+          return j;
+        }(),
+        json{{"type", "click"}, {"environment", "train-1"}},
+        [] {
+          json j = slider("train-1", "road", -0.5);
+          j["extra"] = 1;
+          return j;
+        }(),
+        json::array()})
     EXPECT_EQ(participant("POST", me + "/events", bad).status, 400) << bad.dump();
-  EXPECT_EQ(participant("POST", me + "/events", std::string("{\"type\":\"slider\",\"environment\":\"train-1\","
-                                                            "\"feature\":\"road\",\"value\":NaN}")).status, 400);
-  EXPECT_EQ(participant("POST", me + "/events", std::string("{\"type\":\"slider\",\"environment\":\"train-1\","
-                                                            "\"feature\":\"road\",\"value\":1e999}")).status, 400);
+  EXPECT_EQ(participant("POST", me + "/events",
+                        std::string("{\"type\":\"slider\",\"environment\":\"train-1\","
+                                    "\"feature\":\"road\",\"value\":NaN}"))
+                .status,
+            400);
+  EXPECT_EQ(participant("POST", me + "/events",
+                        std::string("{\"type\":\"slider\",\"environment\":\"train-1\","
+                                    "\"feature\":\"road\",\"value\":1e999}"))
+                .status,
+            400);
   for (double v : {-0.3, -0.2, -0.6}) {
     Reply r = participant("POST", me + "/events", slider("train-1", "road", v));
     EXPECT_EQ(r.status, 200) << r.body;
     EXPECT_EQ(r.j, json({{"ok", true}}));
   }
   EXPECT_EQ(participant("POST", me + "/run", json{{"environment", nullptr}}).status, 400);  // independent: a name
-  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-1"}, {"weights", all_weights(0.5)}}).status, 400);
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-1"}, {"weights", all_weights(0.5)}}).status,
+            400);
   Reply run = participant("POST", me + "/run", json{{"environment", "train-1"}});
   ASSERT_EQ(run.status, 200) << run.body;
   EXPECT_EQ(run.j["runs"], 1);
@@ -358,7 +377,8 @@ TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
   EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-1"}}).j["runs"], 2);
   // Issue 9, item 6: a Run's weights, when sent, are the sliders as logged; others are 409.
   const json train2 = participant("GET", me).j["proxies"]["train-2"];
-  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-2"}, {"weights", all_weights(-0.4)}}).status, 409);
+  EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-2"}, {"weights", all_weights(-0.4)}}).status,
+            409);
   EXPECT_EQ(participant("POST", me + "/run", json{{"environment", "train-2"}, {"weights", train2}}).j["runs"], 1);
   s = participant("GET", me);
   EXPECT_EQ(s.j["proxies"]["train-1"]["road"], -0.6);  // replayed from the log
@@ -374,7 +394,8 @@ TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
   // Submit: wrong condition 409, bad proxies 400, then good.
   json proxies = json::object();
   for (int e = 1; e <= 5; ++e) proxies["train-" + std::to_string(e)] = all_weights(-0.5);
-  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", all_weights(-0.5)}}).status, 409);
+  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", all_weights(-0.5)}}).status,
+            409);
   EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "both"}, {"proxies", proxies}}).status, 400);
   json missing = proxies;
   missing.erase("train-3");
@@ -409,7 +430,8 @@ TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
   EXPECT_EQ(s.j["proxy"]["lava"], -0.8);
   EXPECT_EQ(s.j["runs"], 1);
   EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxies", proxies}}).status, 400);
-  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", all_weights(-0.45)}}).status, 409);
+  EXPECT_EQ(participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", all_weights(-0.45)}}).status,
+            409);
   s = participant("POST", me + "/submit", json{{"condition", "joint"}, {"proxy", participant("GET", me).j["proxy"]}});
   ASSERT_EQ(s.status, 200) << s.body;
   EXPECT_EQ(s.j["stage"], "questionnaire");
@@ -420,16 +442,21 @@ TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
                   {"joint", {{"q1", 2}, {"q2", 6}, {"q3", 3}, {"q4", 2}, {"q5", 6}, {"q6", 7}}}};
   auto changed = [&](const std::string& c, const std::string& q, const json& v) {
     json a = answers;
-    if (v.is_discarded()) a[c].erase(q);
-    else a[c][q] = v;
+    if (v.is_discarded())
+      a[c].erase(q);
+    else
+      a[c][q] = v;
     return json{{"answers", a}};
   };
   const json gone = json::value_t::discarded;
-  for (const json& bad : {changed("joint", "q1", 0), changed("joint", "q1", 8), changed("independent", "q6", 3.5),
-                          changed("joint", "q6", gone), changed("joint", "q7", 4), changed("joint", "q2", "5"),
-                          json{{"answers", {{"independent", answers["independent"]}}}},
-                          json{{"answers", answers}, {"more", 1}},
-                          [&] { json a = answers; a["both"] = answers["joint"]; return json{{"answers", a}}; }()})
+  for (const json& bad :
+       {changed("joint", "q1", 0), changed("joint", "q1", 8), changed("independent", "q6", 3.5),
+        changed("joint", "q6", gone), changed("joint", "q7", 4), changed("joint", "q2", "5"),
+        json{{"answers", {{"independent", answers["independent"]}}}}, json{{"answers", answers}, {"more", 1}}, [&] {
+          json a = answers;
+          a["both"] = answers["joint"];
+          return json{{"answers", a}};
+        }()})
     EXPECT_EQ(participant("POST", me + "/questionnaire", bad).status, 400) << bad.dump();
   Reply empty = participant("POST", me + "/questionnaire", std::string());  // Content-Length: 0
   EXPECT_EQ(empty.status, 400) << empty.body;
@@ -477,7 +504,7 @@ TEST_F(StudyApi, WholeParticipantFlowWithStagesValidationAndNoLeaks) {
   const json& joint = ex.j["rows"][1];
   EXPECT_EQ(joint["condition"], "joint");
   EXPECT_EQ(joint["runs"]["joint"], 1);
-  EXPECT_EQ(joint["proxies"]["proxy"]["lava"], -0.8);  // the logged slider
+  EXPECT_EQ(joint["proxies"]["proxy"]["lava"], -0.8);    // the logged slider
   EXPECT_EQ(joint["proxies"]["proxy"]["road"], -0.525);  // never moved: the middle
   EXPECT_TRUE(joint["regret"]["augmented"].is_number());
   EXPECT_TRUE(ex.j["rows"][2]["total_seconds"].is_null());
@@ -496,7 +523,9 @@ TEST_F(StudyApi, AnalysisAndReportOfTheCompleteParticipants) {
       const json s = participant("GET", me).j;
       if (s["current"] == "independent") {
         ASSERT_EQ(participant("POST", me + "/run", json{{"environment", "train-1"}}).status, 200);
-        ASSERT_EQ(participant("POST", me + "/submit", json{{"condition", "independent"}, {"proxies", s["proxies"]}}).status, 200);
+        ASSERT_EQ(
+            participant("POST", me + "/submit", json{{"condition", "independent"}, {"proxies", s["proxies"]}}).status,
+            200);
       } else {
         ASSERT_EQ(participant("POST", me + "/events", slider(nullptr, "lava", lava)).status, 200);
         ASSERT_EQ(participant("POST", me + "/run", json{{"environment", nullptr}}).status, 200);
@@ -506,14 +535,14 @@ TEST_F(StudyApi, AnalysisAndReportOfTheCompleteParticipants) {
     }
     ASSERT_EQ(participant("POST", me + "/questionnaire", json{{"answers", answers}}).status, 200);
   };
-  const json answers[2] = {
-      {{"independent", {{"q1", 7}, {"q2", 1}, {"q3", 6}, {"q4", 5}, {"q5", 2}, {"q6", 3}}},
-       {"joint", {{"q1", 2}, {"q2", 6}, {"q3", 3}, {"q4", 2}, {"q5", 6}, {"q6", 7}}}},
-      {{"independent", {{"q1", 5}, {"q2", 3}, {"q3", 6}, {"q4", 6}, {"q5", 1}, {"q6", 2}}},
-       {"joint", {{"q1", 4}, {"q2", 4}, {"q3", 5}, {"q4", 3}, {"q5", 3}, {"q6", 4}}}}};
+  const json answers[2] = {{{"independent", {{"q1", 7}, {"q2", 1}, {"q3", 6}, {"q4", 5}, {"q5", 2}, {"q6", 3}}},
+                            {"joint", {{"q1", 2}, {"q2", 6}, {"q3", 3}, {"q4", 2}, {"q5", 6}, {"q6", 7}}}},
+                           {{"independent", {{"q1", 5}, {"q2", 3}, {"q3", 6}, {"q4", 6}, {"q5", 1}, {"q6", 2}}},
+                            {"joint", {{"q1", 4}, {"q2", 4}, {"q3", 5}, {"q4", 3}, {"q5", 3}, {"q6", 4}}}}};
   auto ease = [](const json& q) {
     return (q["q1"].get<int>() + 8 - q["q2"].get<int>() + q["q3"].get<int>() + q["q4"].get<int>() + 8 -
-            q["q5"].get<int>() + 8 - q["q6"].get<int>()) / 6.0;
+            q["q5"].get<int>() + 8 - q["q6"].get<int>()) /
+           6.0;
   };
 
   // Bad requests: an unknown study (404), a study without participants (409), a query (400).
@@ -646,8 +675,12 @@ TEST_F(StudyApi, ConsentInstructionsCommentAndEdgeWarnings) {
   edge["lava"] = -1.0;   // the proxy space's lower side
   edge["road"] = -0.06;  // within 5 % of its upper side (-0.05)
   Reply r = admin("POST", "/api/admin/studies",
-                  {{"title", "t"}, {"project", "grid"}, {"truth", edge}, {"order", "independent_first"},
-                   {"participants", 1}, {"consent", "I agree that my slider moves are recorded."},
+                  {{"title", "t"},
+                   {"project", "grid"},
+                   {"truth", edge},
+                   {"order", "independent_first"},
+                   {"participants", 1},
+                   {"consent", "I agree that my slider moves are recorded."},
                    {"instructions", "Make the robot avoid lava."}});
   ASSERT_EQ(r.status, 201) << r.body;
   ASSERT_EQ(r.j["warnings"].size(), 2u) << r.j.dump();
@@ -659,8 +692,12 @@ TEST_F(StudyApi, ConsentInstructionsCommentAndEdgeWarnings) {
   Reply inside = admin("POST", "/api/admin/studies",
                        {{"title", "t"}, {"project", "grid"}, {"truth", truth_json()}, {"order", "independent_first"}});
   EXPECT_EQ(inside.j["warnings"].size(), 0u);
-  EXPECT_EQ(admin("POST", "/api/admin/studies", {{"title", "t"}, {"project", "grid"}, {"truth", truth_json()},
-                                                 {"order", "independent_first"}, {"consent", std::string(20001, 'x')}})
+  EXPECT_EQ(admin("POST", "/api/admin/studies",
+                  {{"title", "t"},
+                   {"project", "grid"},
+                   {"truth", truth_json()},
+                   {"order", "independent_first"},
+                   {"consent", std::string(20001, 'x')}})
                 .status,
             400);
 
@@ -675,8 +712,10 @@ TEST_F(StudyApi, ConsentInstructionsCommentAndEdgeWarnings) {
   for (int k = 0; k < 2; ++k) {
     s = participant("GET", me);
     json body = {{"condition", s.j["current"]}};
-    if (s.j["current"] == "joint") body["proxy"] = s.j["proxy"];
-    else body["proxies"] = s.j["proxies"];
+    if (s.j["current"] == "joint")
+      body["proxy"] = s.j["proxy"];
+    else
+      body["proxies"] = s.j["proxies"];
     ASSERT_EQ(participant("POST", me + "/submit", body).status, 200);
   }
   json answers = {{"independent", {{"q1", 1}, {"q2", 2}, {"q3", 3}, {"q4", 4}, {"q5", 5}, {"q6", 6}}},

@@ -24,15 +24,17 @@ TEST(StudyLoadSmoke, NoErrorsAndEveryAcknowledgedEventStored) {
   const fs::path dir = fs::temp_directory_path() / ("ird-study-smoke-" + new_token().substr(0, 8));
   fs::create_directories(dir);
   const fs::path project = dir / "grid-small.json";
-  std::ofstream(project) << json{{"format", "ird.project"},
-                                 {"id", "grid"},
-                                 {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
-                                 {"preview", {{"count", 1}}},
-                                 {"inference", {{"proxies", 150},
-                                                {"sampler", {{"chains", 2}, {"warmup", 200}, {"samples", 200}}},
-                                                {"risk_averse", {{"samples", 4}}}}},
-                                 {"study", {{"test_count", 3}}}}
-                                .dump();
+  std::ofstream(project) << json{
+      {"format", "ird.project"},
+      {"id", "grid"},
+      {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
+      {"preview", {{"count", 1}}},
+      {"inference",
+       {{"proxies", 150},
+        {"sampler", {{"chains", 2}, {"warmup", 200}, {"samples", 200}}},
+        {"risk_averse", {{"samples", 4}}}}},
+      {"study",
+       {{"test_count", 3}}}}.dump();
   StudioOptions o;
   o.port = 0;
   o.db = (dir / "studio.db").string();
@@ -51,16 +53,18 @@ TEST(StudyLoadSmoke, NoErrorsAndEveryAcknowledgedEventStored) {
     std::thread server([&] { studio.listen(); });
     httplib::Client admin("127.0.0.1", port);
     auto created = admin.Post("/api/admin/studies", {{"Authorization", "Bearer smoke"}},
-                              json{{"title", "smoke"}, {"project", "grid"}, {"truth", p.weights_json(p.default_weights())},
-                                   {"order", "counterbalanced"}, {"participants", 40}}
+                              json{{"title", "smoke"},
+                                   {"project", "grid"},
+                                   {"truth", p.weights_json(p.default_weights())},
+                                   {"order", "counterbalanced"},
+                                   {"participants", 40}}
                                   .dump(),
                               "application/json");
     ASSERT_TRUE(created);
     ASSERT_EQ(created->status, 201) << created->body;
     std::vector<std::string> tokens;
     const json reply = json::parse(created->body);
-    for (const auto& x : reply["participants"])
-      tokens.push_back(x["link"].get<std::string>().substr(7));
+    for (const auto& x : reply["participants"]) tokens.push_back(x["link"].get<std::string>().substr(7));
     LoadOptions lo;
     lo.port = port;
     lo.participants = 6;

@@ -21,9 +21,12 @@ class ChangeArchive {
   void Visit(const Field<T>& f) {
     constexpr FieldType type = Field<T>::type();
     T& v = *f.value;
-    if constexpr (type == FieldType::kBoolean) v = !v;
-    else if constexpr (type == FieldType::kString) v += "x";
-    else if constexpr (type == FieldType::kSeed) v = v + 12345;
+    if constexpr (type == FieldType::kBoolean)
+      v = !v;
+    else if constexpr (type == FieldType::kString)
+      v += "x";
+    else if constexpr (type == FieldType::kSeed)
+      v = v + 12345;
     else if constexpr (type == FieldType::kChoice) {
       for (const auto& o : f.options)
         if (o.second != v) {
@@ -53,7 +56,8 @@ struct Violation {
 };
 class ViolationArchive {
  public:
-  explicit ViolationArchive(std::vector<Violation>* out, std::string prefix = "") : out_(out), prefix_(std::move(prefix)) {}
+  explicit ViolationArchive(std::vector<Violation>* out, std::string prefix = "")
+      : out_(out), prefix_(std::move(prefix)) {}
   template <class T>
   void Visit(const Field<T>& f) {
     constexpr FieldType type = Field<T>::type();
@@ -138,13 +142,17 @@ void check_settings_struct(const T& defaults = T{}) {
     EXPECT_EQ(e, "t.json: " + bad.path + ": expected " + bad.expected + ", got " + bad.value.dump());
   }
   // 3. Unknown keys, at the top and in every section.
-  EXPECT_EQ(error_of([] { read_settings<T>(json{{"no_such_field", 1}}, "t.json"); }), "t.json: no_such_field: unknown field");
+  EXPECT_EQ(error_of([] {
+              read_settings<T>(json{{"no_such_field", 1}}, "t.json");
+            }),
+            "t.json: no_such_field: unknown field");
   for (const FieldInfo& f : describe_fields(defaults)) {
     const auto dot = f.name.rfind('.');
     if (dot == std::string::npos) continue;
     json j = json::object();
     set_path(j, f.name.substr(0, dot) + ".typo", 1);
-    EXPECT_EQ(error_of([&] { read_settings<T>(j, "t.json"); }), "t.json: " + f.name.substr(0, dot) + ".typo: unknown field");
+    EXPECT_EQ(error_of([&] { read_settings<T>(j, "t.json"); }),
+              "t.json: " + f.name.substr(0, dot) + ".typo: unknown field");
   }
 }
 

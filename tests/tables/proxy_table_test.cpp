@@ -44,13 +44,19 @@ class CountedTrajectory final : public Trajectory {
 class BucketEnvironment final : public Environment {
  public:
   BucketEnvironment(std::string name, int buckets, int k, double lo, double hi, bool concurrent, int infeasible = 0)
-      : name_(std::move(name)), buckets_(buckets), k_(k), lo_(lo), hi_(hi), concurrent_(concurrent), infeasible_(infeasible) {}
+      : name_(std::move(name)),
+        buckets_(buckets),
+        k_(k),
+        lo_(lo),
+        hi_(hi),
+        concurrent_(concurrent),
+        infeasible_(infeasible) {}
   const std::string& name() const override { return name_; }
   Plan plan(const Vector& theta, PlannerWorkspace* = nullptr) const override {
     int b = std::min(buckets_ - 1, static_cast<int>((theta[0] - lo_) / (hi_ - lo_) * buckets_));
     b = (b * 7 + 3) % buckets_;
     auto t = std::make_shared<CountedTrajectory>("bucket-" + std::to_string(b));
-    const PlanStatus status = b < infeasible_    ? PlanStatus::kInfeasible
+    const PlanStatus status = b < infeasible_                       ? PlanStatus::kInfeasible
                               : b == infeasible_ && infeasible_ > 0 ? PlanStatus::kNotConverged
                                                                     : PlanStatus::kOptimal;
     return {t, features(*t), status, status == PlanStatus::kOptimal ? "" : "stand-in"};
@@ -190,7 +196,8 @@ TEST(ProxyTables, PlannersWithoutConcurrencyPlanOnTheCallingThread) {
   ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 700, 9);
   EnvironmentSet envs = bucket_world(false, w.domain->proxy_space());
   const json expected = tables_json(proxies, sequential_tables(envs, proxies));
-  for (int threads : {1, 3}) EXPECT_EQ(tables_json(proxies, build_tables(envs, proxies, {threads, false})), expected) << threads;
+  for (int threads : {1, 3})
+    EXPECT_EQ(tables_json(proxies, build_tables(envs, proxies, {threads, false})), expected) << threads;
 }
 
 TEST(ProxyTables, PlanStatusesAreKeptCountedAndRoundTripped) {
@@ -266,14 +273,16 @@ TEST(ProxyTables, InferenceLeavesInfeasibleRowsOutOfTheNormaliser) {
   Rng rng(3);
   for (int i = 0; i < 10; ++i) {
     Vector theta = box.sample(rng);
-    EXPECT_NEAR(lik(theta, ws), static_cast<double>(loglik_over_feasible(tables[0], observed.features, 3.0, theta)), 1e-9);
+    EXPECT_NEAR(lik(theta, ws), static_cast<double>(loglik_over_feasible(tables[0], observed.features, 3.0, theta)),
+                1e-9);
   }
   // An infeasible designed proxy is no observation: θ₀ at the bottom lands in bucket 3.
   try {
     observe_proxies(*w.domain, envs, {Vector(box.lower)}, DesignMode::kIndependent);
     FAIL() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("environment \"mixed\": its plan is infeasible"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("environment \"mixed\": its plan is infeasible"), std::string::npos)
+        << e.what();
   }
   // A table whose every plan is infeasible leaves the normaliser without a sample.
   EnvironmentSet broken;

@@ -40,8 +40,8 @@ struct Participant {
 /// Summaries of one cell of the between design (or the whole study: `level` empty).
 struct CellSummary {
   std::map<std::string, std::string> level;  ///< factor → level
-  std::array<Summary, 2> condition;           ///< independent, joint
-  double relative_change = 0;                 ///< (joint − independent) / joint; NaN if joint mean is 0
+  std::array<Summary, 2> condition;          ///< independent, joint
+  double relative_change = 0;                ///< (joint − independent) / joint; NaN if joint mean is 0
 };
 
 /// Tukey comparisons of one measure over the cells condition × between levels.
@@ -70,12 +70,12 @@ struct RegressionResult {
 
 struct StudyAnalysis {
   std::string source;
-  std::vector<Participant> participants;  ///< both conditions submitted and scored, in export order
+  std::vector<Participant> participants;                      ///< both conditions submitted and scored, in export order
   std::vector<std::pair<std::string, std::string>> excluded;  ///< participant, why
-  std::vector<Factor> factors;   ///< between factors of the design (≥ 2 levels each)
-  std::vector<std::string> notes; ///< e.g. a factor column with one level, left out
-  std::vector<MeasureAnalysis> measures;  ///< study_measures() order
-  std::map<std::string, Alpha> cronbach;  ///< "independent", "joint", "pooled"
+  std::vector<Factor> factors;                                ///< between factors of the design (≥ 2 levels each)
+  std::vector<std::string> notes;                             ///< e.g. a factor column with one level, left out
+  std::vector<MeasureAnalysis> measures;                      ///< study_measures() order
+  std::map<std::string, Alpha> cronbach;                      ///< "independent", "joint", "pooled"
   std::vector<RegressionResult> regressions;
   double alpha_level = 0.05;  ///< significance level of the figures' stars
 };

@@ -17,15 +17,15 @@ namespace ird::analysis {
 
 /// One participant × condition of an export.
 struct StudyRecord {
-  std::string row;          ///< where it came from, for messages: "row 3" or "rows[1]"
-  std::string participant;  ///< the participant's public id
-  std::string condition;    ///< "independent" or "joint"
-  std::string stage;        ///< the participant's stage at export
-  std::string regret_state; ///< "", "pending", "running", "done", "failed"
+  std::string row;           ///< where it came from, for messages: "row 3" or "rows[1]"
+  std::string participant;   ///< the participant's public id
+  std::string condition;     ///< "independent" or "joint"
+  std::string stage;         ///< the participant's stage at export
+  std::string regret_state;  ///< "", "pending", "running", "done", "failed"
   std::optional<double> total_seconds, runs_total;
   std::optional<double> regret_nominal, regret_augmented, regret_risk_averse;
-  std::optional<std::array<int, 6>> likert;   ///< Q1..Q6, each 1..7, all or none
-  std::map<std::string, std::string> factors; ///< between-subject factor → level (as written)
+  std::optional<std::array<int, 6>> likert;    ///< Q1..Q6, each 1..7, all or none
+  std::map<std::string, std::string> factors;  ///< between-subject factor → level (as written)
 };
 
 /// The records of an export, in file order, and the factor columns in column order.

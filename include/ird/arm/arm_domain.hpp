@@ -11,18 +11,20 @@ namespace ird::arm {
 
 struct ArmSpec {
   static constexpr const char* kSettingsName = "ArmSpec";
-  double weight_min = -1.0;         ///< proxy space: every weight in [weight_min, weight_max]
+  double weight_min = -1.0;  ///< proxy space: every weight in [weight_min, weight_max]
   double weight_max = 1.0;
-  double feasible_epsilon = 0.05;   ///< m: mean end-effector distance that counts as the same behaviour
+  double feasible_epsilon = 0.05;  ///< m: mean end-effector distance that counts as the same behaviour
   PlannerOptions planner;
 
   /// The field list (ird/core/settings.hpp): a world's "domain" object besides "kind".
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("weight_min", weight_min).doc("proxy space: every weight in [weight_min, weight_max]")
+    a->Visit(field("weight_min", weight_min)
+                 .doc("proxy space: every weight in [weight_min, weight_max]")
                  .why("the paper's slider range"));
     a->Visit(field("weight_max", weight_max).doc("the proxy space's upper end").why("as weight_min"));
-    a->Visit(field("feasible_epsilon", feasible_epsilon).at_least(0)
+    a->Visit(field("feasible_epsilon", feasible_epsilon)
+                 .at_least(0)
                  .doc("m: mean end-effector distance that counts as the same behaviour (feasible sets)")
                  .why("5 cm of mean end-effector distance (not tuned)"));
     a->Visit(nested("planner", planner, "the trajectory optimiser"));

@@ -6,8 +6,8 @@
 // Solved by a primal-dual interior point method (Mehrotra predictor–corrector) on the slack
 // form (s_r ≥ 0, a_rᵀ x + s_r ≥ b_r). Every Newton system reduces exactly to one
 // block-tridiagonal system in x, factored by block Cholesky in O(N · 7³): a row adds to its
-// diagonal blocks and, spanning two, to the sub-diagonal block between them. Pure Eigen, no global state: safe to call from many threads, each with
-// its own solver object.
+// diagonal blocks and, spanning two, to the sub-diagonal block between them. Pure Eigen, no global state: safe to call
+// from many threads, each with its own solver object.
 #pragma once
 
 #include <string>
@@ -24,12 +24,12 @@ using Block = Eigen::Matrix<double, kDof, kDof>;
 /// The QP's data; x has blocks() · 7 entries, block i being entries 7i .. 7i + 6.
 struct BlockQp {
   struct Row {
-    int block = 0;           ///< which block of x the row touches (the first of two)
+    int block = 0;  ///< which block of x the row touches (the first of two)
     Config a = Config::Zero();
     Config next = Config::Zero();  ///< coefficients on block + 1 when spans_next
     bool spans_next = false;
-    double b = 0;            ///< the row asks a·x_block (+ next·x_{block+1}) ≥ b
-    double penalty = 1;      ///< μ_r > 0: price per unit of violation
+    double b = 0;        ///< the row asks a·x_block (+ next·x_{block+1}) ≥ b
+    double penalty = 1;  ///< μ_r > 0: price per unit of violation
     double dot(const Vector& x) const {
       double v = a.dot(x.segment<kDof>(block * kDof));
       if (spans_next) v += next.dot(x.segment<kDof>((block + 1) * kDof));
@@ -41,10 +41,10 @@ struct BlockQp {
       if (spans_next) out.segment<kDof>((block + 1) * kDof) += scale * next;
     }
   };
-  std::vector<Block> diagonal;   ///< H_ii, N blocks (symmetric; H must be positive semidefinite)
-  std::vector<Block> below;      ///< H_{i+1,i}, N − 1 blocks
-  Vector g;                      ///< 7N
-  Vector lower, upper;           ///< 7N, finite, lower ≤ upper
+  std::vector<Block> diagonal;  ///< H_ii, N blocks (symmetric; H must be positive semidefinite)
+  std::vector<Block> below;     ///< H_{i+1,i}, N − 1 blocks
+  Vector g;                     ///< 7N
+  Vector lower, upper;          ///< 7N, finite, lower ≤ upper
   std::vector<Row> rows;
 
   int blocks() const { return static_cast<int>(diagonal.size()); }

@@ -43,7 +43,8 @@ inline constexpr int kNumObjectChecks = kNumCapsules * kNumObjects;
 /// "link 4 and the vase", "the hand and the robot's base", "link 2 and the hand".
 std::string check_label(const CollisionCheck& c);
 
-/// Signed surface-to-surface distance between a segment a–b of radius r and the base body (negative on overlap), with witnesses as clearance() in scene.hpp.
+/// Signed surface-to-surface distance between a segment a–b of radius r and the base body (negative on overlap), with
+/// witnesses as clearance() in scene.hpp.
 double base_clearance(const Vec3& a, const Vec3& b, double r, Vec3* on_link, Vec3* on_object);
 
 /// A lower bound of check_clearance, from the capsule's midpoint (cheap: no closest points

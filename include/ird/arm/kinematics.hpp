@@ -21,8 +21,8 @@ using PointJacobian = Eigen::Matrix<double, 3, kDof>;
 /// Workspace of forward kinematics: every frame's pose in the base frame.
 struct KinematicsData {
   std::array<Eigen::Isometry3d, kNumFrames> frame;  ///< frame[i]: pose of frame i in base
-  std::array<Vec3, kDof> axis;    ///< world direction of joint j's axis (z of frame j+1)
-  std::array<Vec3, kDof> origin;  ///< world position of joint j
+  std::array<Vec3, kDof> axis;                      ///< world direction of joint j's axis (z of frame j+1)
+  std::array<Vec3, kDof> origin;                    ///< world position of joint j
 };
 
 struct JointLimits {

@@ -26,16 +26,16 @@ struct PlannerOptions {
   /// limited-memory Hessian); same objective and constraints. docs/arm.md compares them.
   /// kNlp needs a build with Ipopt (IRD_HAVE_IPOPT in ird/config.hpp); IsValid says so otherwise.
   enum class Method { kSco, kNlp };
-  Method method = Method::kSco;  ///< measured 15–40× faster than kNlp at similar objectives (docs/arm.md)
-  int waypoints = 25;                 ///< T, including both fixed endpoints
-  double smoothness_weight = 1.0;     ///< c_s
-  double margin = 0.03;               ///< m: required clearance of every link from every object, the base and the other links
+  Method method = Method::kSco;    ///< measured 15–40× faster than kNlp at similar objectives (docs/arm.md)
+  int waypoints = 25;              ///< T, including both fixed endpoints
+  double smoothness_weight = 1.0;  ///< c_s
+  double margin = 0.03;  ///< m: required clearance of every link from every object, the base and the other links
   /// K: the swept constraints hold at K equal sub-steps of every segment between waypoints
   /// (joint-space interpolation); a final dense check at kDenseSubsteps catches what lies between.
   int collision_substeps = 3;
-  double constraint_tolerance = 1e-3; ///< m: a violation below this counts as satisfied
-  double initial_penalty = 10.0;      ///< μ at the start
-  double penalty_growth = 10.0;       ///< μ ← μ·growth while constraints are violated
+  double constraint_tolerance = 1e-3;  ///< m: a violation below this counts as satisfied
+  double initial_penalty = 10.0;       ///< μ at the start
+  double penalty_growth = 10.0;        ///< μ ← μ·growth while constraints are violated
   /// Solver of SCO's convex subproblems: our block-tridiagonal interior point (thread-safe), or
   /// Ipopt on the identical QP (for comparisons; serialised by a process-wide mutex; only in
   /// builds with Ipopt, as kNlp).
@@ -46,14 +46,15 @@ struct PlannerOptions {
   double check_distance = 0.1;
   int max_penalty_iterations = 5;
   int max_convexify_iterations = 40;
-  double initial_trust = 0.2;         ///< rad: trust-region half-width per joint
-  double min_trust = 1e-4;            ///< rad: stop shrinking below this
-  double improve_ratio = 0.25;        ///< accept a step when true/predicted improvement exceeds this
+  double initial_trust = 0.2;   ///< rad: trust-region half-width per joint
+  double min_trust = 1e-4;      ///< rad: stop shrinking below this
+  double improve_ratio = 0.25;  ///< accept a step when true/predicted improvement exceeds this
   /// Ipopt's convergence tolerance for the whole-problem method: on 6 random scenes 1e-3 gave
   /// objectives within 1e-4 of those at 1e-6 in about half the time (docs/arm.md).
   double solver_tolerance = 1e-3;
-  double tolerance = 1e-4;            ///< stop when the model promises less merit improvement than this (TrajOpt's min_approx_improve)
-  int restarts = 0;                   ///< extra starts from perturbed straight lines; keep the best
+  double tolerance =
+      1e-4;          ///< stop when the model promises less merit improvement than this (TrajOpt's min_approx_improve)
+  int restarts = 0;  ///< extra starts from perturbed straight lines; keep the best
   /// SCO only: extra starts from the straight line plus k (k = 1, 2, ...) times the
   /// smoothness-preconditioned reward gradient there; they find better local optima where the
   /// reward pulls far from the line, at about 2–3× the time each (docs/arm.md).
@@ -61,67 +62,116 @@ struct PlannerOptions {
   /// While the best plan is infeasible (a constraint violated or a collision between
   /// sub-steps), up to this many more starts from noisy straight lines (seeded).
   int infeasible_restarts = 4;
-  double restart_noise = 0.3;         ///< rad: sd of the perturbation of interior waypoints
-  std::uint64_t seed = 1;             ///< of the restarts' perturbations
+  double restart_noise = 0.3;  ///< rad: sd of the perturbation of interior waypoints
+  std::uint64_t seed = 1;      ///< of the restarts' perturbations
   FeatureParams features;
 
   /// The field list (ird/core/settings.hpp): an arm domain's "planner" object. The feature
   /// scales (features.sigma_*) are listed here, flat, as the planner's.
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("method", method).choices({{"sco", Method::kSco}, {"nlp", Method::kNlp}})
+    a->Visit(field("method", method)
+                 .choices({{"sco", Method::kSco}, {"nlp", Method::kNlp}})
                  .doc("sco: sequential convex optimisation; nlp: the whole problem to Ipopt")
                  .why("sco measured 40× faster than nlp at 47 vs 48/50 converged, and thread-safe (arm.md, Planner)"));
-    a->Visit(field("waypoints", waypoints).range(2, 1000).doc("T, waypoints including both fixed endpoints")
+    a->Visit(field("waypoints", waypoints)
+                 .range(2, 1000)
+                 .doc("T, waypoints including both fixed endpoints")
                  .why("23 free waypoints (161 variables), about 5 ms a plan (arm.md)"));
-    a->Visit(field("smoothness_weight", smoothness_weight).above(0).doc("c_s, weight of Σ|q_{t+1} − q_t|²")
+    a->Visit(field("smoothness_weight", smoothness_weight)
+                 .above(0)
+                 .doc("c_s, weight of Σ|q_{t+1} − q_t|²")
                  .why("the unit the feature weights in [−1, 1] trade against (not tuned)"));
-    a->Visit(field("margin", margin).at_least(0).doc("m: required clearance of every link from every object, the base and the other links")
+    a->Visit(field("margin", margin)
+                 .at_least(0)
+                 .doc("m: required clearance of every link from every object, the base and the other links")
                  .why("3 cm of clearance from every object (not tuned)"));
-    a->Visit(field("collision_substeps", collision_substeps).range(1, 100)
+    a->Visit(field("collision_substeps", collision_substeps)
+                 .range(1, 100)
                  .doc("K: the swept constraints hold at K sub-steps of every segment between waypoints")
-                 .why("with the final dense check at 40 sub-steps, 0 of 200 random scenes × weights collide (arm.md, Continuous collision)"));
-    a->Visit(field("constraint_tolerance", constraint_tolerance).above(0).doc("m: a violation below this counts as satisfied")
+                 .why("with the final dense check at 40 sub-steps, 0 of 200 random scenes × weights collide (arm.md, "
+                      "Continuous collision)"));
+    a->Visit(field("constraint_tolerance", constraint_tolerance)
+                 .above(0)
+                 .doc("m: a violation below this counts as satisfied")
                  .why("1 mm, far below the margin (not tuned)"));
-    a->Visit(field("initial_penalty", initial_penalty).above(0).doc("μ at the start (ℓ1 penalty of violations)")
+    a->Visit(field("initial_penalty", initial_penalty)
+                 .above(0)
+                 .doc("μ at the start (ℓ1 penalty of violations)")
                  .why("TrajOpt's initial_merit_error_coeff"));
-    a->Visit(field("penalty_growth", penalty_growth).above(1).doc("μ ← μ·growth while constraints are violated")
+    a->Visit(field("penalty_growth", penalty_growth)
+                 .above(1)
+                 .doc("μ ← μ·growth while constraints are violated")
                  .why("TrajOpt's merit_coeff_increase_ratio"));
-    a->Visit(field("qp_solver", qp_solver).choices({{"interior_point", QpSolver::kInteriorPoint}, {"ipopt", QpSolver::kIpopt}})
-                 .doc("solver of SCO's convex subproblems")
-                 .why("our block-tridiagonal interior point: 140× faster than Ipopt on identical QPs, equal objectives"));
-    a->Visit(field("check_distance", check_distance).at_least(0)
+    a->Visit(
+        field("qp_solver", qp_solver)
+            .choices({{"interior_point", QpSolver::kInteriorPoint}, {"ipopt", QpSolver::kIpopt}})
+            .doc("solver of SCO's convex subproblems")
+            .why("our block-tridiagonal interior point: 140× faster than Ipopt on identical QPs, equal objectives"));
+    a->Visit(field("check_distance", check_distance)
+                 .at_least(0)
                  .doc("m: SCO linearises a (waypoint, capsule, object) pair while its clearance is below margin + this")
                  .why("TrajOpt's d_check; farther pairs rarely become violated within one step"));
-    a->Visit(field("max_penalty_iterations", max_penalty_iterations).range(1, 100).doc("penalty increases before giving up")
+    a->Visit(field("max_penalty_iterations", max_penalty_iterations)
+                 .range(1, 100)
+                 .doc("penalty increases before giving up")
                  .why("TrajOpt's max_merit_coeff_increases: μ reaches 10⁵ × its start"));
-    a->Visit(field("max_convexify_iterations", max_convexify_iterations).range(1, 100000).doc("convex subproblems per penalty value")
+    a->Visit(field("max_convexify_iterations", max_convexify_iterations)
+                 .range(1, 100000)
+                 .doc("convex subproblems per penalty value")
                  .why("a bound on the time per penalty value (not tuned)"));
-    a->Visit(field("initial_trust", initial_trust).above(0).doc("rad: trust-region half-width per joint at the start")
+    a->Visit(field("initial_trust", initial_trust)
+                 .above(0)
+                 .doc("rad: trust-region half-width per joint at the start")
                  .why("about 11° per joint; the trust region then adapts (not tuned)"));
-    a->Visit(field("min_trust", min_trust).above(0).doc("rad: stop shrinking the trust region below this")
+    a->Visit(field("min_trust", min_trust)
+                 .above(0)
+                 .doc("rad: stop shrinking the trust region below this")
                  .why("TrajOpt's min_trust_box_size"));
-    a->Visit(field("improve_ratio", improve_ratio).above(0).below(1).doc("accept a step when true/predicted improvement exceeds this")
+    a->Visit(field("improve_ratio", improve_ratio)
+                 .above(0)
+                 .below(1)
+                 .doc("accept a step when true/predicted improvement exceeds this")
                  .why("TrajOpt's improve_ratio_threshold"));
-    a->Visit(field("solver_tolerance", solver_tolerance).above(0).doc("Ipopt's tolerance for the nlp method")
-                 .why("on 6 random scenes 1e-3 gave objectives within 1e-4 of those at 1e-6 in about half the time (arm.md)"));
-    a->Visit(field("tolerance", tolerance).above(0).doc("stop when the model promises less merit improvement than this")
+    a->Visit(field("solver_tolerance", solver_tolerance)
+                 .above(0)
+                 .doc("Ipopt's tolerance for the nlp method")
+                 .why("on 6 random scenes 1e-3 gave objectives within 1e-4 of those at 1e-6 in about half the time "
+                      "(arm.md)"));
+    a->Visit(field("tolerance", tolerance)
+                 .above(0)
+                 .doc("stop when the model promises less merit improvement than this")
                  .why("TrajOpt's min_approx_improve"));
-    a->Visit(field("restarts", restarts).range(0, 1000).doc("extra starts from perturbed straight lines; the best is kept")
+    a->Visit(field("restarts", restarts)
+                 .range(0, 1000)
+                 .doc("extra starts from perturbed straight lines; the best is kept")
                  .why("one start by default: each restart costs a whole plan"));
-    a->Visit(field("exploration_starts", exploration_starts).range(0, 10)
+    a->Visit(field("exploration_starts", exploration_starts)
+                 .range(0, 10)
                  .doc("SCO: extra starts along the reward gradient from the straight line")
-                 .why("off: better optima where the reward pulls far from the line, but a 1,000-plan table took 93 s instead of 13 s"));
-    a->Visit(field("infeasible_restarts", infeasible_restarts).range(0, 100)
+                 .why("off: better optima where the reward pulls far from the line, but a 1,000-plan table took 93 s "
+                      "instead of 13 s"));
+    a->Visit(field("infeasible_restarts", infeasible_restarts)
+                 .range(0, 100)
                  .doc("while the best plan is infeasible, up to this many more starts from noisy straight lines")
-                 .why("without them 5 of 50 survey plans stayed stuck inside the vase, with them 0; they cost nothing when the first start is feasible"));
-    a->Visit(field("restart_noise", restart_noise).at_least(0).doc("rad: sd of the restarts' perturbation of interior waypoints")
+                 .why("without them 5 of 50 survey plans stayed stuck inside the vase, with them 0; they cost nothing "
+                      "when the first start is feasible"));
+    a->Visit(field("restart_noise", restart_noise)
+                 .at_least(0)
+                 .doc("rad: sd of the restarts' perturbation of interior waypoints")
                  .why("used only with restarts (not tuned)"));
     a->Visit(field("seed", seed).doc("seed of the restarts' perturbations").why("reproducible"));
-    a->Visit(field("sigma_head", features.sigma_head).above(0).doc("m: length scale of the head feature")
+    a->Visit(field("sigma_head", features.sigma_head)
+                 .above(0)
+                 .doc("m: length scale of the head feature")
                  .why("the head is felt from about an arm's reach away"));
-    a->Visit(field("sigma_torso", features.sigma_torso).above(0).doc("m: length scale of the torso feature").why("as the head"));
-    a->Visit(field("sigma_vase", features.sigma_vase).above(0).doc("m: length scale of the vase feature")
+    a->Visit(field("sigma_torso", features.sigma_torso)
+                 .above(0)
+                 .doc("m: length scale of the torso feature")
+                 .why("as the head"));
+    a->Visit(field("sigma_vase", features.sigma_vase)
+                 .above(0)
+                 .doc("m: length scale of the vase feature")
                  .why("the vase matters only when the hand passes close"));
   }
 
@@ -135,9 +185,10 @@ inline constexpr int kDenseSubsteps = 40;
 struct PlannerSummary {
   enum class Status { kConverged, kIterationLimit, kInfeasible };
   Status status = Status::kIterationLimit;
-  int iterations = 0;          ///< convex subproblems solved
-  double objective = 0;        ///< c_s·smoothness − θ·φ at the result
-  double max_violation = 0;    ///< m: max(0, margin − clearance) over the swept constraints (segments × sub-steps × checks)
+  int iterations = 0;    ///< convex subproblems solved
+  double objective = 0;  ///< c_s·smoothness − θ·φ at the result
+  double max_violation =
+      0;  ///< m: max(0, margin − clearance) over the swept constraints (segments × sub-steps × checks)
   double min_swept_clearance = 0;  ///< m: smallest clearance of the dense check (negative: a collision)
   double seconds = 0;
   int restarts_run = 0;            ///< perturbed restarts and rescue starts that ran
@@ -159,7 +210,8 @@ struct ArmPlan {
 /// The same with warm starts: initial trajectories (T waypoints each; their endpoints are
 /// replaced by the scene's) tried after the options' own starts, keeping the best of all.
 [[nodiscard]] ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
-                                      const PlannerOptions& options, const std::vector<std::vector<Config>>& warm_starts);
+                                      const PlannerOptions& options,
+                                      const std::vector<std::vector<Config>>& warm_starts);
 
 /// φ(ξ) and the smallest clearance of a given trajectory (for checks and tests).
 FeatureVec trajectory_features(const JacoKinematics& kin, const Scene& scene, const FeatureParams& params,

@@ -40,7 +40,7 @@ struct Scene {
 
 /// Distance between a point and the nearest point of each shape (0 inside; ≥ 0).
 double distance(const Vec3& p, const AlignedBox& b, Vec3* nearest = nullptr);
-double distance(const Vec3& p, const Capsule& c, Vec3* nearest = nullptr);   ///< to the surface, ≥ 0
+double distance(const Vec3& p, const Capsule& c, Vec3* nearest = nullptr);  ///< to the surface, ≥ 0
 double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b, Vec3* nearest = nullptr);
 /// Closest points c1 on segment p1–q1 and c2 on p2–q2 (degenerate and parallel segments handled).
 void closest_points_segments(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2, Vec3& c1, Vec3& c2);

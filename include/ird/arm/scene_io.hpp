@@ -20,17 +20,16 @@ inline constexpr double kBaseHeight = 0.30;  ///< m
 /// Smallest signed clearance (m) between any of the arm's link capsules at joint angles q and
 /// any object of the scene (negative: a collision). `link` gets the capsule's index into
 /// JacoKinematics::capsules() and `object` the object, when not null. Allocation-free.
-double configuration_clearance(const JacoKinematics& kin, const Scene& scene, const Config& q,
-                               int* link = nullptr, Object* object = nullptr);
+double configuration_clearance(const JacoKinematics& kin, const Scene& scene, const Config& q, int* link = nullptr,
+                               Object* object = nullptr);
 
 /// Position inverse kinematics: joint angles within the joint limits placing the end effector
 /// within `tolerance` (m) of `target` (m, base frame) with a clearance of at least
 /// `min_clearance` (m) in every collision check (collision.hpp: objects, base, self). Damped
-/// least squares on the position Jacobian from `reference` and from 24 fixed pseudo-random seeds; of the solutions found, the nearest to `reference` in
-/// joint space. Deterministic; nullopt when no seed succeeds.
+/// least squares on the position Jacobian from `reference` and from 24 fixed pseudo-random seeds; of the solutions
+/// found, the nearest to `reference` in joint space. Deterministic; nullopt when no seed succeeds.
 std::optional<Config> solve_position_ik(const JacoKinematics& kin, const Scene& scene, const Vec3& target,
-                                        const Config& reference, double tolerance = 1e-3,
-                                        double min_clearance = 0.0);
+                                        const Config& reference, double tolerance = 1e-3, double min_clearance = 0.0);
 
 /// Reads one scene. `where` (file and JSON path, e.g. "train.json: environments[1]") prefixes
 /// every error. A goal given as {"end_effector": [x, y, z]} is solved by solve_position_ik from

@@ -2,10 +2,10 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -39,13 +39,12 @@ class SystemError : public std::runtime_error {
 };
 
 /// Internal invariant: always on, aborts with a message (a bug, never user input).
-#define IRD_CHECK(cond, msg)                                                               \
-  do {                                                                                     \
-    if (!(cond)) {                                                                         \
-      std::fprintf(stderr, "ird: internal error at %s:%d: %s (%s)\n", __FILE__, __LINE__, \
-                   (msg), #cond);                                                          \
-      std::abort();                                                                        \
-    }                                                                                      \
+#define IRD_CHECK(cond, msg)                                                                             \
+  do {                                                                                                   \
+    if (!(cond)) {                                                                                       \
+      std::fprintf(stderr, "ird: internal error at %s:%d: %s (%s)\n", __FILE__, __LINE__, (msg), #cond); \
+      std::abort();                                                                                      \
+    }                                                                                                    \
   } while (0)
 
 /// Axis-aligned box of weights: the proxy space, where planning is well-defined.

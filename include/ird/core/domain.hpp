@@ -92,8 +92,7 @@ class Environment {
   /// Distance between two trajectories of this environment (0 for identical ones).
   virtual double distance(const Trajectory& a, const Trajectory& b) const = 0;
   /// Reads a trajectory written by Trajectory::to_json; `where` names it in errors.
-  virtual std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
-                                                             const std::string& where) const = 0;
+  virtual std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const = 0;
   /// The part of a trajectory's reward that is not under design and that plan() optimises
   /// besides θ·φ (the arm's smoothness cost −c_s·Σ|q_{t+1} − q_t|²; 0 for the grid). Regret
   /// judges trajectories by θ*·φ + fixed_reward, the objective the planner maximises.
@@ -122,11 +121,9 @@ class Domain {
   /// (0 for discrete domains).
   virtual double feasible_epsilon() const = 0;
   /// A random environment for test sets, drawn with `rng`; `name` is its name.
-  virtual std::unique_ptr<Environment> random_environment(Rng& rng,
-                                                          const std::string& name) const = 0;
+  virtual std::unique_ptr<Environment> random_environment(Rng& rng, const std::string& name) const = 0;
   /// Reads one environment; `where` (file and JSON path) is named in errors.
-  virtual std::unique_ptr<Environment> parse_environment(const json& j,
-                                                         const std::string& where) const = 0;
+  virtual std::unique_ptr<Environment> parse_environment(const json& j, const std::string& where) const = 0;
   /// The domain's own settings as JSON (round-trips through make_domain).
   virtual json to_json() const = 0;
 };

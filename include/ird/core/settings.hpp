@@ -69,15 +69,20 @@ struct Field {
   T* value;
   Range limits;
   std::vector<std::pair<const char*, T>> options;  ///< choice fields: name of each value
-  const char* summary = "";  ///< one line: what it does (units)
-  const char* reason = "";   ///< why the default is what it is
+  const char* summary = "";                        ///< one line: what it does (units)
+  const char* reason = "";                         ///< why the default is what it is
 
   static constexpr FieldType type() {
-    if constexpr (std::is_same_v<T, bool>) return FieldType::kBoolean;
-    else if constexpr (std::is_same_v<T, std::uint64_t>) return FieldType::kSeed;
-    else if constexpr (std::is_same_v<T, int>) return FieldType::kInteger;
-    else if constexpr (std::is_same_v<T, double>) return FieldType::kNumber;
-    else if constexpr (std::is_same_v<T, std::string>) return FieldType::kString;
+    if constexpr (std::is_same_v<T, bool>)
+      return FieldType::kBoolean;
+    else if constexpr (std::is_same_v<T, std::uint64_t>)
+      return FieldType::kSeed;
+    else if constexpr (std::is_same_v<T, int>)
+      return FieldType::kInteger;
+    else if constexpr (std::is_same_v<T, double>)
+      return FieldType::kNumber;
+    else if constexpr (std::is_same_v<T, std::string>)
+      return FieldType::kString;
     else {
       static_assert(std::is_enum_v<T>, "a field is an int, std::uint64_t, double, bool, string or enum");
       return FieldType::kChoice;
@@ -85,15 +90,44 @@ struct Field {
   }
 
   /// Closed interval [lo, hi].
-  Field&& range(double lo, double hi) && { limits.lo = lo; limits.hi = hi; return std::move(*this); }
-  Field&& at_least(double lo) && { limits.lo = lo; limits.lo_open = false; return std::move(*this); }
-  Field&& above(double lo) && { limits.lo = lo; limits.lo_open = true; return std::move(*this); }
-  Field&& at_most(double hi) && { limits.hi = hi; limits.hi_open = false; return std::move(*this); }
-  Field&& below(double hi) && { limits.hi = hi; limits.hi_open = true; return std::move(*this); }
+  Field&& range(double lo, double hi) && {
+    limits.lo = lo;
+    limits.hi = hi;
+    return std::move(*this);
+  }
+  Field&& at_least(double lo) && {
+    limits.lo = lo;
+    limits.lo_open = false;
+    return std::move(*this);
+  }
+  Field&& above(double lo) && {
+    limits.lo = lo;
+    limits.lo_open = true;
+    return std::move(*this);
+  }
+  Field&& at_most(double hi) && {
+    limits.hi = hi;
+    limits.hi_open = false;
+    return std::move(*this);
+  }
+  Field&& below(double hi) && {
+    limits.hi = hi;
+    limits.hi_open = true;
+    return std::move(*this);
+  }
   /// Choice fields: the name of each value, as written in files and on the command line.
-  Field&& choices(std::vector<std::pair<const char*, T>> c) && { options = std::move(c); return std::move(*this); }
-  Field&& doc(const char* text) && { summary = text; return std::move(*this); }
-  Field&& why(const char* text) && { reason = text; return std::move(*this); }
+  Field&& choices(std::vector<std::pair<const char*, T>> c) && {
+    options = std::move(c);
+    return std::move(*this);
+  }
+  Field&& doc(const char* text) && {
+    summary = text;
+    return std::move(*this);
+  }
+  Field&& why(const char* text) && {
+    reason = text;
+    return std::move(*this);
+  }
 
   /// "" when `x` is allowed, else what was expected ("an integer in [1, 1024]").
   std::string expected() const;
@@ -122,9 +156,12 @@ std::string choices_text(const std::vector<std::string>& names);
 
 template <class T>
 std::string Field<T>::expected() const {
-  if constexpr (type() == FieldType::kBoolean) return "true or false";
-  else if constexpr (type() == FieldType::kSeed) return "an integer in [0, 18446744073709551615]";
-  else if constexpr (type() == FieldType::kString) return "a string";
+  if constexpr (type() == FieldType::kBoolean)
+    return "true or false";
+  else if constexpr (type() == FieldType::kSeed)
+    return "an integer in [0, 18446744073709551615]";
+  else if constexpr (type() == FieldType::kString)
+    return "a string";
   else if constexpr (type() == FieldType::kChoice) {
     std::vector<std::string> names;
     for (const auto& o : options) names.push_back(o.first);
@@ -172,17 +209,17 @@ template <class S>
 auto nested(const char* name, S& s, const char* doc) {
   auto visit = [&s](auto* a) { s.Serialize(a); };
   std::function<bool(std::string*)> check;
-  if constexpr (requires(std::string* e) { s.IsValid(e); }) check = [&s](std::string* e) { return s.IsValid(e); };
+  if constexpr (requires(std::string * e) { s.IsValid(e); }) check = [&s](std::string* e) { return s.IsValid(e); };
   return Section<decltype(visit)>{name, visit, doc, true, S::kSettingsName, std::move(check)};
 }
 
 /// What a field list says about one field, for generic use (docs, bindings, forms).
 struct FieldInfo {
-  std::string name;         ///< JSON path inside the struct's object: "chains", "random.rows"
+  std::string name;  ///< JSON path inside the struct's object: "chains", "random.rows"
   FieldType type = FieldType::kNumber;
-  json default_value;       ///< as written in JSON (a choice: its name)
-  std::string expected;     ///< "an integer in [1, 1024]"
-  Range range;              ///< integer and number fields
+  json default_value;                ///< as written in JSON (a choice: its name)
+  std::string expected;              ///< "an integer in [1, 1024]"
+  Range range;                       ///< integer and number fields
   std::vector<std::string> choices;  ///< choice fields
   std::string doc;
   std::string why;
@@ -243,9 +280,12 @@ class CheckArchive {
   void Visit(const Field<T>& f) {
     if (!error.empty() || f.allows(*f.value)) return;
     std::string got;
-    if constexpr (Field<T>::type() == FieldType::kChoice) got = std::to_string(static_cast<long>(*f.value));
-    else if constexpr (Field<T>::type() == FieldType::kString || Field<T>::type() == FieldType::kBoolean) got = json(*f.value).dump();
-    else got = json(*f.value).dump();
+    if constexpr (Field<T>::type() == FieldType::kChoice)
+      got = std::to_string(static_cast<long>(*f.value));
+    else if constexpr (Field<T>::type() == FieldType::kString || Field<T>::type() == FieldType::kBoolean)
+      got = json(*f.value).dump();
+    else
+      got = json(*f.value).dump();
     error = prefix_ + f.name + ": expected " + f.expected() + ", got " + got;
   }
   template <class F>

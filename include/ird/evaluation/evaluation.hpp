@@ -29,9 +29,9 @@ struct Policy {
 /// "Infeasible plans").
 struct RegretReport {
   std::vector<std::string> policies;
-  Vector planned;     ///< per test environment: R(ξ*_θ*; θ*) of the planner's plan under θ* (NaN if infeasible)
-  Vector reference;   ///< per test environment: max over the feasible plans (NaN if none is feasible)
-  Matrix regret;      ///< test environments × policies: reference − R(ξ_plan; θ*), ≥ 0; NaN for an infeasible plan
+  Vector planned;    ///< per test environment: R(ξ*_θ*; θ*) of the planner's plan under θ* (NaN if infeasible)
+  Vector reference;  ///< per test environment: max over the feasible plans (NaN if none is feasible)
+  Matrix regret;  ///< test environments × policies: reference − R(ξ_plan; θ*), ≥ 0; NaN for an infeasible plan
   std::vector<std::vector<PlanStatus>> status;  ///< [test environment][policy]: how each plan went
   std::vector<PlanStatus> planned_status;       ///< per test environment: the planner's plan under θ*
   /// Mean regret per policy over the test environments where its plan is feasible (NaN if none).
@@ -50,8 +50,8 @@ double mean_of_finite(const Eigen::Ref<const Vector>& v);
 
 /// Regret of each policy on each test environment against the true weights (in parallel,
 /// identical for any thread count).
-RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth,
-                             const std::vector<Policy>& policies, const Execution& execution = {});
+RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth, const std::vector<Policy>& policies,
+                             const Execution& execution = {});
 
 /// {"policies": [{"policy", "optimal", "locally_optimal", "not_converged", "infeasible"}...],
 ///  "planned": counts of the plans under θ*, "plans": [{"environment", "policy", "status"}] for
@@ -64,15 +64,15 @@ json regret_status_json(const RegretReport& r, const std::vector<std::string>& r
 std::string regret_status_note(const RegretReport& r);
 
 struct FeasibleSets {
-  std::vector<double> fraction;  ///< per environment: share of proxies whose optimum is ξ*_θ*
-  double intersection = 0;       ///< share of proxies feasible in every environment
+  std::vector<double> fraction;           ///< per environment: share of proxies whose optimum is ξ*_θ*
+  double intersection = 0;                ///< share of proxies feasible in every environment
   std::vector<std::vector<bool>> member;  ///< [environment][proxy]
 };
 
 /// |F_ε(M, ξ*_θ*)| as a fraction of the proxy space, estimated from the tables' proxies (the
 /// same proxies in every environment, so the intersection is exact on that sample); ε from
 /// the domain.
-FeasibleSets feasible_sets(const EnvironmentSet& envs, const std::vector<ProxyTable>& tables,
-                           const Vector& truth, double epsilon);
+FeasibleSets feasible_sets(const EnvironmentSet& envs, const std::vector<ProxyTable>& tables, const Vector& truth,
+                           double epsilon);
 
 }  // namespace ird

@@ -37,9 +37,9 @@ struct GridSpec {
   // Random environments (test sets and training-set generation).
   int rows = 12;
   int cols = 12;
-  int min_present = 2;   ///< each random environment shows between min_present ...
-  int max_present = 5;   ///< ... and max_present of the terrains (the paper's 2/5 … 5/5)
-  int patches = 10;      ///< terrain patches (Voronoi regions) per random environment
+  int min_present = 2;  ///< each random environment shows between min_present ...
+  int max_present = 5;  ///< ... and max_present of the terrains (the paper's 2/5 … 5/5)
+  int patches = 10;     ///< terrain patches (Voronoi regions) per random environment
   double wall_fraction = 0.0;
   double min_start_goal_distance = 0.5;  ///< as a fraction of the grid's diagonal
 
@@ -47,26 +47,44 @@ struct GridSpec {
   /// "terrains".
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("weight_min", weight_min).doc("proxy space: every weight in [weight_min, weight_max]")
+    a->Visit(field("weight_min", weight_min)
+                 .doc("proxy space: every weight in [weight_min, weight_max]")
                  .why("with weight_max, a box of side 0.95, close to the paper's unit hypercube"));
-    a->Visit(field("weight_max", weight_max).below(0).doc("the proxy space's upper end; below 0, so every step costs")
+    a->Visit(field("weight_max", weight_max)
+                 .below(0)
+                 .doc("the proxy space's upper end; below 0, so every step costs")
                  .why("strictly negative: every step costs, no loop pays, Dijkstra is exact"));
-    a->Visit(group("random", [this](auto* g) {
-      g->Visit(field("rows", rows).range(2, 200).doc("rows of a random environment")
-                   .why("small enough to plan in microseconds, large enough for real detours"));
-      g->Visit(field("cols", cols).range(2, 200).doc("columns of a random environment").why("as rows"));
-      g->Visit(field("min_present", min_present).range(1, 100).doc("fewest terrains a random environment shows")
-                   .why("the paper's environments show 2/5 to 5/5 of the features"));
-      g->Visit(field("max_present", max_present).range(1, 100).doc("most terrains a random environment shows (at most the terrains)")
-                   .why("as above (all terrains)"));
-      g->Visit(field("patches", patches).range(1, 1000).doc("terrain patches (Voronoi regions) per random environment, at least max_present")
-                   .why("a few regions per environment, at least one per present terrain"));
-      g->Visit(field("wall_fraction", wall_fraction).at_least(0).below(0.5).doc("share of wall cells in a random environment")
-                   .why("the paper's grids have terrains only"));
-      g->Visit(field("min_start_goal_distance", min_start_goal_distance).range(0, 1)
-                   .doc("start and goal at least this fraction of the grid's diagonal apart")
-                   .why("half the diagonal, so paths cross several terrains"));
-    }, "how random environments are drawn (test sets, training-set generation)"));
+    a->Visit(group(
+        "random",
+        [this](auto* g) {
+          g->Visit(field("rows", rows)
+                       .range(2, 200)
+                       .doc("rows of a random environment")
+                       .why("small enough to plan in microseconds, large enough for real detours"));
+          g->Visit(field("cols", cols).range(2, 200).doc("columns of a random environment").why("as rows"));
+          g->Visit(field("min_present", min_present)
+                       .range(1, 100)
+                       .doc("fewest terrains a random environment shows")
+                       .why("the paper's environments show 2/5 to 5/5 of the features"));
+          g->Visit(field("max_present", max_present)
+                       .range(1, 100)
+                       .doc("most terrains a random environment shows (at most the terrains)")
+                       .why("as above (all terrains)"));
+          g->Visit(field("patches", patches)
+                       .range(1, 1000)
+                       .doc("terrain patches (Voronoi regions) per random environment, at least max_present")
+                       .why("a few regions per environment, at least one per present terrain"));
+          g->Visit(field("wall_fraction", wall_fraction)
+                       .at_least(0)
+                       .below(0.5)
+                       .doc("share of wall cells in a random environment")
+                       .why("the paper's grids have terrains only"));
+          g->Visit(field("min_start_goal_distance", min_start_goal_distance)
+                       .range(0, 1)
+                       .doc("start and goal at least this fraction of the grid's diagonal apart")
+                       .why("half the diagonal, so paths cross several terrains"));
+        },
+        "how random environments are drawn (test sets, training-set generation)"));
   }
 
   /// Throws InputError naming `where` and the field on an invalid spec.
@@ -78,8 +96,7 @@ class GridEnvironment final : public Environment {
  public:
   /// Throws InputError (naming `where`) if start/goal are outside the grid or on walls.
   GridEnvironment(std::shared_ptr<const GridSpec> spec, std::string name, int rows, int cols,
-                  std::vector<std::int8_t> terrain, Cell start, Cell goal,
-                  const std::string& where);
+                  std::vector<std::int8_t> terrain, Cell start, Cell goal, const std::string& where);
 
   const std::string& name() const override { return name_; }
   /// Dijkstra's optimum (status kOptimal), or kInfeasible with no trajectory when walls cut
@@ -88,8 +105,7 @@ class GridEnvironment final : public Environment {
   std::unique_ptr<PlannerWorkspace> make_workspace() const override;
   Vector features(const Trajectory& t) const override;
   double distance(const Trajectory& a, const Trajectory& b) const override;
-  std::shared_ptr<const Trajectory> parse_trajectory(const json& j,
-                                                     const std::string& where) const override;
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override;
   json to_json() const override;
 
   int rows() const { return rows_; }
@@ -133,10 +149,10 @@ class GridPath final : public Trajectory {
 /// for any grid environment; its vectors keep their capacity, so once they have grown to the
 /// largest grid planned, a call allocates nothing.
 struct GridWorkspace final : PlannerWorkspace {
-  std::vector<double> cost;                ///< per cell: best cost found so far
-  std::vector<char> settled;               ///< per cell: 1 once its cost is final
+  std::vector<double> cost;                  ///< per cell: best cost found so far
+  std::vector<char> settled;                 ///< per cell: 1 once its cost is final
   std::vector<std::pair<double, int>> heap;  ///< (cost, cell index), a min-heap
-  std::vector<Cell> path;                  ///< the last shortest path, start to goal
+  std::vector<Cell> path;                    ///< the last shortest path, start to goal
 };
 
 /// Exact optimal planner: Dijkstra over the 8-connected grid with costs −θ·(step into cell).
@@ -159,10 +175,8 @@ class GridDomain final : public Domain {
   const std::vector<std::string>& feature_names() const override { return spec_->terrains; }
   const Box& proxy_space() const override { return box_; }
   double feasible_epsilon() const override { return 0.0; }
-  std::unique_ptr<Environment> random_environment(Rng& rng,
-                                                  const std::string& name) const override;
-  std::unique_ptr<Environment> parse_environment(const json& j,
-                                                 const std::string& where) const override;
+  std::unique_ptr<Environment> random_environment(Rng& rng, const std::string& name) const override;
+  std::unique_ptr<Environment> parse_environment(const json& j, const std::string& where) const override;
   json to_json() const override;
 
   const GridSpec& spec() const { return *spec_; }

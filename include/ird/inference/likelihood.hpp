@@ -28,8 +28,8 @@ JointNormaliser parse_joint_normaliser(const std::string& s, const std::string& 
 
 /// One observed proxy: φ of its optimal trajectory in environment `table`.
 struct Observation {
-  int table = 0;            ///< index of the environment's proxy table
-  Vector proxy_features;    ///< φ(ξ*_θ̃) in that environment, size k
+  int table = 0;          ///< index of the environment's proxy table
+  Vector proxy_features;  ///< φ(ξ*_θ̃) in that environment, size k
 };
 
 /// Sum of log-likelihoods of observations, evaluated allocation-free with a Workspace.
@@ -42,12 +42,12 @@ class LogLikelihood {
 
   /// Merges rows of identical features within each table (the likelihood depends only on φ).
   /// Rows whose plan is infeasible are left out, and Ẑ averages over the other proxies
-  /// (docs/algorithms.md, "Infeasible plans"). Throws InputError on an observation whose table index or dimension is wrong, β ≤ 0, or a
-  /// β so large that β·φ overflows, or a table whose every plan is infeasible. With kJoint the observations must be one per table (one
-  /// proxy observed in every environment) and the tables must share their M proxies: the
-  /// normaliser is then one "table" of the summed features Σᵢ φᵢ(ξ*_θ_m), used once.
-  LogLikelihood(const std::vector<ProxyTable>& tables, const std::vector<Observation>& observations,
-                double beta, JointNormaliser normaliser = JointNormaliser::kProduct);
+  /// (docs/algorithms.md, "Infeasible plans"). Throws InputError on an observation whose table index or dimension is
+  /// wrong, β ≤ 0, or a β so large that β·φ overflows, or a table whose every plan is infeasible. With kJoint the
+  /// observations must be one per table (one proxy observed in every environment) and the tables must share their M
+  /// proxies: the normaliser is then one "table" of the summed features Σᵢ φᵢ(ξ*_θ_m), used once.
+  LogLikelihood(const std::vector<ProxyTable>& tables, const std::vector<Observation>& observations, double beta,
+                JointNormaliser normaliser = JointNormaliser::kProduct);
 
   /// Σ_obs β θ·φ_obs − Σ_tables uses·log Ẑ_table(θ) (kJoint: − log Ẑ_joint(θ)), θ of size k.
   double operator()(const Vector& theta, Workspace& ws) const;

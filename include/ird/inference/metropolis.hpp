@@ -6,45 +6,60 @@
 #include <vector>
 
 #include "ird/core/parallel.hpp"
+#include "ird/core/settings.hpp"
 #include "ird/inference/likelihood.hpp"
 #include "ird/inference/prior.hpp"
-#include "ird/core/settings.hpp"
 
 namespace ird {
 
 struct SamplerOptions {
   static constexpr const char* kSettingsName = "SamplerOptions";
-  int chains = 4;             ///< independent chains, run in parallel
-  int warmup = 2000;          ///< steps per chain that adapt the proposal and are discarded
-  int samples = 5000;         ///< kept draws per chain (after thinning); chains × samples ≤ 5e7 (memory)
-  int thin = 2;               ///< keep every thin-th step after warm-up
-  double initial_scale = 0.1; ///< proposal sd as a fraction of each box side
+  int chains = 4;                  ///< independent chains, run in parallel
+  int warmup = 2000;               ///< steps per chain that adapt the proposal and are discarded
+  int samples = 5000;              ///< kept draws per chain (after thinning); chains × samples ≤ 5e7 (memory)
+  int thin = 2;                    ///< keep every thin-th step after warm-up
+  double initial_scale = 0.1;      ///< proposal sd as a fraction of each box side
   double target_acceptance = 0.3;  ///< warm-up adapts the scale towards this rate
   double min_acceptance = 0.05;    ///< below: status kLowAcceptance
   double max_rhat = 1.05;          ///< above, in any dimension: status kNotConverged
-  std::uint64_t seed = 1;     ///< not in the field list: the caller sets or derives it; chain c runs on derive_seed(seed, "chain", c)
+  std::uint64_t seed =
+      1;  ///< not in the field list: the caller sets or derives it; chain c runs on derive_seed(seed, "chain", c)
 
   /// The field list (ird/core/settings.hpp): files, flags and docs/defaults.md read it.
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("chains", chains).range(1, 1024).doc("independent chains, run in parallel")
+    a->Visit(field("chains", chains)
+                 .range(1, 1024)
+                 .doc("independent chains, run in parallel")
                  .why("several chains make split-R̂ meaningful across chains"));
-    a->Visit(field("warmup", warmup).range(0, 100000000).doc("steps per chain that adapt the proposal and are discarded")
+    a->Visit(field("warmup", warmup)
+                 .range(0, 100000000)
+                 .doc("steps per chain that adapt the proposal and are discarded")
                  .why("room for Robbins–Monro and the mid-warm-up shape estimate to settle"));
-    a->Visit(field("samples", samples).range(4, 100000000)
+    a->Visit(field("samples", samples)
+                 .range(4, 100000000)
                  .doc("kept draws per chain (after thinning); chains × samples ≤ 5e7")
                  .why("20000 draws in all, ESS in the hundreds on the bundled study"));
-    a->Visit(field("thin", thin).range(1, 100000).doc("keep every thin-th step after warm-up")
+    a->Visit(field("thin", thin)
+                 .range(1, 100000)
+                 .doc("keep every thin-th step after warm-up")
                  .why("halves autocorrelation and the size of posterior files"));
-    a->Visit(field("initial_scale", initial_scale).above(0)
-                 .doc("first proposal sd, as a fraction of each box side").why("a tenth of each side: warm-up adapts it"));
-    a->Visit(field("target_acceptance", target_acceptance).above(0).below(1)
+    a->Visit(field("initial_scale", initial_scale)
+                 .above(0)
+                 .doc("first proposal sd, as a fraction of each box side")
+                 .why("a tenth of each side: warm-up adapts it"));
+    a->Visit(field("target_acceptance", target_acceptance)
+                 .above(0)
+                 .below(1)
                  .doc("warm-up adapts the proposal scale towards this acceptance rate")
                  .why("between the random-walk optima 0.234 (many dimensions) and 0.44 (one)"));
-    a->Visit(field("min_acceptance", min_acceptance).at_least(0).below(1)
+    a->Visit(field("min_acceptance", min_acceptance)
+                 .at_least(0)
+                 .below(1)
                  .doc("below this mean acceptance the summary's status is low_acceptance")
                  .why("below 5% the chains barely move"));
-    a->Visit(field("max_rhat", max_rhat).at_least(1)
+    a->Visit(field("max_rhat", max_rhat)
+                 .at_least(1)
                  .doc("above this split-R̂ in any dimension the status is not_converged")
                  .why("the usual convergence threshold for split-R̂"));
   }
@@ -63,7 +78,7 @@ struct SamplerSummary {
   Vector rhat;                      ///< split-R̂ per dimension
   Vector ess;                       ///< effective sample size per dimension
   double wall_seconds = 0;
-  long steps = 0;                   ///< total Metropolis steps over all chains
+  long steps = 0;  ///< total Metropolis steps over all chains
 
   double mean_acceptance() const;
   std::string BriefReport() const;

@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "ird/studies/designer.hpp"
 #include "ird/inference/metropolis.hpp"
+#include "ird/studies/designer.hpp"
 
 namespace ird {
 
@@ -22,9 +22,8 @@ std::vector<Observation> observe_proxies(const Domain& domain, const Environment
 /// Samples the posterior of the true weights given designed proxies. `normaliser` applies to
 /// joint design only (independent design normalises each environment's proxy on its own).
 [[nodiscard]] SamplerResult infer_posterior(const Domain& domain, const EnvironmentSet& envs,
-                                            const std::vector<ProxyTable>& tables,
-                                            const std::vector<Vector>& proxies, DesignMode mode,
-                                            double beta, const Prior& prior,
+                                            const std::vector<ProxyTable>& tables, const std::vector<Vector>& proxies,
+                                            DesignMode mode, double beta, const Prior& prior,
                                             const SamplerOptions& options,
                                             JointNormaliser normaliser = JointNormaliser::kProduct,
                                             const Execution& execution = {});

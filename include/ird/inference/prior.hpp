@@ -10,9 +10,9 @@ namespace ird {
 struct Prior {
   enum class Kind { kUniform, kGaussian };
   Kind kind = Kind::kUniform;
-  Box support;   ///< the proxy box
-  Vector mean;   ///< Gaussian only, size k
-  Vector sd;     ///< Gaussian only, size k, > 0
+  Box support;  ///< the proxy box
+  Vector mean;  ///< Gaussian only, size k
+  Vector sd;    ///< Gaussian only, size k, > 0
 
   static Prior uniform(const Box& box) { return {Kind::kUniform, box, {}, {}}; }
   /// Gaussian with independent coordinates, truncated to the box; throws InputError on sd ≤ 0.
@@ -25,8 +25,7 @@ struct Prior {
 };
 
 /// Reads {"kind": "uniform"} or {"kind": "gaussian", "mean": {...}, "sd": {...}}.
-Prior parse_prior(const json& j, const std::string& where, const Box& box,
-                  const std::vector<std::string>& names);
+Prior parse_prior(const json& j, const std::string& where, const Box& box, const std::vector<std::string>& names);
 json prior_json(const Prior& p, const std::vector<std::string>& names);
 
 }  // namespace ird

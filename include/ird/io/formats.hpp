@@ -10,23 +10,21 @@
 #include <string>
 #include <vector>
 
-#include "ird/studies/designer.hpp"
 #include "ird/inference/metropolis.hpp"
 #include "ird/io/json_reader.hpp"
+#include "ird/studies/designer.hpp"
 
 namespace ird {
 
 json weights_json(const Vector& w, const std::vector<std::string>& names);
 /// Reads a weights file; checks names, finiteness and that the weights lie in `box`.
-Vector parse_weights(const json& j, const std::string& where, const std::vector<std::string>& names,
-                     const Box& box);
+Vector parse_weights(const json& j, const std::string& where, const std::vector<std::string>& names, const Box& box);
 
 struct ProxySet {
   DesignMode mode = DesignMode::kIndependent;
   std::vector<Vector> proxies;  ///< independent: one per environment, in the world's order
 };
-json proxies_json(const ProxySet& p, const std::vector<std::string>& env_names,
-                  const std::vector<std::string>& names);
+json proxies_json(const ProxySet& p, const std::vector<std::string>& env_names, const std::vector<std::string>& names);
 /// Checks the environment names against the world's (every one exactly once).
 ProxySet parse_proxies(const json& j, const std::string& where, const std::vector<std::string>& env_names,
                        const std::vector<std::string>& names, const Box& box);

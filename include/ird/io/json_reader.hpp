@@ -66,8 +66,7 @@ double require_number(const json& j, const std::string& where);
 /// An array of `n` finite numbers (n < 0: any length).
 Vector require_vector(const json& j, const std::string& where, int n = -1);
 /// An object mapping each name to a finite number, exactly the given names.
-Vector require_named_vector(const json& j, const std::string& where,
-                            const std::vector<std::string>& names);
+Vector require_named_vector(const json& j, const std::string& where, const std::vector<std::string>& names);
 /// The inverse: {"name": value, ...}.
 json named_vector(const Vector& v, const std::vector<std::string>& names);
 json to_json_array(const Vector& v);

@@ -78,8 +78,10 @@ class JsonWriteArchive {
   explicit JsonWriteArchive(json* out) : out_(out) {}
   template <class T>
   void Visit(const Field<T>& f) {
-    if constexpr (Field<T>::type() == FieldType::kChoice) (*out_)[f.name] = f.name_of(*f.value);
-    else (*out_)[f.name] = *f.value;
+    if constexpr (Field<T>::type() == FieldType::kChoice)
+      (*out_)[f.name] = f.name_of(*f.value);
+    else
+      (*out_)[f.name] = *f.value;
   }
   template <class F>
   void Visit(const Section<F>& s) {

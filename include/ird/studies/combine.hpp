@@ -23,7 +23,7 @@ struct CombineSetup {
   const EnvironmentSet* training = nullptr;         ///< where the proxies were designed
   const std::vector<ProxyTable>* tables = nullptr;  ///< of `training` (Z(θ) estimates)
   double beta = 20;                                 ///< the observation model's β
-  Prior prior;         ///< support of dimension 0: uniform on the proxy space
+  Prior prior;                                      ///< support of dimension 0: uniform on the proxy space
   SamplerOptions sampler;
   RiskAverseOptions risk;
   /// The augmented joint design's normaliser (ird/inference/posterior.hpp); independent ignores it.
@@ -52,7 +52,6 @@ struct Combined {
 /// Infers the posterior of `proxies` designed in `mode`. Throws InputError when the count does
 /// not match the mode (one per training environment, or one) or a proxy is outside the proxy
 /// space; an unconverged chain is a status in posterior.summary, not an error.
-[[nodiscard]] Combined combine_proxies(const CombineSetup& setup, const std::vector<Vector>& proxies,
-                                       DesignMode mode);
+[[nodiscard]] Combined combine_proxies(const CombineSetup& setup, const std::vector<Vector>& proxies, DesignMode mode);
 
 }  // namespace ird

@@ -15,22 +15,29 @@ namespace ird {
 
 struct DesignerOptions {
   static constexpr const char* kSettingsName = "DesignerOptions";
-  double beta = 20.0;        ///< the designer's rationality β_d
+  double beta = 20.0;  ///< the designer's rationality β_d
   /// β_d for joint design; ≤ 0 means "same as beta". Humans find joint design harder (the
   /// paper's finding); a lower joint β models that, since a Boltzmann designer with equal β
   /// reproduces the desired behaviour in both conditions and the posteriors then coincide.
   double joint_beta = 0.0;
-  int candidates = 2000;     ///< proxies the designer considers
-  std::uint64_t seed = 2;    ///< seeds the candidate pool (not listed: the CLI's --seed, or derived)
+  int candidates = 2000;   ///< proxies the designer considers
+  std::uint64_t seed = 2;  ///< seeds the candidate pool (not listed: the CLI's --seed, or derived)
 
   /// The field list (ird/core/settings.hpp).
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("beta", beta).above(0).doc("the designer's rationality β_d")
+    a->Visit(field("beta", beta)
+                 .above(0)
+                 .doc("the designer's rationality β_d")
                  .why("equal to the inference β, so the observation model matches the simulated designer"));
-    a->Visit(field("joint_beta", joint_beta).at_least(0).doc("β_d for joint design; 0: the same as beta")
-                 .why("no modelled difficulty unless asked; demo-harder-joint.json sets 4 = β/N (algorithms.md, Simulated designer)"));
-    a->Visit(field("candidates", candidates).range(1, 10000000).doc("candidate proxies the designer chooses among")
+    a->Visit(field("joint_beta", joint_beta)
+                 .at_least(0)
+                 .doc("β_d for joint design; 0: the same as beta")
+                 .why("no modelled difficulty unless asked; demo-harder-joint.json sets 4 = β/N (algorithms.md, "
+                      "Simulated designer)"));
+    a->Visit(field("candidates", candidates)
+                 .range(1, 10000000)
+                 .doc("candidate proxies the designer chooses among")
                  .why("a pool dense enough that most environments' desired path is among its optima"));
   }
 };
@@ -55,8 +62,7 @@ class SimulatedDesigner {
 
 /// One designer choosing with a generator seeded derive_seed(options.seed, "choices")
 /// (convenience for the CLI).
-std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet& envs,
-                                      const Vector& truth, DesignMode mode,
-                                      const DesignerOptions& options, const Execution& execution = {});
+std::vector<Vector> simulate_designer(const Domain& domain, const EnvironmentSet& envs, const Vector& truth,
+                                      DesignMode mode, const DesignerOptions& options, const Execution& execution = {});
 
 }  // namespace ird

@@ -6,46 +6,57 @@
 #include <cstdint>
 #include <string>
 
+#include "ird/core/settings.hpp"
 #include "ird/evaluation/evaluation.hpp"
+#include "ird/evaluation/posterior_planning.hpp"
 #include "ird/inference/posterior.hpp"
 #include "ird/io/world_file.hpp"
-#include "ird/evaluation/posterior_planning.hpp"
-#include "ird/core/settings.hpp"
 
 namespace ird {
 
 struct ExperimentConfig {
   static constexpr const char* kSettingsName = "ExperimentConfig";
-  Vector truth;               ///< θ*, inside the proxy space (read by hand: keyed by the domain's features)
-  double beta = 20.0;         ///< the observation model's β (inference)
+  Vector truth;        ///< θ*, inside the proxy space (read by hand: keyed by the domain's features)
+  double beta = 20.0;  ///< the observation model's β (inference)
   /// Augmented joint's normaliser (docs/algorithms.md, "Likelihood").
   JointNormaliser joint_normaliser = JointNormaliser::kProduct;
-  DesignerOptions designer;   ///< the simulated designer (its β, candidates)
-  int designers = 10;         ///< simulated participants; regret is pooled over them
-  int proxies = 10000;        ///< M, Monte Carlo proxies per environment for Ẑ
-  int test_count = 100;       ///< T random test environments
-  Prior prior;                ///< default: uniform on the proxy space (read by hand, as truth)
+  DesignerOptions designer;  ///< the simulated designer (its β, candidates)
+  int designers = 10;        ///< simulated participants; regret is pooled over them
+  int proxies = 10000;       ///< M, Monte Carlo proxies per environment for Ẑ
+  int test_count = 100;      ///< T random test environments
+  Prior prior;               ///< default: uniform on the proxy space (read by hand, as truth)
   SamplerOptions sampler;
-  RiskAverseOptions risk;     ///< the file's "risk_averse"
-  std::uint64_t seed = 1;     ///< master seed; every stage derives its own stream by name from it
+  RiskAverseOptions risk;  ///< the file's "risk_averse"
+  std::uint64_t seed = 1;  ///< master seed; every stage derives its own stream by name from it
 
   /// The field list (ird/core/settings.hpp): every field of an ird.experiment file but its
   /// format, training, truth and prior.
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("beta", beta).above(0).doc("the observation model's rationality β (inference)")
+    a->Visit(field("beta", beta)
+                 .above(0)
+                 .doc("the observation model's rationality β (inference)")
                  .why("a fairly rational designer"));
-    a->Visit(field("joint_normaliser", joint_normaliser)
-                 .choices({{"product", JointNormaliser::kProduct}, {"joint", JointNormaliser::kJoint}})
-                 .doc("augmented joint's normaliser: the product of the environments' Ẑᵢ, or one Ẑ over the summed features")
-                 .why("product: the paper's Πᵢ P(θ̃ | θ, Mᵢ) taken literally, what ird always did (docs/algorithms.md, Likelihood)"));
-    a->Visit(field("designers", designers).range(1, 100000).doc("simulated participants; regret is pooled over them")
-                 .why("one designer's draw makes the comparison noisy across seeds (algorithms.md, Simulated designer); "
-                      "the paper averaged 30 participants, 10 keep the demo at about 2 s"));
+    a->Visit(
+        field("joint_normaliser", joint_normaliser)
+            .choices({{"product", JointNormaliser::kProduct}, {"joint", JointNormaliser::kJoint}})
+            .doc("augmented joint's normaliser: the product of the environments' Ẑᵢ, or one Ẑ over the summed features")
+            .why("product: the paper's Πᵢ P(θ̃ | θ, Mᵢ) taken literally, what ird always did (docs/algorithms.md, "
+                 "Likelihood)"));
+    a->Visit(
+        field("designers", designers)
+            .range(1, 100000)
+            .doc("simulated participants; regret is pooled over them")
+            .why("one designer's draw makes the comparison noisy across seeds (algorithms.md, Simulated designer); "
+                 "the paper averaged 30 participants, 10 keep the demo at about 2 s"));
     a->Visit(nested("designer", designer, "the simulated designer"));
-    a->Visit(field("proxies", proxies).range(1, 10000000).doc("M, Monte Carlo proxies per environment for Ẑ")
+    a->Visit(field("proxies", proxies)
+                 .range(1, 10000000)
+                 .doc("M, Monte Carlo proxies per environment for Ẑ")
                  .why("Ẑ's Monte Carlo error small, and tables cost only seconds"));
-    a->Visit(field("test_count", test_count).range(1, 1000000).doc("random test environments for regret")
+    a->Visit(field("test_count", test_count)
+                 .range(1, 1000000)
+                 .doc("random test environments for regret")
                  .why("the paper's 100 random test environments"));
     a->Visit(nested("sampler", sampler, "the Metropolis sampler"));
     a->Visit(nested("risk_averse", risk, "risk-averse planning with the posterior"));
@@ -62,8 +73,7 @@ struct ExperimentFile {
   ExperimentConfig config;
 };
 ExperimentFile read_experiment(const std::string& path);
-json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& names,
-                     const std::string& training);
+json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& names, const std::string& training);
 
 /// What one simulated participant designed and what inference made of it.
 struct DesignerRun {
@@ -75,16 +85,15 @@ struct DesignerRun {
 
 struct ExperimentResult {
   std::vector<DesignerRun> designers;
-  FeasibleSets feasible;   ///< of the training set under θ*
-  RegretReport regret;     ///< rows: (designer, test environment), designer-major
-  std::vector<std::string> test_names;  ///< the test environments, in order
+  FeasibleSets feasible;                                         ///< of the training set under θ*
+  RegretReport regret;                                           ///< rows: (designer, test environment), designer-major
+  std::vector<std::string> test_names;                           ///< the test environments, in order
   std::vector<std::pair<std::string, PlanCounts>> table_status;  ///< per training environment: its proxy table's plans
   double wall_seconds = 0;
 };
 
 /// Runs the study; the seed fixes every random choice; identical for any thread count.
-ExperimentResult run_experiment(const World& training, const ExperimentConfig& config,
-                                const Execution& execution = {});
+ExperimentResult run_experiment(const World& training, const ExperimentConfig& config, const Execution& execution = {});
 
 /// Results file {"format": "ird.experiment_result", ...}.
 json experiment_result_json(const ExperimentResult& r, const World& training, const ExperimentConfig& c);

@@ -41,19 +41,19 @@ struct StudyConfig {
   std::vector<DesignerModel> models{DesignerModel::kSlider, DesignerModel::kBoltzmann};
   std::vector<JointNormaliser> joint_normalisers{JointNormaliser::kProduct};
   StudyOrder order = StudyOrder::kIndependentFirst;
-  double beta = 20.0;         ///< the observation model's β (scoring)
-  int proxies = 10000;        ///< M per environment for Ẑ
-  int test_count = 100;       ///< test environments (one set for every cell)
-  Prior prior;                ///< default: uniform on the proxy space
+  double beta = 20.0;    ///< the observation model's β (scoring)
+  int proxies = 10000;   ///< M per environment for Ẑ
+  int test_count = 100;  ///< test environments (one set for every cell)
+  Prior prior;           ///< default: uniform on the proxy space
   SamplerOptions sampler;
   RiskAverseOptions risk;
   SliderDesignerOptions slider;
-  DesignerOptions boltzmann;  ///< β, joint β and candidates of the Boltzmann designer
-  TrainingSetOptions generator;  ///< bounds of generated training sets (count set per cell)
-  std::vector<int> environments{3, 5, 7, 9};          ///< kind environments
+  DesignerOptions boltzmann;                              ///< β, joint β and candidates of the Boltzmann designer
+  TrainingSetOptions generator;                           ///< bounds of generated training sets (count set per cell)
+  std::vector<int> environments{3, 5, 7, 9};              ///< kind environments
   std::vector<int> features_per_environment{2, 3, 4, 5};  ///< kind features
-  int factorial_samples = 40;  ///< kind factorial: training sets sampled before the split
-  std::uint64_t seed = 1;     ///< master seed; every stream is derived from it by name
+  int factorial_samples = 40;                             ///< kind factorial: training sets sampled before the split
+  std::uint64_t seed = 1;                                 ///< master seed; every stream is derived from it by name
 
   static constexpr const char* kSettingsName = "StudyConfig";
   /// The field list: every field of an ird.study file but its format, kind, training, truth,
@@ -61,18 +61,26 @@ struct StudyConfig {
   /// factorial (read by hand: lists, or checked against the training domain).
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("designers", designers).range(1, 100000).doc("simulated designers per cell")
+    a->Visit(field("designers", designers)
+                 .range(1, 100000)
+                 .doc("simulated designers per cell")
                  .why("the paper's main study had 30 participants"));
     a->Visit(field("order", order)
                  .choices({{"independent_first", StudyOrder::kIndependentFirst},
                            {"counterbalanced", StudyOrder::kCounterbalanced}})
                  .doc("which condition each designer does first")
                  .why("the paper's grid study had every participant design independently first"));
-    a->Visit(field("beta", beta).above(0).doc("the observation model's β for scoring")
+    a->Visit(field("beta", beta)
+                 .above(0)
+                 .doc("the observation model's β for scoring")
                  .why("as ExperimentConfig: scoring as in `ird demo` and the studio"));
-    a->Visit(field("proxies", proxies).range(1, 10000000).doc("M, proxies per environment for Ẑ")
+    a->Visit(field("proxies", proxies)
+                 .range(1, 10000000)
+                 .doc("M, proxies per environment for Ẑ")
                  .why("as ExperimentConfig"));
-    a->Visit(field("test_count", test_count).range(1, 1000000).doc("random test environments for regret (one set for every cell)")
+    a->Visit(field("test_count", test_count)
+                 .range(1, 1000000)
+                 .doc("random test environments for regret (one set for every cell)")
                  .why("the paper's 100 random test environments"));
     a->Visit(nested("sampler", sampler, "the Metropolis sampler"));
     a->Visit(nested("risk_averse", risk, "risk-averse planning with the posterior"));

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "ird/core/domain.hpp"
+#include "ird/evaluation/posterior_planning.hpp"
 #include "ird/inference/posterior.hpp"
 #include "ird/inference/prior.hpp"
-#include "ird/evaluation/posterior_planning.hpp"
 #include "ird/io/formats.hpp"
 #include "ird/studies/combine.hpp"
 #include "ird/tables/proxy_table.hpp"
@@ -59,9 +59,9 @@ StudyEvent::Type parse_event_type(const std::string& s, const std::string& where
 /// The measures of one condition of one participant.
 struct ConditionMeasures {
   DesignMode condition = DesignMode::kIndependent;
-  int position = 0;                 ///< 1 or 2: when the participant did this condition
-  std::int64_t started_ms = -1;     ///< condition 1: the start event; 2: condition 1's submit; -1 none
-  std::int64_t submitted_ms = -1;   ///< this condition's submit; -1 while not submitted
+  int position = 0;                ///< 1 or 2: when the participant did this condition
+  std::int64_t started_ms = -1;    ///< condition 1: the start event; 2: condition 1's submit; -1 none
+  std::int64_t submitted_ms = -1;  ///< this condition's submit; -1 while not submitted
   /// submitted − started, in seconds; NaN while not submitted.
   double total_seconds = 0;
   /// Time per environment, seconds: each gap between consecutive actions of the condition
@@ -86,8 +86,7 @@ struct ConditionMeasures {
 /// naming an unknown feature.
 std::array<ConditionMeasures, 2> derive_measures(const std::vector<StudyEvent>& log,
                                                  const std::array<DesignMode, 2>& order,
-                                                 const std::vector<std::string>& features,
-                                                 const Vector& initial);
+                                                 const std::vector<std::string>& features, const Vector& initial);
 
 /// The current sliders of one condition replayed from the log: independent, one proxy per
 /// environment of `environments` (in that order); joint, one proxy. Starts from `initial`;
@@ -112,15 +111,15 @@ struct SubmissionScore {
 /// What scoring needs of a study's project; the pointers outlive the call.
 struct ScoringSetup {
   const Domain* domain = nullptr;
-  const EnvironmentSet* training = nullptr;  ///< the environments the participant designed in
-  const std::vector<ProxyTable>* tables = nullptr;  ///< of `training`, e.g. from cached_tables
-  const EnvironmentSet* tests = nullptr;     ///< the study's held-out test environments
-  double beta = 20;                          ///< the observation model's β
+  const EnvironmentSet* training = nullptr;                      ///< the environments the participant designed in
+  const std::vector<ProxyTable>* tables = nullptr;               ///< of `training`, e.g. from cached_tables
+  const EnvironmentSet* tests = nullptr;                         ///< the study's held-out test environments
+  double beta = 20;                                              ///< the observation model's β
   JointNormaliser joint_normaliser = JointNormaliser::kProduct;  ///< augmented joint's Ẑ
-  Prior prior;                               ///< support of dimension 0: uniform on the proxy space
-  SamplerOptions sampler;                    ///< progress is switched off
+  Prior prior;                                                   ///< support of dimension 0: uniform on the proxy space
+  SamplerOptions sampler;                                        ///< progress is switched off
   RiskAverseOptions risk;
-  Execution execution{1, false};             ///< for sampling and regret
+  Execution execution{1, false};  ///< for sampling and regret
 };
 
 /// Scores a submission against the hidden truth: `proxies` has one proxy per training
@@ -143,12 +142,12 @@ const char* regret_state_name(RegretState::State s);
 /// One export row: a participant × condition with every measure.
 struct ExportRow {
   std::string study;
-  std::string participant;          ///< the participant's id (never the link token)
-  int participant_index = 0;        ///< 0-based creation order in the study
-  std::string stage;                ///< the participant's stage when exported
+  std::string participant;    ///< the participant's id (never the link token)
+  int participant_index = 0;  ///< 0-based creation order in the study
+  std::string stage;          ///< the participant's stage when exported
   ConditionMeasures measures;
-  std::optional<json> proxies;      ///< the submitted ird.proxies document, once submitted
-  RegretState regret;               ///< meaningful once submitted
+  std::optional<json> proxies;               ///< the submitted ird.proxies document, once submitted
+  RegretState regret;                        ///< meaningful once submitted
   std::optional<std::array<int, 6>> likert;  ///< Q1..Q6 (1..7) once the questionnaire is done
   std::optional<std::string> comment;        ///< the participant's free-text comment, if any
 };

@@ -19,12 +19,12 @@ namespace ird {
 
 /// One cell: its factors, training set and what happened.
 struct StudyCell {
-  std::string id;             ///< "main-slider", "environments-7-boltzmann", ...
+  std::string id;  ///< "main-slider", "environments-7-boltzmann", ...
   DesignerModel model = DesignerModel::kSlider;
-  json factors = json::object();  ///< the study's factor columns → level
+  json factors = json::object();           ///< the study's factor columns → level
   json training_summary = json::object();  ///< environments, feasible sizes, intersection
-  bool resumed = false;       ///< read back from a finished cell on disk
-  double seconds = 0;         ///< wall time of the cell (0 when resumed)
+  bool resumed = false;                    ///< read back from a finished cell on disk
+  double seconds = 0;                      ///< wall time of the cell (0 when resumed)
 };
 
 struct StudySummary {

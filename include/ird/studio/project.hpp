@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "ird/evaluation/posterior_planning.hpp"
 #include "ird/inference/metropolis.hpp"
 #include "ird/io/world_file.hpp"
-#include "ird/evaluation/posterior_planning.hpp"
 
 namespace ird::studio {
 
@@ -26,12 +26,18 @@ struct InferenceSettings {
   /// The field list (ird/core/settings.hpp).
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("beta", beta).above(0).doc("the observation model's rationality β")
+    a->Visit(field("beta", beta)
+                 .above(0)
+                 .doc("the observation model's rationality β")
                  .why("as the experiments: a fairly rational designer"));
-    a->Visit(field("proxies", proxies).range(1, 10000000).doc("proxies M of the tables behind the normaliser Ẑ")
+    a->Visit(field("proxies", proxies)
+                 .range(1, 10000000)
+                 .doc("proxies M of the tables behind the normaliser Ẑ")
                  .why("the grid's 5 environments: 10,000 plans in about 0.5 s on 2 cores (studio.md); "
                       "the bundled arm project sets 200: 600 trajectory optimisations, about 12 s"));
-    a->Visit(field("proxy_seed", proxy_seed).doc("seed of the proxy sample, part of the tables' cache key").why("reproducible"));
+    a->Visit(field("proxy_seed", proxy_seed)
+                 .doc("seed of the proxy sample, part of the tables' cache key")
+                 .why("reproducible"));
     a->Visit(field("seed", sampler.seed).doc("seed of the sampler's chains").why("reproducible"));
     a->Visit(nested("sampler", sampler, "the sampler's settings"));
     a->Visit(nested("risk_averse", risk, "the risk-averse previews"));
@@ -45,7 +51,9 @@ struct PreviewSettings {
   std::uint64_t seed = 11;
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("count", count).range(0, 20).doc("held-out environments drawn at random from the domain")
+    a->Visit(field("count", count)
+                 .range(0, 20)
+                 .doc("held-out environments drawn at random from the domain")
                  .why("a few held-out environments, planned again on every Combine (not tuned)"));
     a->Visit(field("seed", seed).doc("seed of the draw").why("the same previews for every designer"));
   }
@@ -58,7 +66,9 @@ struct StudySettings {
   std::uint64_t seed = 5;
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(field("test_count", test_count).range(1, 100000).doc("random test environments on which regret is computed")
+    a->Visit(field("test_count", test_count)
+                 .range(1, 100000)
+                 .doc("random test environments on which regret is computed")
                  .why("fewer than the paper's 100, to keep scoring short (not measured; the arm project sets 10)"));
     a->Visit(field("seed", seed).doc("seed of those test environments").why("the same test set for every participant"));
   }
@@ -79,14 +89,14 @@ struct ProjectSettings {
 };
 
 struct Project {
-  std::string id;     ///< [a-z0-9_-]+, unique among loaded projects
+  std::string id;  ///< [a-z0-9_-]+, unique among loaded projects
   std::string title;
-  std::string path;   ///< the project file
-  World world;        ///< training environments (world path relative to the file)
+  std::string path;         ///< the project file
+  World world;              ///< training environments (world path relative to the file)
   EnvironmentSet previews;  ///< held-out environments drawn with preview.seed
   InferenceSettings inference;
-  StudySettings study;           ///< test environments for a participant's regret
-  json file;                     ///< the project file as read
+  StudySettings study;  ///< test environments for a participant's regret
+  json file;            ///< the project file as read
 
   const Domain& domain() const { return *world.domain; }
   const std::vector<std::string>& features() const { return world.domain->feature_names(); }

@@ -25,18 +25,18 @@ namespace ird::studio {
 
 /// Settings of `ird studio` (each flag's default and reason: docs/studio.md, "Server").
 struct StudioOptions {
-  std::string host = "127.0.0.1";  ///< loopback: the studio has no TLS and no user accounts
-  int port = 8080;                 ///< 0: any free port (tests)
-  std::string db = "studio.db";    ///< SQLite file (":memory:" for tests without durability)
+  std::string host = "127.0.0.1";     ///< loopback: the studio has no TLS and no user accounts
+  int port = 8080;                    ///< 0: any free port (tests)
+  std::string db = "studio.db";       ///< SQLite file (":memory:" for tests without durability)
   std::vector<std::string> projects;  ///< project files; empty: the bundled ones
-  std::string web_dir;             ///< front end (web/dist); empty: data_dir()/web/dist
-  std::string admin_token;         ///< empty: $IRD_STUDIO_ADMIN_TOKEN, else a random one
-  std::string cache_dir;           ///< proxy tables; empty: default_table_cache_dir()
-  int http_threads = 256;          ///< httplib workers (one per open connection, idle or slow ones too)
-  std::size_t max_body = 8 << 20;  ///< request bodies larger than this get 413 (8 MiB: an imported
-                                   ///< ird.posterior of `ird infer`'s default 20000 draws is ~2.5 MB)
+  std::string web_dir;                ///< front end (web/dist); empty: data_dir()/web/dist
+  std::string admin_token;            ///< empty: $IRD_STUDIO_ADMIN_TOKEN, else a random one
+  std::string cache_dir;              ///< proxy tables; empty: default_table_cache_dir()
+  int http_threads = 256;             ///< httplib workers (one per open connection, idle or slow ones too)
+  std::size_t max_body = 8 << 20;     ///< request bodies larger than this get 413 (8 MiB: an imported
+                                      ///< ird.posterior of `ird infer`'s default 20000 draws is ~2.5 MB)
   bool build_tables_at_start = true;  ///< start building every project's tables in the background
-  bool quiet = false;              ///< no notes on stderr (tests)
+  bool quiet = false;                 ///< no notes on stderr (tests)
   /// Called once per answered request with its method, path, status and the seconds from its
   /// routing to its reply being ready (an access log; the load benchmark's server-side timing).
   std::function<void(const std::string& method, const std::string& path, int status, double seconds)> request_log;
@@ -69,8 +69,7 @@ class ProjectTables {
   /// (ready or failed; get() then returns at once or throws).
   bool wait_for(const Project& project, const std::string& cache_dir, bool quiet, double seconds);
   /// Waits for the tables (starting the build if needed); throws InputError if it failed.
-  std::shared_ptr<const std::vector<ProxyTable>> get(const Project& project, const std::string& cache_dir,
-                                                     bool quiet);
+  std::shared_ptr<const std::vector<ProxyTable>> get(const Project& project, const std::string& cache_dir, bool quiet);
   State state() const;
   /// Seconds the build took (0 until ready).
   double seconds() const { return seconds_.load(); }

@@ -139,8 +139,8 @@ class Store {
   std::recursive_mutex mutex_;
   int depth_ = 0;  ///< nesting of transaction() calls
   std::map<std::string, std::unique_ptr<Statement>> statements_;
-  int scope_depth_ = 0;            ///< nesting of read()/transaction() scopes
-  std::vector<Statement*> used_;   ///< statements handed out in the current scope
+  int scope_depth_ = 0;           ///< nesting of read()/transaction() scopes
+  std::vector<Statement*> used_;  ///< statements handed out in the current scope
 };
 
 }  // namespace ird::studio

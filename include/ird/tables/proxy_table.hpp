@@ -26,16 +26,16 @@ ProxySamples sample_proxies(const Box& box, int count, std::uint64_t seed);
 
 /// One environment's table: the distinct optimal trajectories over the proxies.
 struct ProxyTable {
-  std::string environment;  ///< the environment's name
-  std::string fingerprint;  ///< of the environment it was built for
+  std::string environment;                                      ///< the environment's name
+  std::string fingerprint;                                      ///< of the environment it was built for
   std::vector<std::shared_ptr<const Trajectory>> trajectories;  ///< distinct, first-seen order
-  FeatureMatrix features;   ///< distinct × k: φ of each distinct trajectory
-  std::vector<int> counts;  ///< multiplicity of each distinct trajectory (sums to M)
+  FeatureMatrix features;                                       ///< distinct × k: φ of each distinct trajectory
+  std::vector<int> counts;      ///< multiplicity of each distinct trajectory (sums to M)
   std::vector<int> assignment;  ///< per proxy m: index of its trajectory
   /// Per distinct trajectory: the status of the plan that first found it. kInfeasible rows
   /// are left out of the normaliser by inference (docs/algorithms.md, "Infeasible plans").
   std::vector<PlanStatus> status;
-  PlanCounts plan_counts;   ///< over the M proxies: each proxy counts with its trajectory's status
+  PlanCounts plan_counts;  ///< over the M proxies: each proxy counts with its trajectory's status
   int num_proxies() const { return static_cast<int>(assignment.size()); }
   int num_distinct() const { return static_cast<int>(counts.size()); }
 };
@@ -58,7 +58,6 @@ json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tab
 /// Reads tables written by tables_json and checks them against `envs` (same names and
 /// fingerprints, in order) and the proxy space; `where` names the file in errors.
 std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, const std::string& where,
-                                                              const Domain& domain,
-                                                              const EnvironmentSet& envs);
+                                                              const Domain& domain, const EnvironmentSet& envs);
 
 }  // namespace ird
