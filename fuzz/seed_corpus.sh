@@ -26,7 +26,7 @@ J
 "$ird" tables -w "$ex/grid/train5.json" -m 12 --seed 2 -o "$tmp/tables.json" 2>/dev/null
 "$ird" design -w "$ex/grid/train5.json" --truth "$tmp/truth.json" --candidates 50 -o "$tmp/independent.json"
 "$ird" design -w "$ex/grid/train5.json" --truth "$tmp/truth.json" --mode joint --candidates 50 -o "$tmp/joint.json"
-"$ird" infer -w "$ex/grid/train5.json" -p "$tmp/independent.json" -t "$tmp/tables.json" --chains 2 --warmup 10 \
+"$ird" infer -w "$ex/grid/train5.json" -d "$tmp/independent.json" -t "$tmp/tables.json" --chains 2 --warmup 10 \
   --samples 6 --thin 1 -o "$tmp/posterior.json" 2>/dev/null
 "$ird" plan -w "$ex/grid/train5.json" --weights "$tmp/truth.json" -o "$tmp/plans.json"
 

@@ -11,7 +11,7 @@ namespace ird::cli {
 
 namespace {
 
-// As in commands.cpp: whole-string integers, so "8080x" or "-1" are refused with a message.
+// As in command_support.cpp: whole-string integers, so "8080x" or "-1" are refused with a message.
 const CLI::Validator kPort(
     [](std::string& s) -> std::string {
       int x = -1;

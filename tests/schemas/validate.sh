@@ -62,8 +62,8 @@ run plan -w world.json --weights truth.json -o plans.json
 run tables -w world.json -m 200 -o tables.json
 run design -w world.json --truth truth.json --candidates 500 -o proxies_independent.json
 run design -w world.json --truth truth.json --candidates 500 --mode joint --joint-beta 4 -o proxies_joint.json
-run infer -w world.json -p proxies_independent.json -t tables.json --samples 100 --warmup 100 -o posterior_independent.json
-run infer -w world.json -p proxies_joint.json -m 200 --samples 100 --warmup 100 --prior prior.json -o posterior_joint.json
+run infer -w world.json -d proxies_independent.json -t tables.json --samples 100 --warmup 100 -o posterior_independent.json
+run infer -w world.json -d proxies_joint.json -m 200 --samples 100 --warmup 100 --prior prior.json -o posterior_joint.json
 run evaluate -w world.json --truth truth.json -n 5 --weights truth.json \
     --posterior posterior_independent.json --posterior posterior_joint.json -o regret.json
 run feasible -w world.json --truth truth.json -m 200 -o feasible.json

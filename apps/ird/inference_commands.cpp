@@ -1,304 +1,25 @@
+// `ird infer`, `ird evaluate`, `ird feasible` and `ird demo`: posteriors, regret, feasible
+// sets and the demo study.
 #include "commands.hpp"
-#include "flags.hpp"
 
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "command_support.hpp"
 #include "ird/core/data_dir.hpp"
 #include "ird/evaluation/evaluation.hpp"
 #include "ird/evaluation/posterior_planning.hpp"
 #include "ird/io/formats.hpp"
-#include "ird/io/output_files.hpp"
 #include "ird/io/plot.hpp"
-#include "ird/io/world_file.hpp"
 #include "ird/studies/experiment.hpp"
-#include "ird/studies/training_set.hpp"
-#include "ird/tables/table_cache.hpp"
 
 namespace ird::cli {
 
-namespace {
-
-// Flags most commands share; each command's state lives in a shared_ptr captured by its run
-// function, since CLI11 writes flag values into it during parsing.
-struct Common {
-  std::string out;
-  std::uint64_t seed = 1;
-  int threads = 0;
-};
-
-// Flag checks whose messages say what was expected. CLI11's NonNegativeNumber and
-// PositiveNumber print their range with the largest double written out in full, and an unsigned
-// option silently wraps "-1" (or saturates on overflow), so seeds are checked here too.
-// CLI::Range lets NaN through (every comparison with NaN is false), so every double flag takes
-// one of the number checks below, which reject "nan" and "inf".
-const CLI::Validator kSeed(
-    [](std::string& s) -> std::string {
-      std::uint64_t x = 0;
-      return parse_whole(s, x) ? "" : "expected an integer in [0, 18446744073709551615], got " + s;
-    },
-    "SEED");
-const CLI::Validator kNonNegativeInteger(
-    [](std::string& s) -> std::string {
-      long x = 0;
-      return parse_whole(s, x) && x >= 0 ? "" : "expected an integer >= 0, got " + s;
-    },
-    "NONNEGATIVE");
-const CLI::Validator kPositiveNumber(
-    [](std::string& s) -> std::string {
-      double x = 0;
-      return parse_whole(s, x) && std::isfinite(x) && x > 0 ? "" : "expected a finite number > 0, got " + s;
-    },
-    "POSITIVE");
-
-void add_out(CLI::App& app, Common& c, bool required = false) {
-  auto* o = app.add_option("-o,--out", c.out,
-                           required ? "Output JSON file" : "Output JSON file (default or '-': standard output)");
-  if (required) o->required();
-}
-void add_seed(CLI::App& app, Common& c) {
-  app.add_option("--seed", c.seed, "Seed of every random choice")->check(kSeed)->capture_default_str();
-}
-void add_threads(CLI::App& app, Common& c) {
-  app.add_option("--threads", c.threads, "Threads (0: all cores); results do not depend on it")
-      ->check(kNonNegativeInteger)
-      ->capture_default_str();
-}
-
-// A command's outputs are written together at its end (OutputFiles::commit), so a command
-// that fails leaves every output as it was; each is checked before the work starts.
-std::string out_path(const Common& c) { return c.out.empty() ? "-" : c.out; }
-void expect_out(OutputFiles& out, const Common& c) { out.expect(out_path(c), "--out"); }
-void emit(OutputFiles& out, const Common& c, const json& j) { out.add(out_path(c), j.dump(1) + "\n", "--out"); }
-// How a command runs: its --threads, progress on stderr when that is a terminal.
-Execution execution(const Common& c) { return {c.threads, true}; }
-
-Vector read_weights(const std::string& path, const Domain& d) {
-  return parse_weights(read_json_file(path), path, d.feature_names(), d.proxy_space());
-}
-
-std::vector<std::string> env_names(const World& w) {
-  std::vector<std::string> n;
-  for (const auto& e : w.environments) n.push_back(e->name());
-  return n;
-}
-
-// Checks settings before any work, naming a field by its flag ("samples: ..." is reported as
-// "--samples: ...").
-template <class T>
-void check_flags(const T& settings, const std::string& command, const FlagOptions& flags = {}) {
-  std::string error;
-  if (settings.IsValid(&error)) return;
-  // The field the message starts with, and every field with a compound name it mentions (a
-  // whole word: "min_feasible ... max_feasible"), become their flags.
-  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; };
-  for (const FieldInfo& f : describe_fields(settings)) {
-    const std::string flag = flag_name(flags.prefix + f.name);
-    for (std::size_t at = error.find(f.name); at != std::string::npos; at = error.find(f.name, at + 1)) {
-      const std::size_t end = at + f.name.size();
-      if ((at > 0 && (word(error[at - 1]) || error[at - 1] == '-')) || (end < error.size() && word(error[end])))
-        continue;
-      if (at > 0 && f.name.find('_') == std::string::npos) continue;
-      error.replace(at, f.name.size(), flag);
-      at += flag.size() - 1;
-    }
-  }
-  throw InputError(command + ": " + error);
-}
-
-// Where a command's proxy tables come from: a file, the on-disk cache, or planning now.
-struct TableFlags {
-  std::string file;
-  int size = 10000;
-  std::string cache_dir = default_table_cache_dir();
-  bool no_cache = false;
-};
-
-void add_table_flags(CLI::App& app, TableFlags& t) {
-  app.add_option("-t,--tables", t.file, "Proxy tables file (default: from the cache, or built now and cached)");
-  app.add_option("-m,--table-size", t.size, "Proxies per table when building them")
-      ->check(CLI::Range(1, 10000000))
-      ->capture_default_str();
-  app.add_option("--cache-dir", t.cache_dir, "Folder of cached proxy tables")->capture_default_str();
-  app.add_flag("--no-cache", t.no_cache, "Build the tables now and cache nothing");
-}
-
-std::vector<ProxyTable> load_or_build_tables(const TableFlags& t, const World& w, std::uint64_t seed, int threads) {
-  std::vector<ProxyTable> tables;
-  if (!t.file.empty()) {
-    tables = parse_tables(read_json_file(t.file), t.file, *w.domain, w.environments).second;
-  } else {
-    ProxySamples proxies = sample_proxies(w.domain->proxy_space(), t.size, seed);
-    if (t.no_cache) {
-      tables = build_tables(w.environments, proxies, {threads, true});
-    } else {
-      bool hit = false;
-      tables = cached_tables(*w.domain, w.environments, proxies, {threads, true}, t.cache_dir, &hit);
-      std::cerr << "proxy tables: " << (hit ? "loaded from the cache in " : "built and cached in ") << t.cache_dir
-                << "\n";
-    }
-  }
-  // A table with plans that did not converge or are infeasible says so.
-  std::cerr << tables_status_note(tables);
-  return tables;
-}
-
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-Command add_generate(CLI::App& app) {
-  struct State : Common {
-    std::string spec, truth;
-    int count = 100;
-    bool training = false;
-    TrainingSetOptions t;
-  };
-  auto s = std::make_shared<State>();
-  app.add_option("--spec", s->spec, "Domain settings JSON ({\"kind\": \"grid\", ...}); default: the grid defaults");
-  app.add_option("-n,--count", s->count, "Number of environments (default: 100, or 5 with --training)")
-      ->check(CLI::Range(1, 1000000));
-  app.add_flag("--training", s->training, "Draw a training set by rejection (needs --truth)");
-  app.add_option("--truth", s->truth, "True weights file (for --training)");
-  FlagOptions training_flags;
-  training_flags.skip = {"count"};  // -n serves plain sets too, with its own default
-  add_flags(app, s->t, training_flags);
-  add_seed(app, *s);
-  add_threads(app, *s);
-  add_out(app, *s);
-  return [s, &app] {
-    OutputFiles out({{"--spec", s->spec}, {"--truth", s->truth}});
-    expect_out(out, *s);
-    auto domain = s->spec.empty() ? make_domain(json{{"kind", "grid"}}, "default grid")
-                                  : make_domain(read_json_file(s->spec), s->spec);
-    EnvironmentSet envs;
-    if (s->training) {
-      if (s->truth.empty()) throw InputError("generate: --training needs --truth FILE");
-      s->t.count = app.count("--count") ? s->count : TrainingSetOptions{}.count;
-      check_flags(s->t, "generate");
-      s->t.seed = s->seed;
-      auto [set, summary] =
-          generate_training_set(*domain, read_weights(s->truth, *domain), s->t, nullptr, execution(*s));
-      if (!summary.success)
-        throw InputError("generate: " + summary.message +
-                         "; widen --min/--max-feasible or --min/--max-intersection, lower --count, or --allow-alike");
-      std::cerr << "training set accepted after " << summary.attempts << " attempts; intersection "
-                << summary.intersection << "\n";
-      envs = std::move(set);
-    } else {
-      Rng rng(s->seed);
-      for (int i = 0; i < s->count; ++i)
-        envs.push_back(domain->random_environment(rng, "env-" + std::to_string(i + 1)));
-    }
-    emit(out, *s, world_json(*domain, envs));
-    out.commit();
-  };
-}
-
-Command add_plan(CLI::App& app) {
-  struct State : Common {
-    std::string world, weights;
-  };
-  auto s = std::make_shared<State>();
-  app.add_option("-w,--world", s->world, "Environments file")->required();
-  app.add_option("--weights", s->weights, "Weights file (ird.weights)")->required();
-  add_out(app, *s);
-  return [s] {
-    OutputFiles out({{"--world", s->world}, {"--weights", s->weights}});
-    expect_out(out, *s);
-    World w = read_world(s->world);
-    Vector theta = read_weights(s->weights, *w.domain);
-    json plans = json::array();
-    PlanCounts counts;
-    for (const auto& env : w.environments) {
-      Plan p = env->plan(theta);
-      counts.add(p.status);
-      if (!p.message.empty())
-        std::cerr << env->name() << ": " << plan_status_name(p.status) << ": " << p.message << "\n";
-      // The environment's own JSON travels with its plan, so a viewer needs nothing else
-      // (grid rows; the arm's scene primitives next to every frame's pose per waypoint).
-      json plan = {{"environment", env->name()},
-                   {"layout", env->to_json()},
-                   {"status", plan_status_name(p.status)},
-                   {"message", p.message},
-                   {"trajectory", p.trajectory ? p.trajectory->to_json() : json(nullptr)},
-                   {"features", named_vector(p.features, w.domain->feature_names())},
-                   {"reward", reward(theta, p.features)}};
-      if (!p.trajectory) plan["reward"] = nullptr;
-      plans.push_back(std::move(plan));
-    }
-    if (!counts.all_converged()) std::cerr << "plan: " << counts.brief() << "\n";
-    emit(out, *s,
-         {{"format", "ird.plans"},
-          {"weights", named_vector(theta, w.domain->feature_names())},
-          {"plan_status", counts.to_json()},
-          {"plans", plans}});
-    out.commit();
-  };
-}
-
-Command add_tables(CLI::App& app) {
-  struct State : Common {
-    std::string world;
-    int proxies = 10000;
-  };
-  auto s = std::make_shared<State>();
-  app.add_option("-w,--world", s->world, "Environments file")->required();
-  app.add_option("-m,--proxies", s->proxies, "Proxies M sampled from the proxy space")
-      ->check(CLI::Range(1, 10000000))
-      ->capture_default_str();
-  add_seed(app, *s);
-  add_threads(app, *s);
-  add_out(app, *s, true);
-  return [s] {
-    OutputFiles out({{"--world", s->world}});
-    expect_out(out, *s);
-    World w = read_world(s->world);
-    ProxySamples proxies = sample_proxies(w.domain->proxy_space(), s->proxies, s->seed);
-    auto tables = build_tables(w.environments, proxies, {s->threads, true});
-    for (const auto& t : tables)
-      std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies()
-                << " proxies\n";
-    std::cerr << tables_status_note(tables);
-    emit(out, *s, tables_json(proxies, tables));
-    out.commit();
-  };
-}
-
-Command add_design(CLI::App& app) {
-  struct State : Common {
-    std::string world, truth, mode = "independent";
-    DesignerOptions d;
-  };
-  auto s = std::make_shared<State>();
-  app.add_option("-w,--world", s->world, "Training environments file")->required();
-  app.add_option("--truth", s->truth, "True weights file")->required();
-  app.add_option("--mode", s->mode, "independent (a proxy per environment) or joint (one for all)")
-      ->check(CLI::IsMember({"independent", "joint"}))
-      ->capture_default_str();
-  add_flags(app, s->d);
-  add_seed(app, *s);
-  add_threads(app, *s);
-  add_out(app, *s);
-  return [s] {
-    OutputFiles out({{"--world", s->world}, {"--truth", s->truth}});
-    expect_out(out, *s);
-    World w = read_world(s->world);
-    s->d.seed = s->seed;
-    ProxySet p{parse_mode(s->mode, "--mode"), {}};
-    p.proxies =
-        simulate_designer(*w.domain, w.environments, read_weights(s->truth, *w.domain), p.mode, s->d, execution(*s));
-    emit(out, *s, proxies_json(p, env_names(w), w.domain->feature_names()));
-    out.commit();
-  };
-}
-
 Command add_infer(CLI::App& app) {
   struct State : Common {
-    std::string world, proxies, prior, plot;
+    std::string world, design, prior, plot;
     TableFlags tables;
     double beta = 20.0;
     std::string joint_normaliser = "product";
@@ -306,7 +27,7 @@ Command add_infer(CLI::App& app) {
   };
   auto s = std::make_shared<State>();
   app.add_option("-w,--world", s->world, "Training environments file")->required();
-  app.add_option("-p,--proxies", s->proxies, "Designed proxies file (ird.proxies)")->required();
+  app.add_option("-d,--design", s->design, "Designed proxies file (ird.proxies, as `ird design` writes)")->required();
   app.add_option("--joint-normaliser", s->joint_normaliser,
                  "Joint proxies: product (of the environments' normalisers) or joint (one normaliser)")
       ->capture_default_str();
@@ -322,7 +43,7 @@ Command add_infer(CLI::App& app) {
   add_out(app, *s);
   return [s] {
     OutputFiles out(
-        {{"--world", s->world}, {"--proxies", s->proxies}, {"--tables", s->tables.file}, {"--prior", s->prior}});
+        {{"--world", s->world}, {"--design", s->design}, {"--tables", s->tables.file}, {"--prior", s->prior}});
     expect_out(out, *s);
     if (!s->plot.empty()) out.expect(s->plot, "--plot");
     s->so.seed = s->seed;
@@ -331,7 +52,7 @@ Command add_infer(CLI::App& app) {
     World w = read_world(s->world);
     const Domain& d = *w.domain;
     ProxySet p =
-        parse_proxies(read_json_file(s->proxies), s->proxies, env_names(w), d.feature_names(), d.proxy_space());
+        parse_proxies(read_json_file(s->design), s->design, env_names(w), d.feature_names(), d.proxy_space());
     auto tables = load_or_build_tables(s->tables, w, s->seed, s->threads);
     Prior prior = s->prior.empty()
                       ? Prior::uniform(d.proxy_space())
