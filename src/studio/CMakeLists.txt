@@ -12,18 +12,21 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 find_package(SQLite3 REQUIRED)
 
 # Layers: storage (*_store.cpp: SQL and rows), services (designer_service.cpp,
-# study_service.cpp), routes (*_routes.cpp) and the HTTP server (server.cpp, http.hpp: the
-# only files that see httplib's server).
+# study_service.cpp), routes (*_routes.cpp) and the HTTP server (server.cpp, static_files.cpp, http.hpp: the
+# only files that see httplib's server); project_tables.cpp builds each project's tables.
 add_library(ird_studio
   project.cpp
   store.cpp
   jobs.cpp
   server.cpp
+  static_files.cpp
+  project_tables.cpp
   designer_store.cpp
   designer_service.cpp
   designer_routes.cpp
   study_store.cpp
   study_service.cpp
+  study_export.cpp
   study_routes.cpp
   study_analysis.cpp
 )

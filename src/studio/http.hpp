@@ -27,6 +27,19 @@ void send_json(httplib::Response& res, const json& j, int status = 200);
 /// Sends JSON text already serialised.
 void send_json_text(httplib::Response& res, std::string text, int status = 200);
 
+/// gzip of `data` at `level` (1 fast .. 9 small); empty on failure.
+std::string gzip(const std::string& data, int level);
+/// Whether the request being answered on this worker thread accepts gzip (set by the server's
+/// pre-routing handler, which takes Accept-Encoding away from httplib: server.cpp says why).
+extern thread_local bool client_accepts_gzip;
+
+/// Static front end (static_files.cpp): "/" index.html, "/admin" admin.html, "/study/<token>"
+/// study.html, other paths files under web_dir. httplib hands over the path URL-decoded, so
+/// "%2e%2e" arrives as "..": any "." or ".." segment is refused, and the resolved file must lie
+/// inside web_dir. Vite's hashed bundles (/assets/name-HASH.js) never change: cached for a year,
+/// immutable; pages and unhashed files are revalidated (ETag).
+void add_static_routes(httplib::Server& http, const std::string& web_dir);
+
 /// The designer's routes (projects, sessions, Run, Combine, jobs, export, import).
 void add_designer_routes(httplib::Server& http, Studio& studio);
 /// The study's routes (/api/admin/studies..., /api/study/{token}...).

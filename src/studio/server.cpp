@@ -54,27 +54,6 @@ const char* status_text(int status) {
   }
 }
 
-std::string mime_type(const std::filesystem::path& p) {
-  static const std::map<std::string, std::string> types = {{".html", "text/html; charset=utf-8"},
-                                                           {".js", "text/javascript; charset=utf-8"},
-                                                           {".mjs", "text/javascript; charset=utf-8"},
-                                                           {".css", "text/css; charset=utf-8"},
-                                                           {".json", "application/json"},
-                                                           {".svg", "image/svg+xml"},
-                                                           {".png", "image/png"},
-                                                           {".jpg", "image/jpeg"},
-                                                           {".jpeg", "image/jpeg"},
-                                                           {".ico", "image/x-icon"},
-                                                           {".wasm", "application/wasm"},
-                                                           {".map", "application/json"},
-                                                           {".txt", "text/plain; charset=utf-8"},
-                                                           {".woff2", "font/woff2"},
-                                                           {".woff", "font/woff"},
-                                                           {".glb", "model/gltf-binary"}};
-  auto it = types.find(p.extension().string());
-  return it == types.end() ? "application/octet-stream" : it->second;
-}
-
 // Constant-time comparison, so the token cannot be guessed byte by byte from timing.
 bool same_secret(const std::string& a, const std::string& b) {
   if (a.size() != b.size()) return false;
@@ -93,7 +72,6 @@ json read_body(const httplib::Request& req, const std::string& expected) {
   return j;
 }
 
-namespace {
 // gzip of `data` at `level` (1 fast .. 9 small); empty on failure.
 std::string gzip(const std::string& data, int level) {
   z_stream z{};
@@ -117,6 +95,7 @@ std::string gzip(const std::string& data, int level) {
 // route and its logger on one worker thread.)
 thread_local bool client_accepts_gzip = false;
 
+namespace {
 // Sets `body` as the reply, gzip-compressed at `level` when the client accepts it and it pays.
 void set_body(httplib::Response& res, std::string body, const std::string& type, int level) {
   if (body.size() > 1024 && client_accepts_gzip) {
@@ -164,168 +143,7 @@ double now_seconds() {
 }
 
 // ---------------------------------------------------------------------------------------------
-void ProjectTables::start(const Project& project, const std::string& cache_dir, bool quiet) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (state_ != State::kNotStarted) return;
-  state_ = State::kBuilding;
-  auto promise = std::make_shared<std::promise<std::shared_ptr<const std::vector<ProxyTable>>>>();
-  future_ = promise->get_future().share();
-  thread_ = std::thread([this, &project, cache_dir, quiet, promise, execution = execution_] {
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      const ProxySamples proxies =
-          sample_proxies(project.domain().proxy_space(), project.inference.proxies, project.inference.proxy_seed);
-      // On the studio's pool (every core; one thread when the planner is not thread-safe).
-      bool hit = false;
-      auto tables = std::make_shared<const std::vector<ProxyTable>>(
-          cached_tables(project.domain(), project.world.environments, proxies, execution, cache_dir, &hit));
-      seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!quiet)
-        std::cerr << "ird studio: project " << project.id << ": proxy tables (" << project.inference.proxies
-                  << " proxies) " << (hit ? "loaded from the cache" : "built and cached") << " in " << seconds_.load()
-                  << " s\n";
-      {
-        std::lock_guard<std::mutex> l(mutex_);
-        state_ = State::kReady;
-      }
-      promise->set_value(std::move(tables));
-    } catch (const std::exception& e) {
-      if (!quiet) std::cerr << "ird studio: project " << project.id << ": proxy tables failed: " << e.what() << "\n";
-      {
-        std::lock_guard<std::mutex> l(mutex_);
-        state_ = State::kFailed;
-      }
-      promise->set_exception(std::make_exception_ptr(InputError(std::string("proxy tables: ") + e.what())));
-    }
-  });
-}
-
-std::shared_ptr<const std::vector<ProxyTable>> ProjectTables::get(const Project& project, const std::string& cache_dir,
-                                                                  bool quiet) {
-  start(project, cache_dir, quiet);
-  std::shared_future<std::shared_ptr<const std::vector<ProxyTable>>> f;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    f = future_;
-  }
-  return f.get();
-}
-
-bool ProjectTables::wait_for(const Project& project, const std::string& cache_dir, bool quiet, double seconds) {
-  start(project, cache_dir, quiet);
-  std::shared_future<std::shared_ptr<const std::vector<ProxyTable>>> f;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    f = future_;
-  }
-  return f.wait_for(std::chrono::duration<double>(seconds)) == std::future_status::ready;
-}
-
-ProjectTables::State ProjectTables::state() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return state_;
-}
-
-ProjectTables::~ProjectTables() {
-  if (thread_.joinable()) thread_.join();
-}
-
-// ---------------------------------------------------------------------------------------------
 namespace {
-
-// A static file as served: its bytes, once gzip-compressed (level 9, done once per file
-// version), and its validator.
-struct StaticFile {
-  std::string body, gzipped, etag;
-  std::filesystem::file_time_type mtime;
-};
-
-// Static front end: "/" index.html, "/admin" admin.html, "/study/<token>" study.html, other
-// paths files under web_dir. httplib hands over the path URL-decoded, so "%2e%2e" arrives as
-// "..": any "." or ".." segment is refused, and the resolved file must lie inside web_dir.
-// Vite's hashed bundles (/assets/name-HASH.js) never change: cached for a year, immutable;
-// pages and unhashed files are revalidated (ETag).
-void add_static_routes(httplib::Server& http, const std::string& web_dir) {
-  auto cache = std::make_shared<std::pair<std::mutex, std::map<std::string, std::shared_ptr<const StaticFile>>>>();
-  http.Get(R"(/.*)", [web_dir, cache](const httplib::Request& req, httplib::Response& res) {
-    const std::string& path = req.path;
-    if (path.rfind("/api/", 0) == 0 || path == "/api") throw HttpError(404, "no route GET " + path.substr(0, 200));
-    std::string rel;
-    static const std::regex study(R"(/study/[A-Za-z0-9_-]{1,128}/?)");
-    if (path == "/" || path == "/index.html")
-      rel = "index.html";
-    else if (path == "/admin" || path == "/admin/")
-      rel = "admin.html";
-    else if (std::regex_match(path, study))
-      rel = "study.html";
-    else {
-      std::stringstream parts(path);
-      std::string segment;
-      while (std::getline(parts, segment, '/')) {
-        if (segment.empty()) continue;
-        if (segment == "." || segment == ".." || segment.find('\\') != std::string::npos ||
-            segment.find('\0') != std::string::npos)
-          throw HttpError(404, "no file " + path.substr(0, 200));
-        rel += (rel.empty() ? "" : "/") + segment;
-      }
-    }
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path root = fs::weakly_canonical(web_dir, ec);
-    const fs::path file = fs::weakly_canonical(root / rel, ec);
-    const auto [end, _] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
-    if (ec || rel.empty() || end != root.end() || !fs::is_regular_file(file, ec)) {
-      if (rel == "index.html" && !fs::is_directory(root, ec)) {
-        res.set_content(
-            "<!doctype html><title>ird studio</title><p>The front end is not built: run "
-            "<code>cd web &amp;&amp; npm ci &amp;&amp; npm run build</code> (or <code>make build</code>), "
-            "or pass <code>--web DIR</code>. The JSON API is at <code>/api/projects</code>.",
-            "text/html; charset=utf-8");
-        return;
-      }
-      throw HttpError(404, "no file " + path.substr(0, 200));
-    }
-    // The file, read and compressed once per version (mtime).
-    const auto mtime = fs::last_write_time(file, ec);
-    std::shared_ptr<const StaticFile> f;
-    {
-      std::lock_guard<std::mutex> lock(cache->first);
-      auto it = cache->second.find(file.string());
-      if (it != cache->second.end() && it->second->mtime == mtime) f = it->second;
-    }
-    if (!f) {
-      auto made = std::make_shared<StaticFile>();
-      std::ifstream in(file, std::ios::binary);
-      std::stringstream buffer;
-      buffer << in.rdbuf();
-      made->body = buffer.str();
-      made->mtime = mtime;
-      made->gzipped = made->body.size() > 1024 ? gzip(made->body, 9) : std::string();
-      made->etag =
-          "\"" + std::to_string(made->body.size()) + "-" + std::to_string(mtime.time_since_epoch().count()) + "\"";
-      std::lock_guard<std::mutex> lock(cache->first);
-      cache->second[file.string()] = made;
-      f = made;
-    }
-    const bool hashed = rel.rfind("assets/", 0) == 0;
-    res.set_header("Cache-Control", hashed ? "public, max-age=31536000, immutable" : "no-cache");
-    res.set_header("ETag", f->etag);
-    if (req.get_header_value("If-None-Match") == f->etag) {
-      res.status = 304;
-      return;
-    }
-    std::string type = mime_type(file);
-    if (type == "image/svg+xml" || type == "application/json") type += "; charset=utf-8";
-    if (!f->gzipped.empty() && client_accepts_gzip) {
-      res.body = f->gzipped;
-      res.set_header("Content-Encoding", "gzip");
-    } else {
-      res.body = f->body;
-    }
-    res.set_header("Vary", "Accept-Encoding");
-    res.set_header("Content-Type", type);
-  });
-}
 
 // An "Authorization" value's scheme is case-insensitive (RFC 7235): "bearer X" is "Bearer X".
 bool bearer_token(const std::string& header, std::string* token) {
