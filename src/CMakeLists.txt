@@ -55,6 +55,7 @@ ird_add_layer(ird_core core
   io/xml.cpp
   io/json_reader.cpp
   io/text_file.cpp
+  io/csv.cpp
   io/output_files.cpp
   io/world_file.cpp
   io/formats.cpp
@@ -89,7 +90,7 @@ target_link_libraries(ird_grid PUBLIC ird_core)
 # is then rejected naming the field (ird/config.hpp: IRD_HAVE_IPOPT).
 set(ird_arm_ipopt_sources)
 if(IRD_HAVE_IPOPT)
-  set(ird_arm_ipopt_sources arm/block_qp_ipopt.cpp)
+  set(ird_arm_ipopt_sources arm/block_qp_ipopt.cpp arm/nlp_planner.cpp)
 endif()
 ird_add_layer(ird_arm arm
   arm/kinematics.cpp

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "ird/io/csv.hpp"
 #include "ird/io/json_reader.hpp"
 #include "ird/io/text_file.hpp"
 
@@ -37,62 +38,6 @@ int edit_distance(const std::string& a, const std::string& b) {
     std::swap(prev, cur);
   }
   return prev[b.size()];
-}
-
-// RFC 4180 records; each with the 1-based record number it starts.
-std::vector<std::vector<std::string>> split_csv(const std::string& text, const std::string& where) {
-  std::vector<std::vector<std::string>> records;
-  std::vector<std::string> record;
-  std::string field;
-  bool quoted = false, field_started = false;
-  std::size_t i = 0;
-  const std::size_t n = text.size();
-  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) i = 3;
-  auto end_record = [&] {
-    record.push_back(field);
-    records.push_back(record);
-    record.clear();
-    field.clear();
-    field_started = false;
-  };
-  for (; i < n; ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"') {
-        if (i + 1 < n && text[i + 1] == '"') {
-          field += '"';
-          ++i;
-        } else {
-          quoted = false;
-        }
-      } else {
-        field += c;
-      }
-      continue;
-    }
-    if (c == '"' && !field_started) {
-      quoted = field_started = true;
-    } else if (c == '"') {
-      throw InputError(where + ": row " + std::to_string(records.size() + 1) + ", field " +
-                       std::to_string(record.size() + 1) +
-                       ": a quote inside an unquoted field (quote the field and double the quote)");
-    } else if (c == ',') {
-      record.push_back(field);
-      field.clear();
-      field_started = false;
-    } else if (c == '\r' || c == '\n') {
-      if (c == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
-      end_record();
-    } else {
-      field += c;
-      field_started = true;
-    }
-  }
-  if (quoted)
-    throw InputError(where + ": row " + std::to_string(records.size() + 1) + ": a quoted field is not closed");
-  if (field_started || !record.empty()) end_record();
-  return records;
 }
 
 std::optional<double> parse_number(const std::string& text, const std::string& where) {
@@ -180,7 +125,7 @@ const std::vector<std::string>& studio_export_columns() {
 StudyExport parse_study_csv(const std::string& text, const std::string& where) {
   StudyExport e;
   e.source = where;
-  auto records = split_csv(text, where);
+  auto records = parse_csv(text, where);
   // A trailing empty line is no record.
   while (!records.empty() && records.back().size() == 1 && records.back()[0].empty()) records.pop_back();
   if (records.empty()) throw InputError(where + ": empty file, expected a CSV study export with a header row");

@@ -1,3 +1,8 @@
+// The arm's default planner (`method: sco`): TrajOpt's sequential convex optimisation with
+// continuous collision constraints, the restarts around it and the dense check after it. One
+// file of ~570 lines, over the tree's ~500, because the convex model (ScoModel), its trust-region
+// loop (optimise_sco) and plan_trajectory's restarts share the model's row layout; the waypoint
+// problem and the Ipopt method live in waypoint_problem.hpp and nlp_planner.cpp.
 #include "ird/arm/planner.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -9,13 +14,16 @@
 #include "ird/arm/collision.hpp"
 #include "ird/config.hpp"
 
-#if IRD_HAVE_IPOPT
-#include <IpTNLP.hpp>
-
-#include "ipopt_support.hpp"
-#endif
+#include "waypoint_problem.hpp"
 
 namespace ird::arm {
+
+#if !IRD_HAVE_IPOPT
+// Built without Ipopt: PlannerOptions::IsValid rejects kNlp, so no plan gets here.
+detail::Attempt detail::optimise_nlp(Problem&, const JacoKinematics&, const VectorXd&) {
+  throw std::logic_error("arm planner: method nlp needs Ipopt (IRD_WITH_IPOPT)");
+}
+#endif
 
 bool PlannerOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* m) {
@@ -46,100 +54,11 @@ const char* PlannerSummary::status_name(Status s) {
 
 namespace {
 
+using detail::Attempt;
+using detail::Evaluation;
+using detail::optimise_nlp;
+using detail::Problem;
 using Eigen::VectorXd;
-
-// The problem at one trajectory: values, and (optionally) first-order information.
-// Interior waypoints 1..T−2 are the variables x (7 per waypoint); constraint rows are
-// (interior waypoint, object) pairs, each the smallest clearance over the arm's capsules.
-struct Evaluation {
-  double smooth = 0;                                                            // Σ |q_{t+1} − q_t|²
-  FeatureVec phi;                                                               // Σ_t φ(q_t)
-  double reward = 0;                                                            // θ·φ
-  VectorXd reward_grad;                                                         // d(θ·φ)/dx
-  VectorXd clearance;                                                           // per row
-  Eigen::Matrix<double, Eigen::Dynamic, kDof, Eigen::RowMajor> clearance_grad;  // d clearance / d q_t
-  double violation_sum = 0;                                                     // Σ max(0, margin − clearance)
-  double max_violation = 0;
-};
-
-class Problem {
- public:
-  Problem(const JacoKinematics& kin, const Scene& scene, const Vector& theta, const PlannerOptions& o)
-      : kin_(kin), scene_(scene), theta_(theta), o_(o), interior_(o.waypoints - 2) {}
-
-  int num_vars() const { return interior_ * kDof; }
-  int num_rows() const { return interior_ * kNumObjects; }
-  const PlannerOptions& options() const { return o_; }
-
-  Config waypoint(const VectorXd& x, int t) const {
-    if (t == 0) return scene_.start;
-    if (t == o_.waypoints - 1) return scene_.goal;
-    return x.segment<kDof>((t - 1) * kDof);
-  }
-
-  void evaluate(const VectorXd& x, bool gradients, Evaluation& e) {
-    const int n = num_vars(), T = o_.waypoints;
-    e.smooth = 0;
-    for (int t = 0; t + 1 < T; ++t) e.smooth += (waypoint(x, t + 1) - waypoint(x, t)).squaredNorm();
-    e.phi.setZero();
-    e.clearance.resize(num_rows());
-    if (gradients) {
-      e.reward_grad.setZero(n);
-      e.clearance_grad.setZero(num_rows(), kDof);
-    }
-    e.violation_sum = e.max_violation = 0;
-    FeatureVec phi;
-    FeatureJacobian dphi;
-    for (int t = 0; t < T; ++t) {
-      const Config q = waypoint(x, t);
-      kin_.forward(q, data_);
-      const bool interior = t > 0 && t < T - 1;
-      waypoint_features(kin_, scene_, o_.features, data_, phi, gradients && interior ? &dphi : nullptr);
-      e.phi += phi;
-      if (!interior) continue;
-      if (gradients) e.reward_grad.segment<kDof>((t - 1) * kDof) = dphi.transpose() * theta_;
-      // Smallest clearance per object over the arm's capsules, with its gradient.
-      for (int obj = 0; obj < kNumObjects; ++obj) {
-        double best = std::numeric_limits<double>::infinity();
-        Vec3 best_link = Vec3::Zero(), best_object = Vec3::Zero();
-        int best_frame = 0;
-        for (const LinkCapsule& c : kin_.capsules()) {
-          const Eigen::Isometry3d& f = data_.frame[c.frame];
-          Vec3 on_link, on_object;
-          double d = arm::clearance(f * c.a, f * c.b, c.radius, scene_, static_cast<Object>(obj), &on_link, &on_object);
-          if (d < best) best = d, best_link = on_link, best_object = on_object, best_frame = c.frame;
-        }
-        const int row = (t - 1) * kNumObjects + obj;
-        e.clearance[row] = best;
-        double v = std::max(0.0, o_.margin - best);
-        e.violation_sum += v;
-        e.max_violation = std::max(e.max_violation, v);
-        if (gradients) {
-          Vec3 dir = best_link - best_object;
-          double len = dir.norm();
-          // Degenerate witness (core contact): push up out of the table, else away from the object.
-          if (len < 1e-12) dir = Vec3::UnitZ(), len = 1;
-          kin_.point_jacobian(data_, best_frame, best_link, jac_);
-          e.clearance_grad.row(row) = (dir / len).transpose() * jac_;
-        }
-      }
-    }
-    e.reward = theta_.dot(e.phi);
-  }
-
-  double merit(const Evaluation& e, double mu) const {
-    return o_.smoothness_weight * e.smooth - e.reward + mu * e.violation_sum;
-  }
-
- private:
-  const JacoKinematics& kin_;
-  const Scene& scene_;
-  const Vector& theta_;
-  const PlannerOptions& o_;
-  const int interior_;
-  KinematicsData data_;
-  PointJacobian jac_;
-};
 
 // Sequential convex optimisation (TrajOpt) with a second-order convex model and continuous
 // collision constraints. The arm moves between waypoints by linear interpolation in joint
@@ -388,134 +307,8 @@ class ScoModel {
   mutable std::vector<std::size_t> rows_pair_;  // row of each QP row of the last build
 };
 
-#if IRD_HAVE_IPOPT
-// The whole problem for Ipopt: min c_s S(x) − θ·φ(x) s.t. clearance rows ≥ margin, limits.
-class WholeProblem : public detail::CountingTnlp {
- public:
-  WholeProblem(Problem& p, const JacoKinematics& kin, const VectorXd& x0)
-      : p_(p), kin_(kin), x0_(x0), n_(p.num_vars()), m_(p.num_rows()) {}
-  VectorXd solution;
-  Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
-
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
-                    IndexStyleEnum& style) override {
-    n = n_, m = m_, nnz_jac = m_ * kDof, nnz_h = 0, style = C_STYLE;  // limited-memory Hessian
-    return true;
-  }
-  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
-                       Ipopt::Number* gu) override {
-    for (int i = 0; i < n_; ++i) xl[i] = kin_.limits().lower[i % kDof], xu[i] = kin_.limits().upper[i % kDof];
-    for (int r = 0; r < m_; ++r) gl[r] = p_.options().margin, gu[r] = 2e19;
-    return true;
-  }
-  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
-                          bool, Ipopt::Number*) override {
-    for (int i = 0; i < n_; ++i)
-      x[i] = std::clamp(x0_[i], kin_.limits().lower[i % kDof], kin_.limits().upper[i % kDof]);
-    return true;
-  }
-  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& f) override {
-    update(x, new_x);
-    f = p_.options().smoothness_weight * e_.smooth - e_.reward;
-    return true;
-  }
-  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number* g) override {
-    update(x, new_x);
-    const int interior = n_ / kDof;
-    const double cs = p_.options().smoothness_weight;
-    for (int a = 0; a < interior; ++a) {
-      Config q = x_.segment<kDof>(a * kDof);
-      Config prev = a == 0 ? p_.waypoint(x_, 0) : Config(x_.segment<kDof>((a - 1) * kDof));
-      Config next = a == interior - 1 ? p_.waypoint(x_, interior + 1) : Config(x_.segment<kDof>((a + 1) * kDof));
-      Config grad = cs * (2 * (q - prev) - 2 * (next - q)) - e_.reward_grad.segment<kDof>(a * kDof);
-      for (int j = 0; j < kDof; ++j) g[a * kDof + j] = grad[j];
-    }
-    return true;
-  }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Number* g) override {
-    update(x, new_x);
-    for (int r = 0; r < m_; ++r) g[r] = e_.clearance[r];
-    return true;
-  }
-  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Index, Ipopt::Index* row,
-                  Ipopt::Index* col, Ipopt::Number* v) override {
-    if (row) {
-      for (int r = 0, k = 0; r < m_; ++r)
-        for (int j = 0; j < kDof; ++j, ++k) row[k] = r, col[k] = (r / kNumObjects) * kDof + j;
-      return true;
-    }
-    update(x, new_x);
-    for (int r = 0, k = 0; r < m_; ++r)
-      for (int j = 0; j < kDof; ++j, ++k) v[k] = e_.clearance_grad(r, j);
-    return true;
-  }
-  void finalize_solution(Ipopt::SolverReturn s, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    status = s;
-    solution = Eigen::Map<const VectorXd>(x, n_);
-  }
-
- private:
-  // One evaluation (values and gradients) per new point, shared by all callbacks.
-  void update(const Ipopt::Number* x, bool new_x) {
-    if (!new_x && have_) return;
-    x_ = Eigen::Map<const VectorXd>(x, n_);
-    p_.evaluate(x_, true, e_);
-    have_ = true;
-  }
-  Problem& p_;
-  const JacoKinematics& kin_;
-  const VectorXd& x0_;
-  const int n_, m_;
-  VectorXd x_;
-  Evaluation e_;
-  bool have_ = false;
-};
-#endif
-
-struct Attempt {
-  VectorXd x;
-  Evaluation eval;           // features and smoothness at the waypoints
-  double max_violation = 0;  // of the swept constraints (ScoModel), for either method
-  int worst_row = -1;
-  // The dense check (kDenseSubsteps), run where the swept constraints hold.
-  SweepMinimum dense{-std::numeric_limits<double>::infinity(), 0, 0, 0};
-  double clearance = -std::numeric_limits<double>::infinity();
-  int iterations = 0;
-  bool converged = false;
-};
-
-#if IRD_HAVE_IPOPT
-// Ipopt on the whole problem from one initial trajectory.
-Attempt optimise_nlp(Problem& p, const JacoKinematics& kin, const VectorXd& x0) {
-  const PlannerOptions& o = p.options();
-  Ipopt::SmartPtr<WholeProblem> nlp = new WholeProblem(p, kin, x0);
-  {
-    std::lock_guard<std::mutex> lock(detail::ipopt_mutex());
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = detail::quiet_ipopt();
-    // Measured (docs/arm.md, "Planner"): L-BFGS with the adaptive barrier beat both the monotone
-    // barrier and an exact smoothness-only Hessian, which stalled.
-    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-    app->Options()->SetStringValue("mu_strategy", "adaptive");
-    app->Options()->SetNumericValue("tol", o.solver_tolerance);
-    app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance * 0.1);
-    app->Options()->SetIntegerValue("max_iter", 50 * o.max_convexify_iterations);
-    app->Initialize();
-    app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-  }
-  Attempt a;
-  a.x = nlp->solution.size() == x0.size() ? nlp->solution : x0;
-  a.iterations = nlp->iterations;
-  a.converged = nlp->status == Ipopt::SUCCESS || nlp->status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
-  p.evaluate(a.x, false, a.eval);
-  return a;
-}
-#else
+#if !IRD_HAVE_IPOPT
 // Built without Ipopt: PlannerOptions::IsValid rejects kNlp and kIpopt, so no plan gets here.
-Attempt optimise_nlp(Problem&, const JacoKinematics&, const VectorXd&) {
-  throw std::logic_error("arm planner: method nlp needs Ipopt (IRD_WITH_IPOPT)");
-}
 BlockQpSummary solve_block_qp_ipopt(const BlockQp&, Vector&, double, Vector*) {
   throw std::logic_error("arm planner: qp_solver kIpopt needs Ipopt (IRD_WITH_IPOPT)");
 }

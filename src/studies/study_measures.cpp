@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "ird/evaluation/evaluation.hpp"
+#include "ird/io/csv.hpp"
 #include "ird/io/formats.hpp"
 
 namespace ird {
@@ -217,16 +218,6 @@ SubmissionScore score_submission(const ScoringSetup& setup, const Vector& truth,
 }
 
 // --- export ------------------------------------------------------------------------------------
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string iso_time(std::int64_t ms) {
   if (ms < 0) return "";
   const std::time_t secs = static_cast<std::time_t>(ms / 1000);
@@ -256,10 +247,7 @@ std::string export_csv(const std::vector<ExportRow>& rows, const std::vector<std
   head.insert(head.end(), {"regret_state", "regret_nominal", "regret_augmented", "regret_risk_averse", "sampler_status",
                            "q1", "q2", "q3", "q4", "q5", "q6", "proxies", "comment"});
   std::string out;
-  auto line = [&out](const std::vector<std::string>& cells) {
-    for (std::size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + csv_field(cells[i]);
-    out += "\r\n";
-  };
+  auto line = [&out](const std::vector<std::string>& cells) { out += csv_line(cells); };
   line(head);
 
   // 2. One line per participant × condition.

@@ -14,9 +14,11 @@
 #include "ird/core/parallel.hpp"
 #include "ird/core/progress.hpp"
 #include "ird/evaluation/evaluation.hpp"
+#include "ird/io/csv.hpp"
 #include "ird/io/formats.hpp"
 #include "ird/io/output_files.hpp"
 #include "ird/io/settings_json.hpp"
+#include "ird/io/text_file.hpp"
 #include "ird/studies/experiment.hpp"
 
 namespace fs = std::filesystem;
@@ -35,66 +37,6 @@ struct Variant {
 
 // Cells whose files are all on disk.
 bool cell_done(const fs::path& dir, const std::string& id) { return fs::exists(dir / "cells" / (id + ".json")); }
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string() + ": cannot read");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// RFC 4180 records of a CSV written by export_csv (CRLF line ends, quoted fields).
-std::vector<std::vector<std::string>> parse_csv(const std::string& text, const std::string& where) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
-  std::string field;
-  bool quoted = false, any = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char ch = text[i];
-    if (quoted) {
-      if (ch == '"' && i + 1 < text.size() && text[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (ch == '"') {
-        quoted = false;
-      } else {
-        field += ch;
-      }
-      continue;
-    }
-    if (ch == '"') {
-      quoted = true;
-      any = true;
-    } else if (ch == ',') {
-      row.push_back(field);
-      field.clear();
-      any = true;
-    } else if (ch == '\r' || ch == '\n') {
-      if (ch == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-      row.push_back(field);
-      rows.push_back(row);
-      row.clear();
-      field.clear();
-      any = false;
-    } else {
-      field += ch;
-      any = true;
-    }
-  }
-  if (quoted) throw InputError(where + ": unterminated quoted field");
-  if (any) {
-    row.push_back(field);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-std::string csv_line(const std::vector<std::string>& cells) {
-  std::string out;
-  for (std::size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + csv_field(cells[i]);
-  return out + "\r\n";
-}
 
 std::string factor_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 
@@ -507,7 +449,7 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
       for (const StudyCell& cell : summary.cells) {
         if (cell.model != m) continue;
         const fs::path file = dir / "cells" / (cell.id + "-" + joint_normaliser_name(n) + ".csv");
-        parts.push_back({&cell, parse_csv(read_text(file), file.string())});
+        parts.push_back({&cell, parse_csv(read_text_file(file.string(), "a cell's CSV"), file.string())});
         for (const auto& e : cell.training_summary.at("environments"))
           if (!std::count(env_union.begin(), env_union.end(), e.get<std::string>()))
             env_union.push_back(e.get<std::string>());

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "ird/io/csv.hpp"
 #include "ird/io/world_file.hpp"
 
 namespace ird {

@@ -160,8 +160,6 @@ std::string export_csv(const std::vector<ExportRow>& rows, const std::vector<std
 /// The same rows as JSON objects (maps nested instead of flattened; null: not available).
 json export_row_json(const ExportRow& row);
 
-/// One CSV field, quoted when needed.
-std::string csv_field(const std::string& s);
 /// "2024-05-01T12:00:00.123Z" (UTC) of a time in ms since the epoch; "" for a negative time.
 std::string iso_time(std::int64_t ms);
 
