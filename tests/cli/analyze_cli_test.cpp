@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "analysis/export_fixture.hpp"
+#include "cli_fixture.hpp"
 #include "ird/analysis/study_export.hpp"
 #include "ird/core/common.hpp"
 
@@ -24,49 +25,21 @@ using ird::analysis::testing::csv;
 using ird::analysis::testing::participant;
 using ird::analysis::testing::Row;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using namespace ird::testing;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-class Analyze : public ::testing::Test {
+class Analyze : public CliFixture {
  protected:
+  Analyze() : CliFixture("ird-analyze") {}
   void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::temp_directory_path() / ("ird-analyze-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliFixture::SetUp();
     for (int i = 0; i < 6; ++i) {
       auto p = participant("p" + std::to_string(i), 100 + 13 * i, 220 + 31 * (i % 3), 0.1 + 0.01 * i, 0.4 - 0.02 * i,
                            0.3 + 0.015 * (i % 2), {{"num_envs", i % 2 ? "3" : "5"}});
       rows_.insert(rows_.end(), p.begin(), p.end());
     }
   }
-  void TearDown() override {
-    std::error_code ec;
-    if (!HasFailure()) fs::remove_all(dir_, ec);
-  }
-  void write(const std::string& name, const std::string& text) {
-    std::ofstream out(dir_ / name, std::ios::binary);
-    out << text;
-  }
-  Result run(const std::string& args) const {
-    const std::string cmd = "cd '" + dir_.string() + "' && timeout -k 10 300 '" + std::string(IRD_CLI) + "' analyze " +
-                            args + " >stdout.txt 2>stderr.txt";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-    r.out = slurp(dir_ / "stdout.txt");
-    r.err = slurp(dir_ / "stderr.txt");
-    return r;
-  }
+  /// `ird analyze <args>`.
+  Result run(const std::string& args) const { return CliFixture::run("analyze " + args); }
   // Bad input: exit 2, every expected phrase on stderr, and the output folder left as it was.
   void expect_rejected(const std::string& export_text, const std::vector<std::string>& expected) {
     write("bad.csv", export_text);
@@ -85,7 +58,6 @@ class Analyze : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
-  fs::path dir_;
   std::vector<Row> rows_;
   std::vector<std::string> before_;
 };

@@ -10,47 +10,22 @@
 #include <sstream>
 #include <string>
 
+#include "cli_fixture.hpp"
 #include "ird/config.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using namespace ird::testing;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class Installed : public ::testing::Test {
+class Installed : public CliFixture {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("ird-data-dir-" + std::to_string(::getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    ASSERT_TRUE(fs::create_directories(dir_));
-  }
-  void TearDown() override {
-    std::error_code ec;
-    if (!HasFailure()) fs::remove_all(dir_, ec);
-  }
+  Installed() : CliFixture("ird-data-dir") {}
   /// Runs `ird <args>` in the test directory with `env` ("" or "IRD_DATA_DIR=..."), never with
   /// the caller's IRD_DATA_DIR.
   Result run(const std::string& env, const std::string& args) const {
-    const std::string cmd = "cd '" + dir_.string() + "' && env -u IRD_DATA_DIR " + env + " timeout -k 10 300 '" +
-                            std::string(IRD_CLI) + "' " + args + " >stdout.txt 2>stderr.txt";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-    r.out = slurp(dir_ / "stdout.txt");
-    r.err = slurp(dir_ / "stderr.txt");
-    return r;
+    return CliFixture::run(args, "-u IRD_DATA_DIR " + env);
   }
   /// The folder `ird --version` reports as its bundled data ("" when the line is missing).
   static std::string reported_data_dir(const std::string& out) {
@@ -60,7 +35,6 @@ class Installed : public ::testing::Test {
     const auto end = out.find('\n', at + key.size());
     return out.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
   }
-  fs::path dir_;
 };
 
 TEST_F(Installed, VersionNamesTheVersionIpoptAndTheDataFoundBesideTheBinary) {

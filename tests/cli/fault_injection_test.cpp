@@ -89,7 +89,7 @@ std::vector<Command> commands() {
        false,
        {}},
       {"infer",
-       {text("infer --chains 1 --warmup 8 --samples 8 --thin 1"), in("-w", "world.json"), in("-p", "proxies.json"),
+       {text("infer --chains 1 --warmup 8 --samples 8 --thin 1"), in("-w", "world.json"), in("-d", "proxies.json"),
         in("-t", "tables.json"), in("--prior", "prior.json"), out("-o", "out.json"), out("--plot", "plot.svg")},
        false,
        {}},
@@ -148,7 +148,7 @@ class FaultInjection : public ::testing::TestWithParam<Command> {
       EXPECT_EQ(run(dir, "tables -w world.json -m 20 -o tables.json").code, 0);
       EXPECT_EQ(
           run(dir,
-              "infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json")
+              "infer -w world.json -d proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json")
               .code,
           0);
       EXPECT_EQ(run(dir, "study --quiet --config mystudy.json --out-dir made-study").code, 0);
@@ -347,12 +347,12 @@ TEST(FailedCommands, LeaveEveryOutputAsItWas) {
   };
   ASSERT_EQ(ird("tables -w world.json -m 20 -o tables.json"), 0);
   spit(dir / "plot.svg", "old plot\n");
-  EXPECT_EQ(ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o outdir --plot "
+  EXPECT_EQ(ird("infer -w world.json -d proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o outdir --plot "
                 "plot.svg"),
             2);
   EXPECT_EQ(slurp(dir / "plot.svg"), "old plot\n");
   EXPECT_EQ(
-      ird("infer -w world.json -p proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json"), 0);
+      ird("infer -w world.json -d proxies.json -t tables.json --chains 1 --warmup 8 --samples 8 -o posterior.json"), 0);
   EXPECT_EQ(
       ird("evaluate -w world.json --truth weights.json --posterior posterior.json -n 2 -o /dev/full --plot plot.svg"),
       3);

@@ -9,34 +9,17 @@
 #include <sstream>
 #include <string>
 
+#include "cli_fixture.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using namespace ird::testing;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class StudyCli : public ::testing::Test {
+class StudyCli : public CliFixture {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("ird-study-cli-" + std::to_string(::getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    if (!HasFailure()) fs::remove_all(dir_, ec);
-  }
+  StudyCli() : CliFixture("ird-study-cli") {}
   // A small study; `fields` is spliced into the JSON object.
   void write_study(const std::string& name, const std::string& fields) {
     std::ofstream(dir_ / name) << R"({"format": "ird.study", "training": ")" << IRD_DATA_DIR
@@ -46,35 +29,20 @@ class StudyCli : public ::testing::Test {
       "sampler": {"chains": 2, "warmup": 100, "samples": 100, "thin": 1}, )"
                                << fields << "}";
   }
-  Result run(const std::string& args) const {
-    const std::string cmd = "cd '" + dir_.string() + "' && timeout -k 10 300 '" + std::string(IRD_CLI) + "' " + args +
-                            " >stdout.txt 2>stderr.txt";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-    r.out = slurp(dir_ / "stdout.txt");
-    r.err = slurp(dir_ / "stderr.txt");
-    return r;
-  }
-  void expect_input_error(const std::string& fields, const std::vector<std::string>& expected) {
+  void expect_study_error(const std::string& fields, const std::vector<std::string>& expected) {
     SCOPED_TRACE(fields);
     write_study("bad.json", fields);
-    Result r = run("study --config bad.json --out-dir out");
-    EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
-    for (const auto& e : expected)
-      EXPECT_NE(r.err.find(e), std::string::npos) << "expected \"" << e << "\" in " << r.err;
+    expect_input_error("study --config bad.json --out-dir out", expected);
   }
-  fs::path dir_;
 };
 
 TEST_F(StudyCli, BadStudyFilesExitTwoNamingTheField) {
-  expect_input_error(R"("kind": "sweep")", {"bad.json: kind", "main, environments, features, factorial"});
-  expect_input_error(R"("kind": "features", "features_per_environment": [2, 6])",
+  expect_study_error(R"("kind": "sweep")", {"bad.json: kind", "main, environments, features, factorial"});
+  expect_study_error(R"("kind": "features", "features_per_environment": [2, 6])",
                      {"bad.json: features_per_environment[1]", "5 features"});
-  expect_input_error(R"("kind": "environments", "environments": [3, 31])", {"bad.json: environments[1]"});
-  expect_input_error(R"("kind": "main", "slider": {"patience": 0})", {"bad.json: slider.patience"});
-  expect_input_error(R"("kind": "main", "joint_normalisers": ["both"])", {"bad.json: joint_normalisers[0]"});
+  expect_study_error(R"("kind": "environments", "environments": [3, 31])", {"bad.json: environments[1]"});
+  expect_study_error(R"("kind": "main", "slider": {"patience": 0})", {"bad.json: slider.patience"});
+  expect_study_error(R"("kind": "main", "joint_normalisers": ["both"])", {"bad.json: joint_normalisers[0]"});
   Result r = run("study --config missing.json --out-dir out");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
