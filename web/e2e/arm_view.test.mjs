@@ -74,6 +74,23 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
   await withStudio('arm_view', { args: ['--project', projectFile('arm')] }, async ({ studio, page, out }) => {
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
+    // Every WebGL context the page makes, counted (all views share one renderer; a context per
+    // view cost its creation and a shader compile each, seconds in a software renderer).
+    await page.addInitScript(() => {
+      window.__webglContexts = 0;
+      for (const proto of [HTMLCanvasElement.prototype, globalThis.OffscreenCanvas?.prototype].filter(Boolean)) {
+        const get = proto.getContext;
+        proto.getContext = function (kind, ...rest) {
+          const ctx = get.call(this, kind, ...rest);
+          if (ctx && /^(webgl|webgl2|experimental-webgl)$/.test(kind) && !this.__counted) {
+            this.__counted = true;
+            window.__webglContexts += 1;
+          }
+          return ctx;
+        };
+      }
+    });
+    const webglContexts = () => page.evaluate(() => window.__webglContexts);
     await page.goto(studio.url);
     await page.waitForSelector('body[data-ready=true]', { timeout: TIMEOUT });
     await page.selectOption('#project', 'arm');
@@ -89,6 +106,17 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     recordTiming(out, 'arm first canvas drawn after Start designing', Date.now() - openStart);
     const canvas = panel.locator('canvas');
     assert.equal(await canvas.count(), 1, 'one canvas in the panel');
+    const views = await page.locator('.arm-view').count();
+    assert.ok(views >= 6, `the arm project has ${views} views (3 panels, 3 joint views)`);
+    assert.equal(await webglContexts(), 1, 'one WebGL context for every view');
+    // The joint mode's views, hidden so far, are drawn once shown (and not blank).
+    assert.equal(await page.locator('#joint [data-rendered="true"]').count(), 0, 'hidden views are not drawn');
+    await page.getByRole('radio', { name: /^Joint:/ }).check();
+    const jointViews = page.locator('#joint .view');
+    await page.waitForFunction((n) => document.querySelectorAll('#joint [data-rendered="true"]').length === n,
+      await jointViews.count(), { timeout: TIMEOUT });
+    assertNotBlank(await jointViews.last().locator('canvas').evaluate(measure, { dataUrl: null }), 'a joint view');
+    await page.getByRole('radio', { name: /^Independent: one proxy/ }).check();
     assertNotBlank(await canvas.evaluate(measure, { dataUrl: null }), `${env}: scene before a run (canvas)`);
 
     // 2. Run: the planned trajectory is drawn (arm at waypoint 1, end-effector path).
@@ -145,6 +173,8 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     await page.waitForSelector('#posterior .marginal svg.histogram');
     await page.locator('#previews [data-rendered="true"]').first().waitFor({ timeout: TIMEOUT });
     recordTiming(out, 'arm Combine click to histograms and previews', Date.now() - combineStart);
+    assert.ok(await page.locator('#previews .arm-view').count() >= 1, 'preview views');
+    assert.equal(await webglContexts(), 1, 'the previews draw with the same WebGL context');
     assert.deepEqual(errors, [], 'no page errors');
   });
 });

@@ -9,6 +9,7 @@ import { createSliderSet } from '../common/sliders.js';
 import { createCombine } from './combine.js';
 import { createDesignPanels } from './panels.js';
 import { createTransfer } from './transfer.js';
+import { preloadView } from '../views/index.js';
 
 const remembered = (project) => `ird.studio.session.${project}`;
 
@@ -202,6 +203,11 @@ async function boot() {
     }
   }
   document.body.dataset.ready = 'true';
+  // The 3-D view's module (three.js, ~140 kB compressed) when an arm project is listed, once the
+  // page is idle: opening that project then draws at once instead of fetching and parsing it.
+  const kinds = new Set(projects.map((p) => p.kind));
+  const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 200));
+  for (const kind of kinds) idle(() => preloadView(kind));
 }
 
 boot();

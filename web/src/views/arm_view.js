@@ -8,6 +8,11 @@
 // Camera: drag to rotate, wheel to zoom, right-drag (or shift-drag) to pan (OrbitControls).
 // The container gets data-rendered="true" once a frame has been drawn, and data-shown-plans="N"
 // (the plans of the last show() drawn so far), which browser tests wait on.
+// Every view of the page draws with one WebGL renderer (one context, its shader programs
+// compiled once) and copies each frame into its own 2-D canvas: a WebGL context per view cost
+// its creation and a compile of every program each (seconds for the six views of the arm
+// project in a software renderer), and a page may hold at most 16 contexts. A view that is
+// hidden (zero size, e.g. the other design mode's) is drawn when it is shown.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
@@ -116,6 +121,21 @@ function placeCapsule(group, a, b) {
   sb.position.copy(b);
 }
 
+// The page's one renderer, made on first use and kept for the page's life (a new session's
+// views reuse its compiled programs). Its canvas is never in the document: an OffscreenCanvas
+// whose frames are handed to a view's canvas as an ImageBitmap (no copy through the CPU), or,
+// where there is no OffscreenCanvas, a detached canvas copied with drawImage.
+let sharedRenderer = null;
+function pageRenderer() {
+  if (!sharedRenderer) {
+    const canvas = typeof OffscreenCanvas === 'function' ? new OffscreenCanvas(1, 1) : undefined;
+    sharedRenderer = new THREE.WebGLRenderer({ antialias: true, canvas });
+    sharedRenderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    sharedRenderer.setClearColor(0xf4f5f7, 1);
+  }
+  return sharedRenderer;
+}
+
 /**
  * Draws the arm scene `layout` into `container` (emptied first). Returns {show(plans),
  * dispose(), setWaypoint(i), element}: `show` replaces the arms and paths by `plans`
@@ -131,10 +151,10 @@ export function createArmView(container, layout) {
   const root = el('div', { class: 'arm-view' }, canvasBox);
   container.appendChild(root);
 
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-  renderer.setClearColor(0xf4f5f7, 1);
-  const canvas = renderer.domElement;
+  const renderer = pageRenderer();
+  const canvas = el('canvas', { class: 'arm-view-canvas' });
+  const offscreen = typeof renderer.domElement.transferToImageBitmap === 'function';
+  const context2d = canvas.getContext(offscreen ? 'bitmaprenderer' : '2d');
   canvas.style.display = 'block';
   canvas.style.width = '100%';
   canvas.style.height = '100%';
@@ -327,8 +347,14 @@ export function createArmView(container, layout) {
   let rafId = 0;
   function draw() {
     frameRequested = false;
-    if (disposed) return;
+    if (disposed || canvas.width === 0 || canvasBox.clientWidth === 0) return; // hidden: drawn when shown
+    // The shared renderer at this view's size, then its frame handed to this view's canvas (in
+    // the same task, so the drawing buffer is still there).
+    const size = renderer.getSize(new THREE.Vector2());
+    if (size.x !== drawSize.w || size.y !== drawSize.h) renderer.setSize(drawSize.w, drawSize.h, false);
     renderer.render(scene, camera);
+    if (offscreen) context2d.transferFromImageBitmap(renderer.domElement.transferToImageBitmap());
+    else context2d.drawImage(renderer.domElement, 0, 0, canvas.width, canvas.height);
     container.dataset.rendered = 'true';
     container.dataset.shownPlans = String(shownPlans);
   }
@@ -338,11 +364,17 @@ export function createArmView(container, layout) {
     rafId = requestAnimationFrame(draw);
   }
 
-  // Sizing: the canvas follows its box.
+  // Sizing: the canvas follows its box (CSS pixels × the renderer's pixel ratio).
+  const drawSize = { w: 1, h: 1 };
   function resize() {
-    const w = Math.max(1, canvasBox.clientWidth);
+    if (canvasBox.clientWidth === 0) return; // hidden
+    const w = canvasBox.clientWidth;
     const h = Math.max(1, canvasBox.clientHeight || Math.round(w * 0.75));
-    renderer.setSize(w, h, false);
+    drawSize.w = w;
+    drawSize.h = h;
+    const ratio = renderer.getPixelRatio();
+    canvas.width = Math.floor(w * ratio);
+    canvas.height = Math.floor(h * ratio);
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
     requestDraw();
@@ -472,8 +504,6 @@ export function createArmView(container, layout) {
       clearPlans();
       geometries.dispose();
       for (const d of disposables) d.dispose();
-      renderer.dispose();
-      renderer.forceContextLoss();
       container.replaceChildren();
       delete container.dataset.rendered;
       delete container.dataset.shownPlans;

@@ -14,13 +14,25 @@ export function layoutKind(layout) {
   throw new Error('view: the layout is neither a grid (rows) nor an arm scene (table, vase, person)');
 }
 
+// The arm module (and three.js), fetched and evaluated once.
+let armModule = null;
+const loadArm = () => (armModule ??= import('./arm_view.js'));
+
+/**
+ * Fetches the view module of `kind` ahead of its first use (the page calls it when idle if a
+ * project of that kind is listed), so opening such a project does not wait for three.js.
+ */
+export function preloadView(kind) {
+  if (kind === 'arm') loadArm().catch(() => {}); // a failure is shown when a view is made
+}
+
 // The arm view behind a synchronous face: plans given before the module loads are shown once it
 // has. `ready` resolves when the real view exists (tests and screenshots wait on it).
 function createLazyArmView(container, layout, options) {
   let view = null;
   let pending = null;
   let disposed = false;
-  const ready = import('./arm_view.js')
+  const ready = loadArm()
     .then((module) => {
       if (disposed) return;
       const factory = module.createArmView ?? module.createView ?? module.default;
