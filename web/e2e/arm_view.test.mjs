@@ -78,6 +78,14 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     // view cost its creation and a shader compile each, seconds in a software renderer).
     await page.addInitScript(() => {
       window.__webglContexts = 0;
+      window.__programsLinked = 0;
+      for (const gl of [globalThis.WebGLRenderingContext, globalThis.WebGL2RenderingContext].filter(Boolean)) {
+        const link = gl.prototype.linkProgram;
+        gl.prototype.linkProgram = function (...args) {
+          window.__programsLinked += 1;
+          return link.apply(this, args);
+        };
+      }
       for (const proto of [HTMLCanvasElement.prototype, globalThis.OffscreenCanvas?.prototype].filter(Boolean)) {
         const get = proto.getContext;
         proto.getContext = function (kind, ...rest) {
@@ -91,8 +99,13 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
       }
     });
     const webglContexts = () => page.evaluate(() => window.__webglContexts);
+    const programsLinked = () => page.evaluate(() => window.__programsLinked);
     await page.goto(studio.url);
     await page.waitForSelector('body[data-ready=true]', { timeout: TIMEOUT });
+    // The page has an arm project: once idle it loads the 3-D view and compiles its shaders.
+    await page.waitForSelector('html[data-views-preloaded=arm]', { timeout: TIMEOUT });
+    const warmed = await programsLinked();
+    assert.ok(warmed >= 4, `the warm-up compiled ${warmed} shader programs`);
     await page.selectOption('#project', 'arm');
     const openStart = Date.now();
     await page.click('#start');
@@ -175,6 +188,8 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     recordTiming(out, 'arm Combine click to histograms and previews', Date.now() - combineStart);
     assert.ok(await page.locator('#previews .arm-view').count() >= 1, 'preview views');
     assert.equal(await webglContexts(), 1, 'the previews draw with the same WebGL context');
+    // Every program the views used was compiled by the warm-up, none after a click.
+    assert.equal(await programsLinked(), warmed, 'no shader program compiled after the warm-up');
     assert.deepEqual(errors, [], 'no page errors');
   });
 });

@@ -121,6 +121,22 @@ function placeCapsule(group, a, b) {
   sb.position.copy(b);
 }
 
+// What every view's scene is made of (also the warm-up's, below: a shader program is compiled per
+// kind of material and light set, so both must build them alike).
+function addLights(scene) {
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8f99, 1.6));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+  sun.position.set(-1.5, -2, 3);
+  scene.add(sun);
+}
+const surfaceMaterial = (colour, opacity = 1) => new THREE.MeshStandardMaterial({
+  color: colour, roughness: 0.7, metalness: 0.05, transparent: opacity < 1, opacity, depthWrite: opacity >= 1,
+});
+const pathMaterial = (style) => (style.dash
+  ? new THREE.LineDashedMaterial({ color: style.colour, dashSize: 0.03, gapSize: 0.02 })
+  : new THREE.LineBasicMaterial({ color: style.colour }));
+const floorGrid = () => new THREE.GridHelper(4, 40, 0x9aa1ad, 0xd3d7de);
+
 // The page's one renderer, made on first use and kept for the page's life (a new session's
 // views reuse its compiled programs). Its canvas is never in the document: an OffscreenCanvas
 // whose frames are handed to a view's canvas as an ImageBitmap (no copy through the CPU), or,
@@ -135,6 +151,36 @@ function pageRenderer() {
   }
   return sharedRenderer;
 }
+
+/**
+ * Makes the page's renderer and compiles the shader program of every kind of material a view
+ * draws (opaque and translucent surfaces, solid and dashed paths, the floor grid) under the
+ * views' lights, and renders once so the work is done now (the page calls it when idle,
+ * before any view exists). Resolves when done.
+ */
+export async function warmUp() {
+  if (warmUpKept) return;
+  const renderer = pageRenderer();
+  const scene = new THREE.Scene();
+  addLights(scene);
+  const sphere = new THREE.SphereGeometry(0.1, 8, 6);
+  const line = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3(0, 0, 1)]);
+  const grid = floorGrid();
+  const materials = [surfaceMaterial(0x888888), surfaceMaterial(0x888888, 0.5),
+    pathMaterial({ colour: 0x888888, dash: false }), pathMaterial({ colour: 0x888888, dash: true })];
+  scene.add(new THREE.Mesh(sphere, materials[0]), new THREE.Mesh(sphere, materials[1]),
+    new THREE.Line(line, materials[2]), new THREE.Line(line, materials[3]).computeLineDistances(), grid);
+  const camera = new THREE.PerspectiveCamera(40, 1, 0.02, 50);
+  camera.position.set(0, -2, 1);
+  camera.lookAt(0, 0, 0);
+  if (renderer.compileAsync) await renderer.compileAsync(scene, camera);
+  renderer.setSize(1, 1, false);
+  renderer.render(scene, camera);
+  if (typeof renderer.domElement.transferToImageBitmap === 'function') renderer.domElement.transferToImageBitmap().close();
+  // The materials are kept: three.js frees a program once no material uses it.
+  warmUpKept = { scene, materials };
+}
+let warmUpKept = null;
 
 /**
  * Draws the arm scene `layout` into `container` (emptied first). Returns {show(plans),
@@ -168,18 +214,12 @@ export function createArmView(container, layout) {
   camera.up.set(0, 0, 1);
   const target = new THREE.Vector3(0.4, 0, 0.2);
   const home = new THREE.Vector3(-0.8, -1.6, 1.3);
-  scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8f99, 1.6));
-  const sun = new THREE.DirectionalLight(0xffffff, 1.8);
-  sun.position.set(-1.5, -2, 3);
-  scene.add(sun);
+  addLights(scene);
 
   const disposables = [];
   const geometries = geometryCache();
   const material = (colour, opacity = 1) => {
-    const m = new THREE.MeshStandardMaterial({
-      color: colour, roughness: 0.7, metalness: 0.05, transparent: opacity < 1, opacity,
-      depthWrite: opacity >= 1,
-    });
+    const m = surfaceMaterial(colour, opacity);
     disposables.push(m);
     return m;
   };
@@ -233,7 +273,7 @@ export function createArmView(container, layout) {
   }
   camera.position.copy(home);
   camera.lookAt(target);
-  const grid = new THREE.GridHelper(4, 40, 0x9aa1ad, 0xd3d7de);
+  const grid = floorGrid();
   grid.rotation.x = Math.PI / 2;
   grid.position.set(0.4, 0, floorZ - 1e-3);
   world.add(grid);
@@ -301,9 +341,7 @@ export function createArmView(container, layout) {
   function addPath(points, style) {
     if (points.length < 2) return;
     const g = new THREE.BufferGeometry().setFromPoints(points);
-    const m = style.dash
-      ? new THREE.LineDashedMaterial({ color: style.colour, dashSize: 0.03, gapSize: 0.02 })
-      : new THREE.LineBasicMaterial({ color: style.colour });
+    const m = pathMaterial(style);
     planResources.push(g, m);
     const line = new THREE.Line(g, m);
     if (style.dash) line.computeLineDistances();

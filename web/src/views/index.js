@@ -19,11 +19,17 @@ let armModule = null;
 const loadArm = () => (armModule ??= import('./arm_view.js'));
 
 /**
- * Fetches the view module of `kind` ahead of its first use (the page calls it when idle if a
- * project of that kind is listed), so opening such a project does not wait for three.js.
+ * Fetches the view module of `kind` ahead of its first use and compiles its shaders (the page
+ * calls it when idle if a project of that kind is listed), so opening such a project waits for
+ * neither. Resolves when done; then <html> has data-views-preloaded="KIND" (tests wait on it).
  */
 export function preloadView(kind) {
-  if (kind === 'arm') loadArm().catch(() => {}); // a failure is shown when a view is made
+  if (kind !== 'arm') return Promise.resolve();
+  // The module, then its shader programs compiled (warmUp); a failure is shown when a view is made.
+  return loadArm()
+    .then((module) => module.warmUp?.())
+    .then(() => { document.documentElement.dataset.viewsPreloaded = kind; })
+    .catch(() => {});
 }
 
 // The arm view behind a synchronous face: plans given before the module loads are shown once it
