@@ -1,9 +1,25 @@
 // The designer's routes: each parses its request, calls the DesignerService and replies.
+#include <charconv>
+
 #include "http.hpp"
 #include "ird/io/formats.hpp"
 #include "ird/studio/designer.hpp"
 
 namespace ird::studio {
+
+namespace {
+// The query parameter `wait` of GET /api/jobs/{id}: seconds from 0 to 5 (a waiting request holds
+// one of the server's workers, so the wait is short; a client asks again).
+double job_wait_seconds(const std::string& text) {
+  double x = 0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, x);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end || !(x >= 0 && x <= 5))
+    throw InputError("query parameter wait: expected a number of seconds from 0 to 5, got \"" + text.substr(0, 200) +
+                     "\"");
+  return x;
+}
+}  // namespace
 
 void add_designer_routes(httplib::Server& http, Studio& studio) {
   DesignerService& d = studio.designer();
@@ -67,8 +83,11 @@ void add_designer_routes(httplib::Server& http, Studio& studio) {
     send_json(res, {{"job", d.combine(id, mode)}}, 202);
   });
 
+  // A job's state; ?wait=S (seconds, 0 to 5) answers once the job is done or failed, or after S.
   http.Get(R"(/api/jobs/([^/]+))", [&studio](Req req, Res res) {
-    auto status = studio.jobs().status_text(req.matches[1]);
+    double wait = 0;
+    if (req.has_param("wait")) wait = job_wait_seconds(req.get_param_value("wait"));
+    auto status = studio.jobs().status_text(req.matches[1], wait);
     if (!status) throw HttpError(404, "job: no job \"" + std::string(req.matches[1]).substr(0, 200) + "\"");
     send_json_text(res, std::move(*status));
   });

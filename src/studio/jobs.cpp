@@ -33,6 +33,7 @@ void Jobs::shutdown() {
     queue_.clear();
   }
   cv_.notify_all();
+  finished_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
 }
 
@@ -66,6 +67,19 @@ std::optional<std::string> Jobs::status_text(const std::string& id) const {
   if (job.state == "done") return R"({"state":"done","result":)" + job.result + "}";
   if (job.state == "failed") return json{{"state", "failed"}, {"error", job.error}}.dump();
   return json{{"state", job.state}, {"progress", job.progress.fraction()}, {"stage", job.progress.stage()}}.dump();
+}
+
+std::optional<std::string> Jobs::status_text(const std::string& id, double wait_seconds) const {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    auto it = jobs_.find(id);
+    if (it != jobs_.end() && wait_seconds > 0) {
+      const std::shared_ptr<Job> job = it->second;
+      finished_cv_.wait_for(lock, std::chrono::duration<double>(wait_seconds),
+                            [&] { return stopping_ || job->state == "done" || job->state == "failed"; });
+    }
+  }
+  return status_text(id);
 }
 
 json Jobs::status(const std::string& id) const {
@@ -116,7 +130,7 @@ void Jobs::loop() {
     } catch (const std::exception&) {
       error = "internal error";
     }
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_lock<std::mutex> lock(mutex_);
     job->work = nullptr;
     if (error.empty()) {
       job->state = "done";
@@ -129,6 +143,8 @@ void Jobs::loop() {
     result_bytes_ += job->result.size();
     finished_.push_back(job);
     forget_old();
+    lock.unlock();
+    finished_cv_.notify_all();
   }
 }
 

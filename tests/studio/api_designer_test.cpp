@@ -344,9 +344,22 @@ TEST(StudioCombine, JobExportImport) {
   expect_error(post(c, "/api/sessions/" + id + "/combine", json{{"method", "independent"}}), 400, "mode");
   expect_error(post(c, "/api/sessions/nope/combine", json{{"mode", "independent"}}), 404);
   expect_error(get(c, "/api/jobs/nope"), 404, "job");
+  expect_error(get(c, "/api/jobs/nope?wait=1"), 404, "job");
 
   Reply started = post(c, "/api/sessions/" + id + "/combine", json{{"mode", "independent"}});
   ASSERT_EQ(started.status, 202) << started.raw;
+  const std::string job = started.body["job"];
+  // ?wait: seconds from 0 to 5, else a 400 naming it.
+  for (const char* bad : {"abc", "-1", "5.5", "nan", "", "1s"})
+    expect_error(get(c, "/api/jobs/" + job + "?wait=" + bad), 400, "query parameter wait");
+  // Long-polling the job: each reply is its state (done at the latest when the wait ends).
+  json polled = json::object();
+  for (int i = 0; i < 60 && polled.value("state", "") != "done"; ++i) {
+    Reply r = get(c, "/api/jobs/" + job + "?wait=5");
+    ASSERT_EQ(r.status, 200) << r.raw;
+    polled = r.body;
+  }
+  EXPECT_EQ(polled["state"], "done");
   json done = wait_job(c, started.body["job"]);
   ASSERT_EQ(done["state"], "done") << done.dump();
   const json& result = done["result"];

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <future>
+#include <memory>
 #include <thread>
 
 #include "ird/studio/jobs.hpp"
@@ -71,6 +73,51 @@ TEST(Jobs, ResultTextIsCompactJson) {
   wait_done(jobs, a);
   EXPECT_EQ(*jobs.status_text(a), R"({"state":"done","result":{"a":[1,2],"b":"c"}})");
   EXPECT_FALSE(jobs.status_text("nope").has_value());
+}
+
+// Long-polling (issue 9, the Combine's click to histograms): a status asked with a wait answers
+// when the job finishes, not before; with the job still running, after the wait.
+TEST(Jobs, AStatusWithAWaitAnswersWhenTheJobFinishes) {
+  Jobs jobs;
+  std::promise<void> gate;
+  std::shared_future<void> open = gate.get_future().share();
+  const std::string a = jobs.start([open](JobProgress&) {
+    open.wait();
+    return json{{"x", 1}};
+  });
+  for (int i = 0; i < 2000 && jobs.status(a)["state"] != "running"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(jobs.status(a)["state"], "running");
+  // Still blocked: a short wait ends with the job running.
+  EXPECT_EQ(json::parse(*jobs.status_text(a, 0.05))["state"], "running");
+  // A long wait, asked before the job can finish, answers with its result.
+  auto asked = std::async(std::launch::async, [&] { return jobs.status_text(a, 60); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  gate.set_value();
+  const json s = json::parse(*asked.get());
+  EXPECT_EQ(s["state"], "done");
+  EXPECT_EQ(s["result"]["x"], 1);
+  // Unknown ids answer at once, also with a wait.
+  EXPECT_FALSE(jobs.status_text("nope", 60).has_value());
+}
+
+// Shutting down wakes a waiting status (the server stops without waiting out every poll).
+TEST(Jobs, ShutdownEndsAWait) {
+  auto jobs = std::make_unique<Jobs>();
+  std::promise<void> gate;
+  std::shared_future<void> open = gate.get_future().share();
+  const std::string a = jobs->start([open](JobProgress&) {
+    open.wait();
+    return json{};
+  });
+  const std::string b = jobs->start([](JobProgress&) { return json{}; });  // queued behind a
+  auto asked = std::async(std::launch::async, [&] { return jobs->status_text(b, 60); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::thread stopper([&] { jobs->shutdown(); });
+  const json s = json::parse(*asked.get());  // b was dropped by the shutdown: failed
+  EXPECT_EQ(s["state"], "failed");
+  gate.set_value();
+  stopper.join();
 }
 
 }  // namespace

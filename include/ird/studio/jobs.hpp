@@ -61,6 +61,10 @@ class Jobs {
   /// {"state": "failed", "error"} as compact JSON text; nullopt when the id is unknown (never
   /// started, or forgotten).
   std::optional<std::string> status_text(const std::string& id) const;
+  /// The same, once the job is done or failed, or after `wait_seconds` (>= 0) if it is still
+  /// queued or running then: a client long-polls instead of asking every few hundred ms, and
+  /// has the result as soon as it exists.
+  std::optional<std::string> status_text(const std::string& id, double wait_seconds) const;
   /// The same, parsed; null when the id is unknown.
   json status(const std::string& id) const;
   /// Bytes of the finished results remembered now.
@@ -85,6 +89,7 @@ class Jobs {
   JobsOptions options_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
+  mutable std::condition_variable finished_cv_;  ///< a job finished, or the queue stops
   std::deque<std::shared_ptr<Job>> queue_;
   std::map<std::string, std::shared_ptr<Job>> jobs_;
   std::deque<std::shared_ptr<Job>> finished_;  ///< oldest first

@@ -65,7 +65,8 @@ export const api = {
   run: (s, environment, weights) => request('POST', `/api/sessions/${enc(s)}/run`, { environment, weights }),
   /** `mode`: "independent" or "joint" (IRD-augmented). */
   combine: (s, mode) => request('POST', `/api/sessions/${enc(s)}/combine`, { mode }),
-  job: (id) => request('GET', `/api/jobs/${enc(id)}`),
+  /** A job's state; with `wait` (seconds, ≤ 5) the server answers once it is done, or after that. */
+  job: (id, wait) => request('GET', `/api/jobs/${enc(id)}${wait ? `?wait=${wait}` : ''}`),
   exportSession: (s) => request('GET', `/api/sessions/${enc(s)}/export`),
   importDocument: (s, doc) => request('POST', `/api/sessions/${enc(s)}/import`, doc),
 };

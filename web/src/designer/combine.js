@@ -194,15 +194,18 @@ export function createCombine(els, ctx) {
     els.progressText.textContent = `${Math.round(p * 100)} %${stage ? ` (${stage})` : ''}`;
   };
 
+  // Long-polls the job: the server answers as soon as it is done (or after a second, with its
+  // progress), so the result is shown without a polling interval's delay.
   async function poll(job) {
     const wait = (ms) => new Promise((r) => { timer = setTimeout(r, ms); });
     for (;;) {
       if (disposed) return null;
-      const s = await ctx.api.job(job);
+      const asked = performance.now();
+      const s = await ctx.api.job(job, 1);
       if (s.state === 'done') return s.result;
       if (s.state === 'failed') throw new Error(s.error ?? 'the job failed');
       setProgress(Number(s.progress) || 0, typeof s.stage === 'string' ? s.stage : '');
-      await wait(200);
+      if (performance.now() - asked < 200) await wait(200); // a server that did not wait
     }
   }
 
