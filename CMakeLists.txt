@@ -44,7 +44,29 @@ if(NOT IRD_WITH_IPOPT STREQUAL "OFF")
     set(IRD_HAVE_IPOPT 1)
   endif()
 endif()
-message(STATUS "ird ${PROJECT_VERSION}: Ipopt ${IRD_HAVE_IPOPT}, web ${IRD_BUILD_WEB}, "
+# The Python module `import ird` (python/; docs/python.md): pybind11 and Python from Debian
+# (pybind11-dev, python3-dev, python3-numpy). On when both are found, so a C++-only build without
+# them configures as before; ON insists, OFF skips it (the C++-only configuration of `make
+# test-minimal` and the sanitizer builds).
+# Debian's interpreter (its python3-numpy and python3-pytest), not another one first on PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(ird_python_default ON)
+else()
+  set(ird_python_default OFF)
+endif()
+option(IRD_BUILD_PYTHON "Build the Python module `import ird` (pybind11)" ${ird_python_default})
+if(IRD_BUILD_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "IRD_BUILD_PYTHON=ON needs Python 3 (python3-dev) and pybind11 (pybind11-dev); "
+                      "install them (scripts/setup.sh) or configure with -DIRD_BUILD_PYTHON=OFF")
+endif()
+message(STATUS "ird ${PROJECT_VERSION}: Ipopt ${IRD_HAVE_IPOPT}, web ${IRD_BUILD_WEB}, Python ${IRD_BUILD_PYTHON}, "
                "-Werror ${IRD_WERROR}, sanitizers ${IRD_SANITIZE}")
 
 # Warnings in our own code. -Wrestrict is off: g++ 12 at -O3 reports false positives inside
@@ -99,6 +121,10 @@ add_subdirectory(apps)
 if(IRD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# After enable_testing(): the module's tests are registered with it.
+if(IRD_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(IRD_BUILD_BENCHMARKS)
   add_subdirectory(bench)

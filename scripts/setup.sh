@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(cmake ninja-build g++ make libeigen3-dev nlohmann-json3-dev libcli11-dev
           clang clang-format libgtest-dev libgmock-dev libbenchmark-dev python3-jsonschema
           python3-scipy python3-statsmodels  # the analysis tests' references (tests/analysis/reference_check.py)
+          pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
           coinor-libipopt-dev pkg-config libcpp-httplib-dev libsqlite3-dev libboost-dev
           chromium chromium-driver zlib1g-dev nginx-core openssl curl
           libclang-rt-14-dev)  # clang's sanitizer runtimes (docs/robustness.md)

@@ -30,6 +30,10 @@ function(ird_add_layer name alias)
   target_include_directories(${name} PUBLIC ${ird_include_dirs})
   target_compile_features(${name} PUBLIC cxx_std_20)
   target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:ird_warnings>)
+  # The Python module (a shared object) links the static layers, so they need -fPIC.
+  if(IRD_BUILD_PYTHON)
+    set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
 endfunction()
 
 ird_add_layer(ird_core core

@@ -21,5 +21,15 @@ for layer in "${!allowed[@]}"; do
     done < <(sed -n 's|^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]ird/\([a-z_]*\)/.*|\1|p' "$f" | sort -u)
   done
 done
+# The Python module (python/) links core and the built-in domains, not the studio.
+for f in $(find python -name '*.[ch]pp' 2>/dev/null); do
+  checked=$((checked + 1))
+  while IFS= read -r used; do
+    case " $core grid arm domains " in
+      *" $used "*) ;;
+      *) echo "FAIL: $f (the Python module) includes a header of ird/$used"; failures=$((failures + 1)) ;;
+    esac
+  done < <(sed -n 's|^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]ird/\([a-z_]*\)/.*|\1|p' "$f" | sort -u)
+done
 echo "layers: $checked files checked, $failures bad includes"
 [ "$checked" -gt 50 ] && [ "$failures" -eq 0 ]
