@@ -25,6 +25,7 @@
 #include "ird/io/formats.hpp"
 #include "ird/io/world_file.hpp"
 #include "ird/studies/experiment.hpp"
+#include "ird/studies/slider_designer.hpp"
 #include "ird/studies/training_set.hpp"
 #include "ird/tables/proxy_table.hpp"
 #include "settings_kwargs.hpp"
@@ -574,6 +575,33 @@ py::array_t<double> design(py::handle envs, const Vector& truth, const std::stri
   return rows_array(proxies, b.domain->num_features());
 }
 
+py::dict slider_design(py::handle envs, const Vector& truth, const std::string& mode, py::handle seed,
+                       const py::dict& kwargs) {
+  const std::string where = "simulate_slider_designer";
+  Borrowed b = borrow(envs, where + ": envs");
+  const DesignMode m = parse_mode(mode, where + ": mode");
+  const SliderDesignerOptions o = read_kwargs<SliderDesignerOptions>(kwargs, where);
+  const Vector t = weights_of(truth, *b.domain, where + ": truth");
+  Rng rng(seed_of(seed, where + ": seed"));
+  std::vector<StudyEvent> log;
+  std::int64_t clock_ms = 0;
+  SliderSession session;
+  {
+    py::gil_scoped_release nogil;
+    SliderDesigner designer(*b.domain, b.set, t, o);
+    session = designer.design(m, rng, log, clock_ms);
+  }
+  py::list events;
+  for (const StudyEvent& e : log)
+    events.append(py::dict("type"_a = event_type_name(e.type), "time_ms"_a = e.time_ms,
+                           "condition"_a = mode_name(e.condition), "environment"_a = e.environment,
+                           "feature"_a = e.feature, "value"_a = e.value));
+  py::object proxies = m == DesignMode::kJoint ? py::object(vector_array(session.proxies.at(0)))
+                                               : py::object(rows_array(session.proxies, b.domain->num_features()));
+  return py::dict("proxies"_a = proxies, "matched"_a = session.matched, "runs"_a = session.runs,
+                  "seconds"_a = static_cast<double>(clock_ms) / 1000.0, "events"_a = events);
+}
+
 py::tuple training_set(const std::shared_ptr<Domain>& domain, const Vector& truth, py::handle seed, py::handle threads,
                        const py::dict& kwargs) {
   const std::string where = "generate_training_set";
@@ -642,6 +670,7 @@ py::dict settings_fields() {
                   "SamplerOptions"_a = fields_of<SamplerOptions>(), "DesignerOptions"_a = fields_of<DesignerOptions>(),
                   "RiskAverseOptions"_a = fields_of<RiskAverseOptions>(),
                   "TrainingSetOptions"_a = fields_of<TrainingSetOptions>(),
+                  "SliderDesignerOptions"_a = fields_of<SliderDesignerOptions>(),
                   "ExperimentConfig"_a = fields_of<ExperimentConfig>());
 }
 
@@ -1093,6 +1122,18 @@ void bind(py::module_& m) {
       doc("The Boltzmann-rational simulated designer, as `ird design --seed S`: proxies (environments, k) for "
           "independent design, (k,) for joint.",
           kwargs_doc<DesignerOptions>("Designer keywords"))
+          .c_str());
+  m.def(
+      "simulate_slider_designer",
+      [](py::object envs, const Vector& truth, const std::string& mode, py::object seed, py::kwargs kwargs) {
+        return slider_design(envs, truth, mode, seed, kwargs);
+      },
+      "envs"_a, "truth"_a, "mode"_a = "independent", py::kw_only(), "seed"_a = 1,
+      doc("The slider-tuning simulated designer (a study participant in the studio: look, move a slider, Run), "
+          "one condition with a generator seeded `seed`. Returns a dict: proxies ((environments, k), or (k,) for "
+          "joint), matched (environments whose trajectory is the desired one), runs, seconds (the Keystroke-Level "
+          "Model's time) and events (the studio's log of each action).",
+          kwargs_doc<SliderDesignerOptions>("Keywords"))
           .c_str());
   m.def(
       "generate_training_set",

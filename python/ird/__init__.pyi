@@ -253,6 +253,27 @@ def simulate_designer(
 ) -> FloatArray:
     """(environments, k) for independent design, (k,) for joint, as `ird design`."""
 
+def simulate_slider_designer(
+    envs: Envs,
+    truth: ArrayLike,
+    mode: str = "independent",
+    *,
+    seed: int = 1,
+    perception_noise: float = 0.15,
+    choice_temperature: float = 0.1,
+    motor_noise: float = 0.1,
+    initial_step: float = 0.25,
+    step_shrink: float = 0.5,
+    sliders_per_run: int = 1,
+    max_runs_per_environment: int = 20,
+    patience: int = 8,
+    point_seconds: float = 1.1,
+    button_seconds: float = 0.1,
+    mental_seconds: float = 1.35,
+    response_seconds: float = 0.1,
+) -> dict[str, Any]:
+    """The slider-tuning designer: proxies, matched, runs, seconds, events."""
+
 def generate_training_set(
     domain: Domain,
     truth: ArrayLike,

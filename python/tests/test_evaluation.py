@@ -115,7 +115,7 @@ def test_settings_fields_are_the_cli_defaults():
 
     cli = json.loads(subprocess.run([CLI, "defaults"], capture_output=True, text=True, check=True).stdout)
     mine = ird.settings_fields()
-    assert len(mine) == 7
+    assert len(mine) == 8
     for name, fields in mine.items():
         theirs = cli[name]["fields"]
         assert [f["name"] for f in fields] == [f["name"] for f in theirs], name
@@ -147,7 +147,8 @@ def test_stubs_name_every_public_binding():
 
 @pytest.mark.parametrize("function, struct", [("infer", "SamplerOptions"), ("simulate_designer", "DesignerOptions"),
                                               ("generate_training_set", "TrainingSetOptions"),
-                                              ("plan_risk_averse", "RiskAverseOptions")])
+                                              ("plan_risk_averse", "RiskAverseOptions"),
+                                              ("simulate_slider_designer", "SliderDesignerOptions")])
 def test_stub_keyword_defaults_are_the_field_lists(function, struct):
     """The stubs spell the keywords out for editors; they must keep the field lists' defaults."""
     node = stub_functions()[function]
@@ -156,3 +157,20 @@ def test_stub_keyword_defaults_are_the_field_lists(function, struct):
     for f in fields:
         assert f["name"] in kw, (function, f["name"])
         assert ast.literal_eval(kw[f["name"]]) == f["default"], (function, f["name"])
+
+
+def test_slider_designer(world, truth):
+    a = ird.simulate_slider_designer(world, truth, "independent", seed=3)
+    b = ird.simulate_slider_designer(world, truth, "independent", seed=3)
+    c = ird.simulate_slider_designer(world, truth, "independent", seed=4)
+    assert a["proxies"].shape == (5, 5) and a["proxies"].dtype == np.float64
+    assert np.array_equal(a["proxies"], b["proxies"]) and a["events"] == b["events"]
+    assert a["events"] != c["events"]
+    assert 0 <= a["matched"] <= 5 and a["runs"] == sum(e["type"] == "run" for e in a["events"])
+    assert a["seconds"] > 0 and a["events"][-1]["type"] == "submit"
+    joint = ird.simulate_slider_designer(world, truth, "joint", seed=3, sliders_per_run=2)
+    assert joint["proxies"].shape == (5,)
+    lower, upper = world.domain.proxy_space
+    assert np.all(joint["proxies"] >= lower) and np.all(joint["proxies"] <= upper)
+    with pytest.raises(ValueError, match="simulate_slider_designer: patience: expected an integer"):
+        ird.simulate_slider_designer(world, truth, patience=0)
