@@ -9,6 +9,7 @@ and the CPU time of the process (both modes plan the same thetas, so CPU time is
 Results are the same plans either way (checked).
 """
 import argparse
+import hashlib
 import os
 import statistics
 import sys
@@ -40,6 +41,30 @@ def run(env, thetas, threads):
     return time.perf_counter() - start, time.process_time() - cpu, np.array(out)
 
 
+def reference(repeats):
+    """The same series/parallel comparison on hashlib.sha256 of 8 MB blocks, which releases the
+    GIL: what two threads can gain on this machine at this moment (a loaded machine gains less)."""
+    data = b"x" * (8 << 20)
+
+    def work(n):
+        for _ in range(n):
+            hashlib.sha256(data).digest()
+
+    series, parallel = [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        work(8)
+        series.append(time.perf_counter() - start)
+        workers = [threading.Thread(target=work, args=(4,)) for _ in range(2)]
+        start = time.perf_counter()
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join()
+        parallel.append(time.perf_counter() - start)
+    return statistics.median(series) / statistics.median(parallel)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--repeats", type=int, default=5)
@@ -67,6 +92,7 @@ def main():
     print(f"series   (1 thread):  median {ms * 1e3:9.1f} ms wall, {statistics.median(cpu_s) * 1e3:9.1f} ms CPU")
     print(f"parallel (2 threads): median {mp * 1e3:9.1f} ms wall, {statistics.median(cpu_p) * 1e3:9.1f} ms CPU")
     print(f"speed-up {ms / mp:.2f}x (2.00x would be perfect; 1.00x: the GIL serialises planning)")
+    print(f"reference: hashlib.sha256 (releases the GIL) speed-up {reference(a.repeats):.2f}x on this machine now")
     return 0
 
 
