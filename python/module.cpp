@@ -685,6 +685,10 @@ void bind(py::module_& m) {
       "ird: independent reward design (docs/python.md). The C++ library from Python: domains and environments, "
       "planning, proxy tables, posterior inference, regret, feasible sets and simulated designers, with NumPy "
       "arrays in and out. Bad input raises ValueError with the CLI's message.";
+  // Classes and signatures say ird.Plan, not ird._ird.Plan: pybind11 names a class after the
+  // module's __name__ when the class is made; the real name is restored at the end.
+  const py::object real_name = m.attr("__name__");
+  m.attr("__name__") = "ird";
   m.attr("__version__") = IRD_VERSION;
   m.attr("have_ipopt") = static_cast<bool>(IRD_HAVE_IPOPT);
   register_builtin_domains();
@@ -1159,6 +1163,7 @@ void bind(py::module_& m) {
         "the ird.analysis document as a dict. factors: the between-subject factor columns (default: all).");
   m.def("settings_fields", &settings_fields,
         "Every settings struct's fields: name, type, default, expected, doc, why (the field lists).");
+  m.attr("__name__") = real_name;
 }
 
 }  // namespace ird::python
