@@ -86,10 +86,23 @@ def test_generate_training_set_equals_cli(truth, tmp_path):
         ird.generate_training_set(d, truth, max_feasible=2)
 
 
-def test_run_experiment_small(world, truth):
-    r = ird.run_experiment(world, truth, designers=1, proxies=200, test_count=3, sampler=SMALL,
-                           designer={"candidates": 200}, seed=4, threads=2)
-    assert r["format"] == "ird.experiment_result"
+def without_wall_seconds(doc):
+    if isinstance(doc, dict):
+        return {k: without_wall_seconds(v) for k, v in doc.items() if k != "wall_seconds"}
+    if isinstance(doc, list):
+        return [without_wall_seconds(v) for v in doc]
+    return doc
+
+
+def test_run_experiment_equals_cli_demo(world, train_path, truth, tmp_path):
+    settings = dict(designers=2, proxies=200, test_count=3, sampler=SMALL, designer={"candidates": 200}, seed=4)
+    mine = ird.run_experiment(world, truth, threads=2, **settings)
+    experiment = write_json(tmp_path / "exp.json", {"format": "ird.experiment", "training": train_path,
+                                                    "truth": TRUTH, **settings})
+    run_cli("demo", "--config", experiment, "--out-dir", str(tmp_path / "out"))
+    cli = read_json(str(tmp_path / "out" / "results.json"))
+    assert mine["format"] == "ird.experiment_result" and len(mine["designers"]) == 2
+    assert without_wall_seconds(mine) == without_wall_seconds(cli)
     with pytest.raises(ValueError, match="run_experiment: sampler.chains: expected an integer in \\[1, 1024\\]"):
         ird.run_experiment(world, truth, sampler={"chains": 0})
 
