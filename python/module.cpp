@@ -1,5 +1,5 @@
 // `import ird`: the library from Python (docs/python.md). Every function here calls the function
-// the CLI's command calls (apps/ird/commands.cpp), with the same seeds, so the same inputs give
+// the CLI's command calls (apps/ird/), with the same seeds, so the same inputs give
 // the same numbers; settings are keyword arguments read through the field lists
 // (settings_kwargs.hpp). Arrays go out as NumPy arrays, views without a copy where the library
 // keeps the data (proxy weights, table features, posterior draws); long calls release the GIL.
