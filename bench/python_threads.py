@@ -69,12 +69,12 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--domain", choices=["grid", "arm"], default="grid")
-    p.add_argument("--plans", type=int, default=0, help="plans per repeat (default: 4000 grid, 16 arm)")
+    p.add_argument("--plans", type=int, default=0, help="plans per repeat (default: 1000 grid (100 x 100 cells), 16 arm)")
     a = p.parse_args()
     here = os.path.dirname(os.path.abspath(__file__))
     if a.domain == "grid":
-        env = ird.GridDomain(random={"rows": 40, "cols": 40}).random_environments(1, seed=1)[0]
-        n = a.plans or 4000
+        env = ird.GridDomain(random={"rows": 100, "cols": 100}).random_environments(1, seed=1)[0]
+        n = a.plans or 1000
     else:
         env = ird.load_world(os.path.join(here, "..", "examples", "arm", "train3.json"))[0]
         n = a.plans or 16
