@@ -112,7 +112,7 @@ def test_infer_equals_cli_infer(world, train_path, truth, tmp_path, mode):
     post = ird.infer(world, tables, proxies, seed=11, threads=2, **SMALL)
     out = str(tmp_path / "post.json")
     flags = [f"--{k}={v}" for k, v in SMALL.items()]
-    run_cli("infer", "-w", train_path, "-p", design_file(tmp_path, world, proxies, mode), "--tables", tables_path,
+    run_cli("infer", "-w", train_path, "-d", design_file(tmp_path, world, proxies, mode), "--tables", tables_path,
             "--seed", "11", *flags, "-o", out)
     cli = read_json(out)
     assert post.mode == cli["mode"] == mode
@@ -182,7 +182,7 @@ def test_infer_messages_are_the_cli_messages(world, train_path, tables, truth, t
     from conftest import CLI
 
     p = design_file(tmp_path, world, np.tile(truth, (5, 1)), "independent")
-    r = subprocess.run([CLI, "infer", "-w", train_path, "-p", p, "--chains", "2000"], capture_output=True, text=True)
+    r = subprocess.run([CLI, "infer", "-w", train_path, "-d", p, "--chains", "2000"], capture_output=True, text=True)
     assert r.returncode == 2
     with pytest.raises(ValueError) as e:
         ird.infer(world, tables, np.tile(truth, (5, 1)), chains=2000)
