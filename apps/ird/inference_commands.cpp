@@ -51,8 +51,7 @@ Command add_infer(CLI::App& app) {
     const JointNormaliser normaliser = parse_joint_normaliser(s->joint_normaliser, "infer: --joint-normaliser");
     World w = read_world(s->world);
     const Domain& d = *w.domain;
-    ProxySet p =
-        parse_proxies(read_json_file(s->design), s->design, env_names(w), d.feature_names(), d.proxy_space());
+    ProxySet p = parse_proxies(read_json_file(s->design), s->design, env_names(w), d.feature_names(), d.proxy_space());
     auto tables = load_or_build_tables(s->tables, w, s->seed, s->threads);
     Prior prior = s->prior.empty()
                       ? Prior::uniform(d.proxy_space())

@@ -130,6 +130,10 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
     p.values.resize(nm);
     for (int m = 0; m < nm; ++m)
       for (int k = 0; k < 2; ++k) p.values[m][k] = measure_value(m, *pair[k]);
+    for (const auto& [env, fraction] : pair[0]->feasible)
+      if (auto it = pair[0]->seconds.find(env); it != pair[0]->seconds.end())
+        p.feasible_seconds.push_back({fraction, it->second});
+    p.intersection = pair[1]->intersection ? pair[1]->intersection : pair[0]->intersection;
     p.rated = pair[0]->likert && pair[1]->likert;
     if (p.rated)
       for (int k = 0; k < 2; ++k) p.likert[k] = *pair[k]->likert;
@@ -284,9 +288,51 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
   }
   a.cronbach["pooled"] = cronbach_alpha(pooled);
 
-  // 5. The paper's regressions (H3, H4) where their columns are present.
+  // 5. The paper's regressions (H3, H4) where their columns are present. H3: time per
+  //    environment (independent) on the environment's feasible-set size, one point per
+  //    participant × environment, as the paper fits it (F(1, 568)); H4: the joint condition's
+  //    time on the intersection's size, one point per participant. Where the export has no such
+  //    numbers (the studio's), a numeric factor column feasible_size / intersection_size is
+  //    used instead, one point per participant.
+  auto not_testable = [](RegressionResult& r, int n, const std::string& why) {
+    r.fit = Regression{};
+    r.fit.n = n;
+    r.fit.slope = r.fit.intercept = r.fit.r2 = r.fit.F = r.fit.p = r.fit.df2 = kNaN;
+    r.fit.why = why;
+    r.x.clear();
+    r.y.clear();
+  };
+  const int np = static_cast<int>(a.participants.size());
+  auto numbers_for_all = [&](auto has) {
+    int with = 0;
+    for (const auto& p : a.participants) with += has(p) ? 1 : 0;
+    return np > 0 && with == np ? 1 : with == 0 ? 0 : -1;  // all, none, some
+  };
+  const int h3 = numbers_for_all([](const Participant& p) { return !p.feasible_seconds.empty(); });
+  const int h4 = numbers_for_all([](const Participant& p) { return p.intersection.has_value(); });
+  if (h3 != 0) {
+    RegressionResult r{"seconds_per_environment", "feasible_fraction", kConditions[0], {}, {}, {}};
+    for (const auto& p : a.participants)
+      for (const auto& [x, y] : p.feasible_seconds) r.x.push_back(x), r.y.push_back(y);
+    if (h3 < 0)
+      not_testable(r, np, "feasible_fraction_<env> is given for some participants only");
+    else
+      r.fit = linear_regression(r.x, r.y);
+    a.regressions.push_back(std::move(r));
+  }
+  if (h4 != 0) {
+    RegressionResult r{"total_seconds", "intersection_fraction", kConditions[1], {}, {}, {}};
+    for (const auto& p : a.participants)
+      if (p.intersection) r.x.push_back(*p.intersection), r.y.push_back(p.values[0][1]);
+    if (h4 < 0)
+      not_testable(r, np, "intersection_fraction is given for some participants only");
+    else
+      r.fit = linear_regression(r.x, r.y);
+    a.regressions.push_back(std::move(r));
+  }
   const std::pair<const char*, int> kRegressions[] = {{"feasible_size", 0}, {"intersection_size", 1}};
   for (const auto& [column, k] : kRegressions) {
+    if ((k == 0 ? h3 : h4) != 0) continue;  // fitted on the training set's numbers above
     if (!std::count(data.factor_names.begin(), data.factor_names.end(), column)) continue;
     RegressionResult r{"total_seconds", column, kConditions[k], {}, {}, {}};
     std::string bad;
@@ -296,16 +342,11 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
       r.x.push_back(x);
       r.y.push_back(p.values[0][k]);
     }
-    if (!bad.empty()) {
-      r.fit = Regression{};
-      r.fit.n = static_cast<int>(a.participants.size());
-      r.fit.slope = r.fit.intercept = r.fit.r2 = r.fit.F = r.fit.p = r.fit.df2 = kNaN;
-      r.fit.why = std::string(column) + " is not numeric (level \"" + bad + "\"), so there is no regression on it";
-      r.x.clear();
-      r.y.clear();
-    } else {
+    if (!bad.empty())
+      not_testable(r, np,
+                   std::string(column) + " is not numeric (level \"" + bad + "\"), so there is no regression on it");
+    else
       r.fit = linear_regression(r.x, r.y);
-    }
     a.regressions.push_back(std::move(r));
   }
   return a;

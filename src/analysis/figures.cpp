@@ -305,7 +305,9 @@ Figure scatter_figure(const RegressionResult& r) {
   os << "</svg>\n";
   return {"scatter_" + r.on + ".svg",
           "Time in the " + r.condition + " condition against " + r.on +
-              ", one point per participant, with the regression line.",
+              (r.measure == "seconds_per_environment" ? ", one point per participant and environment"
+                                                      : ", one point per participant") +
+              ", with the regression line.",
           os.str()};
 }
 

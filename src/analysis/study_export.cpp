@@ -23,8 +23,12 @@ bool starts_with(const std::string& s, const std::string& prefix) { return s.rfi
 
 // The per-environment and per-feature columns of the studio's export, and its optional ones
 // (the participant's free-text comment): the studio's, not factors, and not required.
+// Simulated studies add each environment's feasible-set size (feasible_fraction_<env>) and the
+// intersection's (intersection_fraction): numbers of the training set, not factors (H3, H4
+// regress on them).
 bool studio_prefixed(const std::string& c) {
-  return starts_with(c, "seconds_") || starts_with(c, "runs_") || starts_with(c, "reversals_") || c == "comment";
+  return starts_with(c, "seconds_") || starts_with(c, "runs_") || starts_with(c, "reversals_") ||
+         starts_with(c, "feasible_fraction_") || c == "comment" || c == "intersection_fraction";
 }
 
 // Levenshtein distance, to suggest the column a misspelt one was meant to be.
@@ -197,6 +201,11 @@ StudyExport parse_study_csv(const std::string& text, const std::string& where) {
           throw InputError(where + ": " + row + ", column " + kLikert[i] +
                            ": empty although other answers of the row are given (all six or none)");
     for (const auto& f : e.factor_names) rec.factors[f] = cell(f);
+    for (const std::string& h : head)
+      for (auto [prefix, into] : {std::pair{"seconds_", &rec.seconds}, std::pair{"feasible_fraction_", &rec.feasible}})
+        if (starts_with(h, prefix))
+          if (auto v = number(h)) (*into)[h.substr(std::string(prefix).size())] = *v;
+    if (column.count("intersection_fraction")) rec.intersection = number("intersection_fraction");
     e.records.push_back(std::move(rec));
   }
   check_records(e);
@@ -230,7 +239,9 @@ StudyExport parse_study_json(const json& doc, const std::string& where) {
                                            "regret",
                                            "likert",
                                            "proxies",
-                                           "comment"};
+                                           "comment",
+                                           "feasible_fraction",
+                                           "intersection_fraction"};
   // Factors: the fields beyond the studio's, in order of first appearance.
   for (const json& row : rows)
     if (row.is_object())
@@ -288,6 +299,15 @@ StudyExport parse_study_json(const json& doc, const std::string& where) {
       }
       rec.likert = q;
     }
+    // Per-environment numbers: {env: number or null}.
+    for (auto [key, into] : {std::pair{"seconds", &rec.seconds}, std::pair{"feasible_fraction", &rec.feasible}}) {
+      if (!j.contains(key) || j[key].is_null()) continue;
+      if (!j[key].is_object()) throw InputError(at + "." + key + ": expected an object {environment: number} or null");
+      for (const auto& [env, v] : j[key].items())
+        if (auto x = number(v, at + "." + key + "." + env)) (*into)[env] = *x;
+    }
+    if (j.contains("intersection_fraction"))
+      rec.intersection = number(j["intersection_fraction"], at + ".intersection_fraction");
     for (const auto& f : e.factor_names) {
       std::string level;
       if (j.contains(f)) {

@@ -457,9 +457,13 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
       std::vector<std::string> head = parse_csv(export_csv({}, env_union, features), "header")[0];
       std::vector<std::string> factor_names;
       for (const auto& [key, value] : variants[0].factors.items()) factor_names.push_back(key);
+      // After the factors, the training set's numbers: each environment's feasible-set size and
+      // the intersection's (what `ird analyze` regresses time on: H3, H4).
       std::string out = csv_line([&] {
         auto h = head;
         h.insert(h.end(), factor_names.begin(), factor_names.end());
+        for (const auto& e : env_union) h.push_back("feasible_fraction_" + e);
+        h.push_back("intersection_fraction");
         return h;
       }());
       const std::string label =
@@ -477,6 +481,15 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
           std::vector<std::string> line;
           for (const auto& name : head) line.push_back(col.count(name) ? rows[r][col[name]] : "");
           for (const auto& f : factor_names) line.push_back(factor_text(cell->factors.at(f)));
+          const json& set = cell->training_summary;
+          for (const auto& e : env_union) {
+            std::string fraction;
+            const json& names = set.at("environments");
+            for (std::size_t i = 0; i < names.size(); ++i)
+              if (names[i].get<std::string>() == e) fraction = set.at("feasible")[i].dump();
+            line.push_back(fraction);
+          }
+          line.push_back(set.at("intersection").dump());
           out += csv_line(line);
         }
         for (const char* cond : {"independent", "joint"}) {

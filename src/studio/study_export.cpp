@@ -2,8 +2,8 @@
 // event log, the submitted proxies, their regret and the questionnaire (study.hpp, StudyExport).
 #include <cmath>
 
-#include "ird/studio/study.hpp"
 #include "ird/studio/server.hpp"
+#include "ird/studio/study.hpp"
 #include "study_store.hpp"
 
 namespace ird::studio {

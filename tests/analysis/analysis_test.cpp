@@ -236,6 +236,94 @@ TEST(Analysis, RegressionsOnFeasibleSetColumns) {
   EXPECT_EQ(scatters, 1);
 }
 
+// Simulated studies write each environment's feasible-set size and the intersection's: H3 is
+// then fitted per participant × environment (the paper's F(1, 568)) and H4 on the intersection,
+// and those columns are numbers of the training set, not factors.
+TEST(Analysis, RegressionsOnTheTrainingSetsNumbers) {
+  std::vector<Row> rows;
+  std::vector<double> x3, y3, x4, y4;
+  for (int i = 0; i < 8; ++i) {
+    auto p = participant("p" + std::to_string(i), 100 + 7 * i, 150 + 11 * (i % 3), 0.1, 0.3, 0.2);
+    const double fa = 0.05 + 0.02 * i, fb = 0.4 - 0.03 * (i % 4), both = 0.01 * (1 + i % 4);
+    for (Row& r : p) {
+      r.factors = {{"feasible_fraction_a", std::to_string(fa)},
+                   {"feasible_fraction_b", std::to_string(fb)},
+                   {"intersection_fraction", std::to_string(both)}};
+    }
+    // The fixture's independent rows spend 40 s in a and 50 s in b.
+    x3.insert(x3.end(), {std::stod(std::to_string(fa)), std::stod(std::to_string(fb))});
+    y3.insert(y3.end(), {40, 50});
+    x4.push_back(std::stod(std::to_string(both)));
+    y4.push_back(150 + 11 * (i % 3));
+    rows.insert(rows.end(), p.begin(), p.end());
+  }
+  const StudyExport e =
+      parse_study_csv(csv(rows, {"feasible_fraction_a", "feasible_fraction_b", "intersection_fraction"}), "x.csv");
+  EXPECT_TRUE(e.factor_names.empty()) << "feasible_fraction_<env> and intersection_fraction are not factors";
+  ASSERT_EQ(e.records.size(), 16u);
+  EXPECT_EQ(e.records[0].seconds.at("b"), 50);
+  const StudyAnalysis a = analyze_study(e);
+  ASSERT_EQ(a.regressions.size(), 2u);
+  const RegressionResult& h3 = a.regressions[0];
+  EXPECT_EQ(h3.on, "feasible_fraction");
+  EXPECT_EQ(h3.condition, "independent");
+  ASSERT_TRUE(h3.fit.ok) << h3.fit.why;
+  EXPECT_EQ(h3.fit.n, 16);  // 8 participants × 2 environments
+  const Regression want3 = linear_regression(x3, y3);
+  EXPECT_NEAR(h3.fit.slope, want3.slope, 1e-9);
+  EXPECT_NEAR(h3.fit.F, want3.F, 1e-9);
+  const RegressionResult& h4 = a.regressions[1];
+  EXPECT_EQ(h4.on, "intersection_fraction");
+  EXPECT_EQ(h4.condition, "joint");
+  ASSERT_TRUE(h4.fit.ok) << h4.fit.why;
+  EXPECT_EQ(h4.fit.n, 8);
+  EXPECT_NEAR(h4.fit.slope, linear_regression(x4, y4).slope, 1e-9);
+  // Given for some participants only: said so, not fitted on a subset.
+  rows[0].factors["intersection_fraction"] = rows[1].factors["intersection_fraction"] = "";
+  rows[2].factors["feasible_fraction_a"] = rows[2].factors["feasible_fraction_b"] = "";
+  const StudyAnalysis partial = analyze_study(
+      parse_study_csv(csv(rows, {"feasible_fraction_a", "feasible_fraction_b", "intersection_fraction"}), "x.csv"));
+  ASSERT_EQ(partial.regressions.size(), 2u);
+  EXPECT_FALSE(partial.regressions[0].fit.ok);
+  EXPECT_NE(partial.regressions[0].fit.why.find("some participants only"), std::string::npos);
+  EXPECT_FALSE(partial.regressions[1].fit.ok);
+  // The JSON export carries the same numbers.
+  json doc = {{"format", "ird.study_export"}, {"rows", json::array()}};
+  for (const StudyRecord& r : e.records) {
+    auto num = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
+    json row = {{"participant", r.participant},
+                {"condition", r.condition},
+                {"total_seconds", *r.total_seconds},
+                {"runs_total", *r.runs_total},
+                {"regret",
+                 {{"state", "done"},
+                  {"nominal", num(r.regret_nominal)},
+                  {"augmented", num(r.regret_augmented)},
+                  {"risk_averse", num(r.regret_risk_averse)}}},
+                {"likert", nullptr},
+                {"seconds", r.seconds},
+                {"feasible_fraction", r.feasible},
+                {"intersection_fraction", *r.intersection}};
+    doc["rows"].push_back(row);
+  }
+  const StudyExport from_json = parse_study_json(doc, "x.json");
+  EXPECT_TRUE(from_json.factor_names.empty());
+  EXPECT_EQ(from_json.records[3].feasible, e.records[3].feasible);
+  EXPECT_EQ(from_json.records[3].intersection, e.records[3].intersection);
+  doc["rows"][2]["feasible_fraction"] = {{"a", "much"}};
+  EXPECT_THROW(
+      {
+        try {
+          parse_study_json(doc, "x.json");
+        } catch (const InputError& err) {
+          EXPECT_NE(std::string(err.what()).find("x.json: rows[2].feasible_fraction.a"), std::string::npos)
+              << err.what();
+          throw;
+        }
+      },
+      InputError);
+}
+
 TEST(Analysis, FactorsOptionChoosesTheDesign) {
   // feasible_size differs for every participant: as a factor every cell would be empty.
   std::vector<std::string> sizes;

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "cli_fixture.hpp"
 #include "ird/arm/collision.hpp"
 #include "ird/arm/scene_io.hpp"
-#include "cli_fixture.hpp"
 #include "ird/core/common.hpp"
 
 namespace fs = std::filesystem;

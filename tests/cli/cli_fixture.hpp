@@ -46,8 +46,8 @@ class CliFixture : public ::testing::Test {
   void SetUp() override {
     static std::atomic<int> counter{0};
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (prefix_ + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-                                        "-" + info->name());
+    dir_ = fs::temp_directory_path() /
+           (prefix_ + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + info->name());
     fs::remove_all(dir_);
     ASSERT_TRUE(fs::create_directories(dir_));
   }
@@ -64,8 +64,8 @@ class CliFixture : public ::testing::Test {
   /// it (e.g. "-u IRD_DATA_DIR").
   Result run(const std::string& args, const std::string& env = "") const {
     const std::string launcher = env.empty() ? "" : "env " + env + " ";
-    const std::string cmd = "cd '" + dir_.string() + "' && " + launcher + "timeout -k 10 300 '" +
-                            std::string(IRD_CLI) + "' " + args + " >stdout.txt 2>stderr.txt";
+    const std::string cmd = "cd '" + dir_.string() + "' && " + launcher + "timeout -k 10 300 '" + std::string(IRD_CLI) +
+                            "' " + args + " >stdout.txt 2>stderr.txt";
     const int status = std::system(cmd.c_str());
     Result r;
     if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);

@@ -9,6 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "ird/io/csv.hpp"
+#include "ird/io/json_reader.hpp"
+
 namespace fs = std::filesystem;
 
 namespace ird {
@@ -75,13 +78,25 @@ TEST_F(Study, MainStudyWritesTheStudioColumnsAndIsReproducible) {
   ASSERT_EQ(one.csv_files.size(), 4u);  // slider, boltzmann × product, joint
   std::vector<std::string> envs;
   for (const auto& e : c.training.environments) envs.push_back(e->name());
-  const std::string header = export_csv({}, envs, c.training.domain->feature_names());
+  // The studio's header, no factor columns in the main study, then the training set's numbers.
+  std::string header = export_csv({}, envs, c.training.domain->feature_names());
+  header.resize(header.size() - 2);  // CRLF
+  for (const auto& e : envs) header += ",feasible_fraction_" + e;
+  header += ",intersection_fraction\r\n";
+  const json training = read_json_file((dir_ / "one" / "study.json").string()).at("cells").at(0).at("training");
   for (std::size_t f = 0; f < one.csv_files.size(); ++f) {
     const std::string a = slurp(one.csv_files[f]), b = slurp(two.csv_files[f]);
     EXPECT_EQ(a, b) << one.csv_files[f] << " differs between 1 and 2 threads";
-    // The studio's header, no factor columns in the main study, two rows per designer.
     EXPECT_EQ(a.substr(0, header.size()), header);
-    EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 1 + 2 * c.designers);
+    const auto rows = parse_csv(a, one.csv_files[f]);
+    ASSERT_EQ(rows.size(), 1u + 2 * c.designers);  // two rows per designer
+    // Every row ends with the cell's feasible fractions, as study.json has them.
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const auto& row = rows[r];
+      for (std::size_t e = 0; e < envs.size(); ++e)
+        EXPECT_EQ(std::stod(row[row.size() - 1 - envs.size() + e]), training.at("feasible")[e].get<double>());
+      EXPECT_EQ(std::stod(row.back()), training.at("intersection").get<double>());
+    }
   }
   // Independent rows do not depend on the normaliser; the joint rows' augmented regret may.
   EXPECT_TRUE(fs::exists(dir_ / "one" / "report.md"));

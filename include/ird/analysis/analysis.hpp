@@ -6,6 +6,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,10 @@ struct Participant {
   bool rated = false;  ///< answered the questionnaire (else left out of ease_of_use and α only)
   std::array<std::array<int, 6>, 2> likert{};  ///< Q1..Q6 as answered, per condition (when rated)
   std::map<std::string, std::string> factors;  ///< every factor column as written
+  /// Per training environment with both numbers in the export: its feasible-set size and the
+  /// seconds spent on it in the independent condition (H3's points).
+  std::vector<std::array<double, 2>> feasible_seconds;
+  std::optional<double> intersection;  ///< the training set's intersection size, where given (H4)
 };
 
 /// Summaries of one cell of the between design (or the whole study: `level` empty).

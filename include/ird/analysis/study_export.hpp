@@ -26,6 +26,12 @@ struct StudyRecord {
   std::optional<double> regret_nominal, regret_augmented, regret_risk_averse;
   std::optional<std::array<int, 6>> likert;    ///< Q1..Q6, each 1..7, all or none
   std::map<std::string, std::string> factors;  ///< between-subject factor → level (as written)
+  /// Per environment, where the export has them: seconds spent (`seconds_<env>`; JSON
+  /// "seconds") and the fraction of proxies feasible for the truth (`feasible_fraction_<env>`;
+  /// JSON "feasible_fraction": the environment's feasible-set size, which simulated studies
+  /// write).
+  std::map<std::string, double> seconds, feasible;
+  std::optional<double> intersection;  ///< fraction feasible in every environment (`intersection_fraction`)
 };
 
 /// The records of an export, in file order, and the factor columns in column order.
@@ -48,8 +54,9 @@ StudyExport read_study_csv(const std::string& path);
 StudyExport read_study_json(const std::string& path);
 
 /// The fixed columns of the studio's CSV export (all required); the per-environment and
-/// per-feature ones (seconds_*, runs_*, reversals_*) are recognised by their prefixes, and
-/// `comment` (a participant's free text, where the studio writes it) is known but optional.
+/// per-feature ones (seconds_*, runs_*, reversals_*, and feasible_fraction_* where written)
+/// are recognised by their prefixes, and `comment` (a participant's free text, where the studio
+/// writes it) and `intersection_fraction` are known but optional.
 const std::vector<std::string>& studio_export_columns();
 
 }  // namespace ird::analysis
