@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "designer_store.hpp"
+#include "ird/core/parallel.hpp"
 #include "ird/io/formats.hpp"
 #include "ird/studio/server.hpp"
 
@@ -148,15 +149,26 @@ std::string DesignerService::combine(const std::string& id, DesignMode mode) {
         setup.execution = studio->execution();
         const Combined combined = combine_proxies(setup, proxies, mode);
         json posterior = posterior_json(combined.posterior, mode, p->inference.beta, p->features());
-        // 3. Plans under the posterior mean and risk-averse plans in the held-out previews.
+        // 3. Plans under the posterior mean and risk-averse plans in the held-out previews: two
+        //    plans per preview, planned at once on the studio's pool when the domain's planner
+        //    allows it (each plan is the same whatever the threads), then listed in order.
+        progress.set(0.7, "planning previews");
+        const std::size_t n = p->previews.size();
+        std::vector<Plan> planned(2 * n);
+        bool concurrent = true;
+        for (const auto& e : p->previews) concurrent = concurrent && e->concurrent_planning();
+        parallel_for(static_cast<int>(2 * n), concurrent ? studio->execution() : studio->execution().serial(),
+                     [&](int k) {
+                       const Environment& env = *p->previews[static_cast<std::size_t>(k / 2)];
+                       planned[static_cast<std::size_t>(k)] =
+                           k % 2 == 0 ? combined.plan_mean(env) : combined.plan_risk_averse(env);
+                     });
         json previews = json::array();
         PlanCounts preview_counts;
-        for (std::size_t i = 0; i < p->previews.size(); ++i) {
-          progress.set(0.7 + 0.3 * static_cast<double>(i) / static_cast<double>(p->previews.size()),
-                       "planning previews");
+        for (std::size_t i = 0; i < n; ++i) {
           const Environment& env = *p->previews[i];
-          const Plan with_mean = combined.plan_mean(env);
-          const Plan risk_averse = combined.plan_risk_averse(env);
+          const Plan& with_mean = planned[2 * i];
+          const Plan& risk_averse = planned[2 * i + 1];
           preview_counts.add(with_mean.status);
           preview_counts.add(risk_averse.status);
           previews.push_back({{"environment", env.name()},

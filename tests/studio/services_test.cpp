@@ -26,7 +26,7 @@ std::string small_project(const fs::path& dir) {
                            {"id", "grid"},
                            {"title", "grid (small)"},
                            {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
-                           {"preview", {{"count", 1}, {"seed", 3}}},
+                           {"preview", {{"count", 3}, {"seed", 3}}},
                            {"inference",
                             {{"beta", 20},
                              {"proxies", 150},
@@ -188,8 +188,16 @@ TEST_F(Services, DesignerRunEqualsThePlannerAndCombineEqualsTheLibrarysPipeline)
   for (int k = 0; k < p.domain().num_features(); ++k)
     EXPECT_DOUBLE_EQ(marginals[static_cast<std::size_t>(k)]["mean"].get<double>(), direct.mean[k]);
   EXPECT_EQ(exported["posterior"]["draws"].size(), static_cast<std::size_t>(direct.posterior.posterior.draws.rows()));
-  EXPECT_EQ(status["result"]["previews"][0]["mean"]["trajectory"],
-            direct.plan_mean(*p.previews[0]).trajectory->to_json());
+  // Every preview's plans (planned at once on the pool) equal the library's, planned one by one.
+  const json& previews = status["result"]["previews"];
+  ASSERT_EQ(previews.size(), p.previews.size());
+  ASSERT_GE(p.previews.size(), 2u);
+  for (std::size_t i = 0; i < p.previews.size(); ++i) {
+    EXPECT_EQ(previews[i]["environment"], p.previews[i]->name());
+    EXPECT_EQ(previews[i]["mean"]["trajectory"], direct.plan_mean(*p.previews[i]).trajectory->to_json()) << i;
+    EXPECT_EQ(previews[i]["risk_averse"]["trajectory"], direct.plan_risk_averse(*p.previews[i]).trajectory->to_json())
+        << i;
+  }
 }
 
 }  // namespace

@@ -144,6 +144,13 @@ async function gridRep(studio, rep) {
       const t = await timedClick(page, run, 'runs', n + 1, () => first.locator(`.run-count[data-runs="${n + 1}"]`).waitFor());
       if (i > 0) record('grid Run', t, rep); // the first Run warms the page
     }
+    // The automation's own cost: Playwright's click on the panel's heading (no handler, nothing
+    // to wait for): its actionability checks wait for the element to be stable over two frames.
+    for (let i = 0; i < runsPerRep; i++) {
+      const t0 = performance.now();
+      await first.locator('h3').click();
+      record('playwright click alone (no work)', { page: NaN, playwright: performance.now() - t0 }, rep);
+    }
     record('grid Combine', await combine(page, { previews: false }), rep);
     record('grid Combine (second)', await combine(page, { previews: false }), rep);
     if (browser.errors.length) console.error(`grid rep ${rep}: page errors: ${browser.errors.join('; ')}`);
@@ -195,9 +202,9 @@ console.log(`\nclick to drawn, ms (commit ${commit}, ${reps} repetitions, load $
 console.log('| measure | n | page p50 | page p95 | page max | playwright p50 | playwright p95 |');
 console.log('| --- | --- | --- | --- | --- | --- | --- |');
 for (const [name, { page, playwright }] of samples) {
-  const a = [...page].sort((x, y) => x - y);
+  const a = [...page].filter(Number.isFinite).sort((x, y) => x - y);
   const b = [...playwright].sort((x, y) => x - y);
-  const f = (x) => x.toFixed(0);
-  console.log(`| ${name} | ${a.length} | ${f(quantile(a, 0.5))} | ${f(quantile(a, 0.95))} | ${f(a.at(-1))} | ${f(quantile(b, 0.5))} | ${f(quantile(b, 0.95))} |`);
+  const f = (x) => (x === undefined ? '—' : x.toFixed(0));
+  console.log(`| ${name} | ${b.length} | ${f(quantile(a, 0.5))} | ${f(quantile(a, 0.95))} | ${f(a.at(-1))} | ${f(quantile(b, 0.5))} | ${f(quantile(b, 0.95))} |`);
 }
 console.log(`samples: ${out}`);

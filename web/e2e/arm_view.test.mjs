@@ -122,6 +122,12 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     const views = await page.locator('.arm-view').count();
     assert.ok(views >= 6, `the arm project has ${views} views (3 panels, 3 joint views)`);
     assert.equal(await webglContexts(), 1, 'one WebGL context for every view');
+    // Each panel drew its scene once (a resize to the same size used to clear it and draw again).
+    const frames = (selector) => page.evaluate(async (sel) => {
+      for (let i = 0; i < 3; i++) await new Promise((r) => requestAnimationFrame(r));
+      return [...document.querySelectorAll(sel)].map((e) => Number(e.dataset.frames));
+    }, selector);
+    assert.deepEqual(await frames('.panel [data-rendered="true"]'), [1, 1, 1], 'one frame per panel');
     // The joint mode's views, hidden so far, are drawn once shown (and not blank).
     assert.equal(await page.locator('#joint [data-rendered="true"]').count(), 0, 'hidden views are not drawn');
     await page.getByRole('radio', { name: /^Joint:/ }).check();
@@ -187,6 +193,9 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     await page.locator('#previews [data-rendered="true"]').first().waitFor({ timeout: TIMEOUT });
     recordTiming(out, 'arm Combine click to histograms and previews', Date.now() - combineStart);
     assert.ok(await page.locator('#previews .arm-view').count() >= 1, 'preview views');
+    await page.waitForFunction(() => [...document.querySelectorAll('#previews .view')].every((v) => v.dataset.rendered === 'true'));
+    const previewFrames = await frames('#previews [data-rendered="true"]');
+    assert.ok(previewFrames.length >= 1 && previewFrames.every((n) => n === 1), `one frame per preview: ${previewFrames}`);
     assert.equal(await webglContexts(), 1, 'the previews draw with the same WebGL context');
     // Every program the views used was compiled by the warm-up, none after a click.
     assert.equal(await programsLinked(), warmed, 'no shader program compiled after the warm-up');

@@ -6,8 +6,9 @@
 // frames: [[{position, quaternion}×9]…]} (base, links 1–7, end effector, per waypoint).
 // Controls under the canvas: Play/Pause, a waypoint slider (arrows, Home/End), Reset view.
 // Camera: drag to rotate, wheel to zoom, right-drag (or shift-drag) to pan (OrbitControls).
-// The container gets data-rendered="true" once a frame has been drawn, and data-shown-plans="N"
-// (the plans of the last show() drawn so far), which browser tests wait on.
+// The container gets data-rendered="true" once a frame has been drawn, data-frames="N" (frames
+// drawn so far) and data-shown-plans="N" (the plans of the last show() drawn so far), which
+// browser tests wait on.
 // Every view of the page draws with one WebGL renderer (one context, its shader programs
 // compiled once) and copies each frame into its own 2-D canvas: a WebGL context per view cost
 // its creation and a compile of every program each (seconds for the six views of the arm
@@ -88,9 +89,10 @@ function geometryCache() {
       if (!cylinders.has(r)) cylinders.set(r, new THREE.CylinderGeometry(r, r, 1, 20, 1, true));
       return cylinders.get(r);
     },
-    sphere(r) {
-      if (!spheres.has(r)) spheres.set(r, new THREE.SphereGeometry(r, 20, 14));
-      return spheres.get(r);
+    sphere(r, segments = 20, rings = 14) {
+      const key = `${r}/${segments}/${rings}`;
+      if (!spheres.has(key)) spheres.set(key, new THREE.SphereGeometry(r, segments, rings));
+      return spheres.get(key);
     },
     dispose() {
       for (const g of [...cylinders.values(), ...spheres.values()]) g.dispose();
@@ -349,7 +351,7 @@ export function createArmView(container, layout) {
     // A dot at each waypoint of the path.
     const dotMat = planMaterial(style.colour, 1);
     for (const p of points) {
-      const dot = new THREE.Mesh(geometries.sphere(0.008), dotMat);
+      const dot = new THREE.Mesh(geometries.sphere(0.008, 8, 6), dotMat); // 8 mm: a few faces do
       dot.position.copy(p);
       planGroup.add(dot);
     }
@@ -381,6 +383,7 @@ export function createArmView(container, layout) {
 
   // Rendering on demand: one frame per request, coalesced.
   let frameRequested = false;
+  let frames = 0; // drawn so far (data-frames: the browser test checks nothing is drawn twice)
   let disposed = false;
   let rafId = 0;
   function draw() {
@@ -394,6 +397,7 @@ export function createArmView(container, layout) {
     if (offscreen) context2d.transferFromImageBitmap(renderer.domElement.transferToImageBitmap());
     else context2d.drawImage(renderer.domElement, 0, 0, canvas.width, canvas.height);
     container.dataset.rendered = 'true';
+    container.dataset.frames = String(++frames);
     container.dataset.shownPlans = String(shownPlans);
   }
   function requestDraw() {
@@ -408,6 +412,9 @@ export function createArmView(container, layout) {
     if (canvasBox.clientWidth === 0) return; // hidden
     const w = canvasBox.clientWidth;
     const h = Math.max(1, canvasBox.clientHeight || Math.round(w * 0.75));
+    // Unchanged (the observer's first call after the view was sized at creation): nothing to
+    // do; setting a canvas's size, even to the same, clears it and would cost a redraw.
+    if (w === drawSize.w && h === drawSize.h && canvas.width === Math.floor(w * renderer.getPixelRatio())) return;
     drawSize.w = w;
     drawSize.h = h;
     const ratio = renderer.getPixelRatio();
@@ -545,6 +552,7 @@ export function createArmView(container, layout) {
       container.replaceChildren();
       delete container.dataset.rendered;
       delete container.dataset.shownPlans;
+      delete container.dataset.frames;
     },
   };
   view.show([]);
