@@ -55,6 +55,7 @@ ird_add_layer(ird_core core
   studies/slider_designer.cpp
   studies/study_config.cpp
   studies/study_runner.cpp
+  studies/study_csv.cpp
   io/plot.cpp
   io/xml.cpp
   io/json_reader.cpp
