@@ -14,11 +14,13 @@
 // Measured, never asserted: this is a benchmark, run by hand, not a test.
 //
 //   cd web && IRD_BIN=../build/apps/ird node bench/click_to_drawn.mjs [--reps 5] [--runs 20]
-//       [--cache-dir DIR] [--out FILE] [--only grid|arm]
+//       [--cache-dir DIR] [--out FILE] [--only grid|arm] [--label TEXT]
 //
 // --cache-dir: the proxy tables' disk cache (default: the server's default, so a machine that
 // ran the studio once loads them in milliseconds; a fresh folder measures a first start). The
 // script waits until the server has its tables before timing and prints how long that took.
+// --label: what is measured, for the table's heading (default: the checkout's commit; set it when
+// IRD_BIN / IRD_WEB_DIST are another build's).
 
 import { execSync } from 'node:child_process';
 import { appendFileSync, writeFileSync } from 'node:fs';
@@ -33,6 +35,7 @@ const { values: opts } = parseArgs({
     'cache-dir': { type: 'string' },
     out: { type: 'string' },
     only: { type: 'string' },
+    label: { type: 'string' },
   },
 });
 const reps = Number(opts.reps);
@@ -198,7 +201,7 @@ const commit = (() => {
     return '?';
   }
 })();
-console.log(`\nclick to drawn, ms (commit ${commit}, ${reps} repetitions, load ${loadStart} at start, ${load()} at end)`);
+console.log(`\nclick to drawn, ms (${opts.label ?? `checkout ${commit}`}, ${reps} repetitions, load ${loadStart} at start, ${load()} at end)`);
 console.log('| measure | n | page p50 | page p95 | page max | playwright p50 | playwright p95 |');
 console.log('| --- | --- | --- | --- | --- | --- | --- |');
 for (const [name, { page, playwright }] of samples) {
