@@ -70,34 +70,40 @@ function recordTiming(out, name, ms) {
   appendFileSync(join(out, 'timings.jsonl'), `${JSON.stringify({ name, ms, at: new Date().toISOString() })}\n`);
 }
 
+// Every WebGL context the page makes, and every shader program it links, counted in
+// window.__webglContexts and window.__programsLinked.
+async function countWebGL(page) {
+  await page.addInitScript(() => {
+    window.__webglContexts = 0;
+    window.__programsLinked = 0;
+    for (const gl of [globalThis.WebGLRenderingContext, globalThis.WebGL2RenderingContext].filter(Boolean)) {
+      const link = gl.prototype.linkProgram;
+      gl.prototype.linkProgram = function (...args) {
+        window.__programsLinked += 1;
+        return link.apply(this, args);
+      };
+    }
+    for (const proto of [HTMLCanvasElement.prototype, globalThis.OffscreenCanvas?.prototype].filter(Boolean)) {
+      const get = proto.getContext;
+      proto.getContext = function (kind, ...rest) {
+        const ctx = get.call(this, kind, ...rest);
+        if (ctx && /^(webgl|webgl2|experimental-webgl)$/.test(kind) && !this.__counted) {
+          this.__counted = true;
+          window.__webglContexts += 1;
+        }
+        return ctx;
+      };
+    }
+  });
+}
+
 test('the arm 3-D view renders in the designer (not blank, animated)', { timeout: 540_000 }, async () => {
   await withStudio('arm_view', { args: ['--project', projectFile('arm')] }, async ({ studio, page, out }) => {
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
-    // Every WebGL context the page makes, counted (all views share one renderer; a context per
-    // view cost its creation and a shader compile each, seconds in a software renderer).
-    await page.addInitScript(() => {
-      window.__webglContexts = 0;
-      window.__programsLinked = 0;
-      for (const gl of [globalThis.WebGLRenderingContext, globalThis.WebGL2RenderingContext].filter(Boolean)) {
-        const link = gl.prototype.linkProgram;
-        gl.prototype.linkProgram = function (...args) {
-          window.__programsLinked += 1;
-          return link.apply(this, args);
-        };
-      }
-      for (const proto of [HTMLCanvasElement.prototype, globalThis.OffscreenCanvas?.prototype].filter(Boolean)) {
-        const get = proto.getContext;
-        proto.getContext = function (kind, ...rest) {
-          const ctx = get.call(this, kind, ...rest);
-          if (ctx && /^(webgl|webgl2|experimental-webgl)$/.test(kind) && !this.__counted) {
-            this.__counted = true;
-            window.__webglContexts += 1;
-          }
-          return ctx;
-        };
-      }
-    });
+    // All views share one renderer (a context per view cost its creation and a shader compile
+    // each, seconds in a software renderer).
+    await countWebGL(page);
     const webglContexts = () => page.evaluate(() => window.__webglContexts);
     const programsLinked = () => page.evaluate(() => window.__programsLinked);
     await page.goto(studio.url);
@@ -201,4 +207,37 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     assert.equal(await programsLinked(), warmed, 'no shader program compiled after the warm-up');
     assert.deepEqual(errors, [], 'no page errors');
   });
+});
+
+// A participant of an arm study: the study page loads the 3-D view and compiles its shaders
+// while the instructions are read, so the condition's environments draw with no compile.
+test('an arm study page preloads the 3-D view', { timeout: 540_000 }, async () => {
+  const token = 'e2e-arm-admin';
+  await withStudio('arm_study', { args: ['--project', projectFile('arm')], env: { IRD_STUDIO_ADMIN_TOKEN: token } },
+    async ({ studio, page }) => {
+      const project = await (await fetch(new URL('api/projects/arm', studio.url))).json();
+      const truth = Object.fromEntries(project.features.map((f) => [f, (project.proxy_space.lo[f] + project.proxy_space.hi[f]) / 2]));
+      const res = await fetch(new URL('api/admin/studies', studio.url), {
+        method: 'POST',
+        headers: { Authorization: `Bearer ${token}`, 'Content-Type': 'application/json' },
+        body: JSON.stringify({ title: 'arm e2e', project: 'arm', truth, order: 'independent_first', participants: 1 }),
+      });
+      assert.equal(res.status, 201, await res.clone().text());
+      const { participants } = await res.json();
+      await countWebGL(page);
+      await page.goto(new URL(participants[0].link, studio.url).href);
+      await page.waitForSelector('#stage[data-stage="instructions"]', { timeout: TIMEOUT });
+      await page.waitForSelector('html[data-views-preloaded=arm]', { timeout: TIMEOUT });
+      const warmed = await page.evaluate(() => window.__programsLinked);
+      assert.ok(warmed >= 4, `the warm-up compiled ${warmed} shader programs`);
+      await page.click('#start');
+      const views = page.locator('#condition figure.study-view');
+      await views.first().waitFor({ timeout: TIMEOUT });
+      const n = await views.count();
+      assert.equal(n, project.environments.length, 'one view per environment');
+      await page.waitForFunction((k) => document.querySelectorAll('#condition figure.study-view [data-rendered="true"]').length === k,
+        n, { timeout: TIMEOUT });
+      assert.equal(await page.evaluate(() => window.__webglContexts), 1, 'one WebGL context');
+      assert.equal(await page.evaluate(() => window.__programsLinked), warmed, 'no shader program compiled after the warm-up');
+    });
 });

@@ -7,7 +7,7 @@
 import { ApiError, studyApi } from '../common/api.js';
 import { $, el, errorBanner } from '../common/dom.js';
 import { createSliderSet } from '../common/sliders.js';
-import { createView } from '../views/index.js';
+import { createView, preloadView } from '../views/index.js';
 import { createEventQueue } from './events.js';
 import { renderQuestionnaire } from './questionnaire.js';
 
@@ -53,7 +53,18 @@ function para(text, className = '') {
   return el('p', { textContent: text, class: className || null });
 }
 
+// The study's view module (three.js for an arm study) loaded and its shaders compiled while the
+// participant reads the first pages, so the environments draw at once (docs/studio.md).
+let preloaded = false;
+function preloadViews(kind) {
+  if (preloaded || !kind) return;
+  preloaded = true;
+  const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 200));
+  idle(() => preloadView(kind));
+}
+
 function render(state) {
+  preloadViews(state.project?.kind);
   disposeViews();
   events = null;
   stage.dataset.stage = state.stage;
