@@ -33,7 +33,7 @@ add_test(NAME schemas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schemas/validate.sh $<
 set_tests_properties(schemas PROPERTIES ENVIRONMENT "${ird_test_env}")
 
 # The studio (ird studio): API tests in process, and the kill -9 durability test.
-ird_add_test(test_studio studio/api_designer_test.cpp studio/project_settings_test.cpp)
+ird_add_test(test_studio studio/api_designer_test.cpp studio/http_test.cpp studio/project_settings_test.cpp)
 find_package(SQLite3 REQUIRED)
 target_link_libraries(test_studio PRIVATE ird_studio PkgConfig::HTTPLIB SQLite::SQLite3)
 add_dependencies(test_studio ird_cli)
@@ -45,7 +45,7 @@ set_tests_properties(studio_proxy PROPERTIES ENVIRONMENT "${ird_test_env}" TIMEO
 
 # Study mode: the study routes and services (in process; the measures are tested in test_core),
 # the job queue, and the load test's smoke run.
-ird_add_test(test_study studio/study_api_test.cpp studio/services_test.cpp studio/jobs_test.cpp)
+ird_add_test(test_study studio/study_api_test.cpp studio/study_analysis_api_test.cpp studio/services_test.cpp studio/jobs_test.cpp)
 target_link_libraries(test_study PRIVATE ird_studio PkgConfig::HTTPLIB)
 # The load generator lives with the load benchmark (bench/studio_load.*); the smoke run builds it too.
 add_executable(test_study_load_smoke studio/study_load_smoke_test.cpp ${PROJECT_SOURCE_DIR}/bench/studio_load.cpp support/main.cpp)

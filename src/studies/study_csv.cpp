@@ -42,9 +42,9 @@ std::string fixed(double x, int digits) {
 
 }  // namespace
 
-std::string merged_csv(const std::vector<StudyCell>& cells, DesignerModel m, JointNormaliser n, const fs::path& cells_dir,
-                       const std::vector<std::string>& factor_names, const std::vector<std::string>& features,
-                       std::ostream& report) {
+std::string merged_csv(const std::vector<StudyCell>& cells, DesignerModel m, JointNormaliser n,
+                       const fs::path& cells_dir, const std::vector<std::string>& factor_names,
+                       const std::vector<std::string>& features, std::ostream& report) {
   std::vector<std::string> env_union;
   std::vector<std::pair<const StudyCell*, std::vector<std::vector<std::string>>>> parts;
   for (const StudyCell& cell : cells) {
@@ -98,10 +98,10 @@ std::string merged_csv(const std::vector<StudyCell>& cells, DesignerModel m, Joi
       auto mean = [&](const char* name, int digits) {
         return fixed(column_mean(rows, col[name], which).first, digits);
       };
-      report << "| " << cell->id << " | " << cond << " | " << which.size() << " | " << mean("total_seconds", 1)
-             << " | " << mean("runs_total", 1) << " | " << mean("slider_events", 1) << " | "
-             << mean("reversals_total", 1) << " | " << mean("regret_nominal", 3) << " | "
-             << mean("regret_augmented", 3) << " | " << mean("regret_risk_averse", 3) << " |\n";
+      report << "| " << cell->id << " | " << cond << " | " << which.size() << " | " << mean("total_seconds", 1) << " | "
+             << mean("runs_total", 1) << " | " << mean("slider_events", 1) << " | " << mean("reversals_total", 1)
+             << " | " << mean("regret_nominal", 3) << " | " << mean("regret_augmented", 3) << " | "
+             << mean("regret_risk_averse", 3) << " |\n";
     }
   }
   return out;
