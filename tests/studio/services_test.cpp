@@ -13,30 +13,15 @@
 #include "ird/studio/designer.hpp"
 #include "ird/studio/server.hpp"
 #include "ird/studio/study.hpp"
+#include "study_fixture.hpp"
 
 namespace ird::studio {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A grid project with small inference settings (scoring well under a second).
-std::string small_project(const fs::path& dir) {
-  const fs::path p = dir / "grid-small.json";
-  std::ofstream(p) << json{{"format", "ird.project"},
-                           {"id", "grid"},
-                           {"title", "grid (small)"},
-                           {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
-                           {"preview", {{"count", 3}, {"seed", 3}}},
-                           {"inference",
-                            {{"beta", 20},
-                             {"proxies", 150},
-                             {"seed", 1},
-                             {"sampler", {{"chains", 2}, {"warmup", 200}, {"samples", 200}}},
-                             {"risk_averse", {{"samples", 4}}}}},
-                           {"study", {{"test_count", 4}, {"seed", 5}}}}
-                          .dump();
-  return p.string();
-}
+// The study tests' small grid project, with three previews per Combine.
+std::string small_project(const fs::path& dir) { return testing::write_project(dir, 3); }
 
 class Services : public ::testing::Test {
  protected:

@@ -102,8 +102,11 @@ inline Reply wrap(const httplib::Result& r) {
   return out;
 }
 
-inline Reply get(httplib::Client& c, const std::string& path, const httplib::Headers& h = {}) { return wrap(c.Get(path, h)); }
-inline Reply post(httplib::Client& c, const std::string& path, const std::string& body, const httplib::Headers& h = {}) {
+inline Reply get(httplib::Client& c, const std::string& path, const httplib::Headers& h = {}) {
+  return wrap(c.Get(path, h));
+}
+inline Reply post(httplib::Client& c, const std::string& path, const std::string& body,
+                  const httplib::Headers& h = {}) {
   return wrap(c.Post(path, h, body, "application/json"));
 }
 inline Reply post(httplib::Client& c, const std::string& path, const json& body) { return post(c, path, body.dump()); }

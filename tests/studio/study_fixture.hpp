@@ -22,18 +22,18 @@
 
 namespace ird::studio::testing {
 
-
 namespace fs = std::filesystem;
 inline const std::string kAdmin = "study-test-admin-token";
 
-// A grid project with small inference settings, so scoring takes well under a second.
-inline std::string write_project(const fs::path& dir) {
+// A grid project with small inference settings, so scoring takes well under a second;
+// `previews` posterior previews per Combine.
+inline std::string write_project(const fs::path& dir, int previews = 1) {
   const fs::path p = dir / "grid-small.json";
   std::ofstream(p) << json{{"format", "ird.project"},
                            {"id", "grid"},
                            {"title", "grid (small)"},
                            {"world", std::string(IRD_DATA_DIR) + "/examples/grid/train5.json"},
-                           {"preview", {{"count", 1}, {"seed", 3}}},
+                           {"preview", {{"count", previews}, {"seed", 3}}},
                            {"inference",
                             {{"beta", 20},
                              {"proxies", 150},
