@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <random>
 
 #include "ird/arm/scene.hpp"
@@ -13,8 +12,6 @@
 
 namespace ird::arm {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // ---- Helpers ---------------------------------------------------------------------------------
 
