@@ -46,7 +46,7 @@ set_tests_properties(studio_proxy PROPERTIES ENVIRONMENT "${ird_test_env}" TIMEO
 # Study mode: the study routes and services (in process; the measures are tested in test_core),
 # the job queue, and the load test's smoke run.
 ird_add_test(test_study studio/study_api_test.cpp studio/study_analysis_api_test.cpp studio/services_test.cpp studio/jobs_test.cpp)
-target_link_libraries(test_study PRIVATE ird_studio PkgConfig::HTTPLIB)
+target_link_libraries(test_study PRIVATE ird_studio PkgConfig::HTTPLIB SQLite::SQLite3)
 # The load generator lives with the load benchmark (bench/studio_load.*); the smoke run builds it too.
 add_executable(test_study_load_smoke studio/study_load_smoke_test.cpp ${PROJECT_SOURCE_DIR}/bench/studio_load.cpp support/main.cpp)
 target_include_directories(test_study_load_smoke PRIVATE ${PROJECT_SOURCE_DIR}/bench)

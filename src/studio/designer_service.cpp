@@ -180,7 +180,8 @@ std::string DesignerService::combine(const std::string& id, DesignMode mode) {
         json table_status = json::object();
         for (const auto& t : *tables) table_status[t.environment] = t.plan_counts.to_json();
         json plan_status = {{"proxy_tables", table_status}, {"previews", preview_counts.to_json()}};
-        studio->store().transaction([&](Store& s) { save_posterior(s, id, posterior.dump()); });
+        const std::string packed = pack_posterior(posterior.dump());
+        studio->store().transaction([&](Store& s) { save_posterior(s, id, packed); });
         // The reply leaves out the draws (the bulk of the document; export has them).
         json brief = posterior;
         brief["draw_count"] = brief.contains("draws") ? brief["draws"].size() : 0;
@@ -194,11 +195,16 @@ std::string DesignerService::combine(const std::string& id, DesignMode mode) {
 }
 
 json DesignerService::export_session(const std::string& id) {
-  SessionRow s = studio_.store().read([&](Store& st) { return load_session(studio_, st, id); });
+  std::string stored;
+  SessionRow s = studio_.store().read([&](Store& st) {
+    SessionRow row = load_session(studio_, st, id);
+    stored = load_posterior(st, id);
+    return row;
+  });
   const Project& p = *s.project;
   json out = json::object();
-  if (!s.posterior.empty()) {
-    json posterior = json::parse(s.posterior);
+  if (!stored.empty()) {
+    json posterior = json::parse(stored);
     PosteriorFile f = parse_posterior(posterior, "stored posterior", p.features(), p.domain().proxy_space());
     out["weights"] = weights_json(f.posterior.mean(), p.features());
     out["posterior"] = posterior;
@@ -217,7 +223,7 @@ json DesignerService::import(const std::string& id, const json& body, const std:
     const std::string f = format && format->is_string() ? format->get<std::string>() : "";
     if (f == "ird.posterior") {
       parse_posterior(body, where, p.features(), box);
-      save_posterior(s, id, body.dump());
+      save_posterior(s, id, pack_posterior(body.dump()));
     } else if (f == "ird.weights") {
       session.joint = parse_weights(body, where, p.features(), box);
       save_proxies(s, session);

@@ -1,5 +1,9 @@
 #include "designer_store.hpp"
 
+#include <zlib.h>
+
+#include <stdexcept>
+
 #include "ird/studio/server.hpp"
 
 namespace ird::studio {
@@ -7,7 +11,8 @@ namespace ird::studio {
 std::vector<std::string> designer_schema() {
   return {
       // A designer's session: its token is its capability. `joint` is the joint slider set,
-      // `posterior` the last Combine's (or an imported) ird.posterior document.
+      // `posterior` the last Combine's (or an imported) ird.posterior document: a BLOB, the
+      // document's text zlib-compressed (pack_posterior), or its plain text (older servers).
       "CREATE TABLE IF NOT EXISTS sessions (id TEXT PRIMARY KEY, project TEXT NOT NULL, created REAL NOT NULL, "
       "joint TEXT NOT NULL, joint_runs INTEGER NOT NULL DEFAULT 0, posterior TEXT)",
       // One proxy per (session, training environment), with its run count.
@@ -48,7 +53,7 @@ void insert_session(Store& s, const std::string& id, const Project& p) {
 }
 
 SessionRow load_session(const Studio& studio, Store& store, const std::string& id) {
-  Statement& st = store.query("SELECT project, joint, joint_runs, posterior FROM sessions WHERE id = ?");
+  Statement& st = store.query("SELECT project, joint, joint_runs FROM sessions WHERE id = ?");
   st.bind_all(id);
   if (!st.step()) throw HttpError(404, "session: no session \"" + id.substr(0, 200) + "\"");
   SessionRow s;
@@ -56,7 +61,6 @@ SessionRow load_session(const Studio& studio, Store& store, const std::string& i
   s.project = &studio.project(st.text(0));  // 404 if the server runs without it
   s.joint = stored_weights(*s.project, st.text(1));
   s.joint_runs = static_cast<int>(st.integer(2));
-  s.posterior = st.is_null(3) ? "" : st.text(3);
   const int n = static_cast<int>(s.project->world.environments.size());
   s.proxies.assign(static_cast<std::size_t>(n), s.project->default_weights());
   s.runs.assign(static_cast<std::size_t>(n), 0);
@@ -114,8 +118,51 @@ int count_run(Store& s, const SessionRow& session, int e, const Vector& w) {
   return q.step() ? static_cast<int>(q.integer(0)) : 0;
 }
 
-void save_posterior(Store& s, const std::string& id, const std::string& posterior_text) {
-  s.query("UPDATE sessions SET posterior = ? WHERE id = ?").bind_all(posterior_text, id).run();
+std::string pack_posterior(const std::string& text) {
+  uLongf size = compressBound(static_cast<uLong>(text.size()));
+  std::string out(size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(out.data()), &size, reinterpret_cast<const Bytef*>(text.data()),
+                static_cast<uLong>(text.size()), 6) != Z_OK)
+    throw std::runtime_error("store: cannot compress a posterior of " + std::to_string(text.size()) + " bytes");
+  out.resize(size);
+  return out;
+}
+
+void save_posterior(Store& s, const std::string& id, const std::string& packed) {
+  s.query("UPDATE sessions SET posterior = ? WHERE id = ?").bind_blob(1, packed).bind(2, id).run();
+}
+
+namespace {
+
+// The text of a packed posterior; a stored BLOB that is not zlib data is an internal error.
+std::string unpack_posterior(const std::string& packed) {
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) throw std::runtime_error("store: cannot start zlib");
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
+  z.avail_in = static_cast<uInt>(packed.size());
+  std::string out;
+  char chunk[1 << 16];
+  int rc = Z_OK;
+  // Inflate chunk by chunk until the stream ends.
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(chunk);
+    z.avail_out = sizeof chunk;
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.append(chunk, sizeof chunk - z.avail_out);
+  }
+  inflateEnd(&z);
+  if (rc != Z_STREAM_END)
+    throw std::runtime_error("store: a stored posterior is not zlib data (" + std::to_string(rc) + ")");
+  return out;
+}
+
+}  // namespace
+
+std::string load_posterior(Store& store, const std::string& id) {
+  Statement& st = store.query("SELECT posterior FROM sessions WHERE id = ?");
+  st.bind_all(id);
+  if (!st.step() || st.is_null(0)) return "";
+  return st.is_blob(0) ? unpack_posterior(st.blob(0)) : st.text(0);
 }
 
 void log_session_event(Store& store, const std::string& session, const std::string& type,

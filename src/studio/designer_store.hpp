@@ -23,7 +23,6 @@ struct SessionRow {
   std::vector<int> runs;
   Vector joint;
   int joint_runs = 0;
-  std::string posterior;  ///< ird.posterior JSON text, empty if none
 };
 
 /// Inserts a new session of `p` with every slider in the middle of the proxy space.
@@ -37,8 +36,16 @@ void save_proxies(Store& s, const SessionRow& session);
 /// Counts a Run in environment e (e < 0: joint) with weights `w`, which become the panel's
 /// proxy; returns the new run count.
 int count_run(Store& s, const SessionRow& session, int e, const Vector& w);
-/// Keeps `posterior_text` (an ird.posterior document) as the session's posterior.
-void save_posterior(Store& s, const std::string& id, const std::string& posterior_text);
+/// An ird.posterior document's text as the store keeps it: zlib-compressed (level 6). A Combine's
+/// posterior is about 1 MB of JSON, mostly its 10,000 draws; compressed it is a few times
+/// smaller. Call outside the store's lock (it takes tens of milliseconds).
+std::string pack_posterior(const std::string& posterior_text);
+/// Keeps `packed` (from pack_posterior) as the session's posterior, replacing the last one: a
+/// session keeps one posterior, whatever the number of Combines.
+void save_posterior(Store& s, const std::string& id, const std::string& packed);
+/// The session's posterior as ird.posterior JSON text, empty if none. Reads both the packed form
+/// and the plain text older servers stored.
+std::string load_posterior(Store& s, const std::string& id);
 /// Logs an event: "slider" (feature, value), "run" (weights), "import". `environment` is a
 /// name, or "" for the joint set / none.
 void log_session_event(Store& s, const std::string& session, const std::string& type, const std::string& environment,

@@ -2,6 +2,7 @@
 // stage machine (every action in the wrong stage is 409; the order of stages is the paper's),
 // the replayed sliders, and its DesignerService's Run and Combine agreeing with the library.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <chrono>
 #include <filesystem>
@@ -22,6 +23,15 @@ namespace fs = std::filesystem;
 
 // The study tests' small grid project, with three previews per Combine.
 std::string small_project(const fs::path& dir) { return testing::write_project(dir, 3); }
+
+// The small project (one preview) with `samples` draws per chain.
+std::string project_with_samples(const fs::path& dir, int samples) {
+  const std::string path = testing::write_project(dir, 1);
+  json j = json::parse(std::ifstream(path));
+  j["inference"]["sampler"]["samples"] = samples;
+  std::ofstream(path) << j.dump();
+  return path;
+}
 
 class Services : public ::testing::Test {
  protected:
@@ -183,6 +193,89 @@ TEST_F(Services, DesignerRunEqualsThePlannerAndCombineEqualsTheLibrarysPipeline)
     EXPECT_EQ(previews[i]["risk_averse"]["trajectory"], direct.plan_risk_averse(*p.previews[i]).trajectory->to_json())
         << i;
   }
+}
+
+// The soak's database grew about 1 MB per Combine (issue 15): each Combine there opened a new
+// session, and every session keeps its last posterior (~1 MB of JSON) for export. A session keeps
+// one posterior, whatever the number of Combines, and stores it compressed; a database of an
+// older server, which kept the text, still exports.
+TEST(DesignerStore, ASessionKeepsOneCompressedPosteriorSoManyCombinesLeaveTheDatabaseBounded) {
+  const fs::path dir = fs::temp_directory_path() / ("ird-posteriors-" + new_token().substr(0, 8));
+  fs::create_directories(dir);
+  StudioOptions o;
+  o.db = (dir / "s.db").string();
+  o.projects = {project_with_samples(dir, 2500)};  // 2 × 2500 draws: about 500 KB of JSON
+  o.web_dir = dir.string();
+  o.admin_token = "x";
+  o.quiet = true;
+  o.build_tables_at_start = false;
+  if (const char* c = std::getenv("IRD_CACHE_DIR")) o.cache_dir = c;
+  {
+    Studio studio(o);
+    DesignerService& d = studio.designer();
+    const std::string id = d.create_session("grid")["session"];
+    // Combine (after moving a slider, so each posterior differs); the job's result.
+    auto combine = [&](int i) {
+      d.slider(id, SliderEvent{0, 2, -0.1 - 0.05 * i});
+      const std::string job = d.combine(id, DesignMode::kIndependent);
+      json status;
+      for (int t = 0; t < 6000; ++t) {
+        status = studio.jobs().status(job);
+        if (status["state"] == "done" || status["state"] == "failed") break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      return status;
+    };
+    // The database file's size with every commit in it.
+    auto db_bytes = [&] {
+      EXPECT_TRUE(studio.store().checkpoint());
+      return fs::file_size(o.db);
+    };
+    std::uintmax_t after_two = 0;
+    std::string text;
+    for (int i = 0; i < 8; ++i) {
+      const json status = combine(i);
+      ASSERT_EQ(status["state"], "done") << status.dump();
+      // Export has the posterior of the last Combine.
+      const json exported = d.export_session(id);
+      ASSERT_EQ(exported["posterior"]["draws"].size(), 5000u);
+      EXPECT_EQ(exported["posterior"]["mean"], status["result"]["posterior"]["mean"]) << "Combine " << i;
+      text = exported["posterior"].dump();
+      // SQLite writes a replaced value to new pages before it frees the old ones, so the file
+      // holds two posteriors' pages from the second Combine on, then reuses them.
+      if (i == 1) after_two = db_bytes();
+    }
+    const std::uintmax_t after_eight = db_bytes();
+    EXPECT_LE(after_eight, after_two + (64u << 10)) << "after 2 Combines " << after_two << ", after 8 " << after_eight;
+
+    // Stored as one compressed BLOB, well under the text's size (measured: about a third).
+    sqlite3* other = nullptr;
+    ASSERT_EQ(sqlite3_open(o.db.c_str(), &other), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(other, "SELECT typeof(posterior), length(posterior) FROM sessions WHERE id = ?", -1,
+                                 &st, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_text(st, 1, id.c_str(), -1, SQLITE_TRANSIENT);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+    EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "blob");
+    const auto stored = static_cast<std::size_t>(sqlite3_column_int64(st, 1));
+    EXPECT_LT(stored, text.size() / 2) << "stored " << stored << " bytes of a " << text.size() << "-byte posterior";
+    EXPECT_LT(after_eight, 3 * text.size()) << after_eight;
+    sqlite3_finalize(st);
+
+    // An older server's database kept the text: it still exports.
+    json older = json::parse(text);
+    older["beta"] = 7;  // so the export is seen to come from this row
+    ASSERT_EQ(sqlite3_prepare_v2(other, "UPDATE sessions SET posterior = ? WHERE id = ?", -1, &st, nullptr), SQLITE_OK);
+    const std::string older_text = older.dump();
+    sqlite3_bind_text(st, 1, older_text.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, id.c_str(), -1, SQLITE_TRANSIENT);
+    EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_finalize(st);
+    sqlite3_close(other);
+    EXPECT_EQ(d.export_session(id)["posterior"], older);
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

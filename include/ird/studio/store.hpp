@@ -33,6 +33,8 @@ class Statement {
   Statement& bind(int index, const std::string& value);
   Statement& bind(int index, const char* value) { return bind(index, std::string(value)); }
   Statement& bind_null(int index);
+  /// Binds `bytes` as a BLOB (binary data, not text).
+  Statement& bind_blob(int index, const std::string& bytes);
   /// Binds every argument in order, from parameter 1.
   template <typename... A>
   Statement& bind_all(const A&... args) {
@@ -47,7 +49,10 @@ class Statement {
   std::int64_t integer(int column) const;
   double real(int column) const;
   std::string text(int column) const;
+  /// The bytes of a BLOB (or of a text) column.
+  std::string blob(int column) const;
   bool is_null(int column) const;
+  bool is_blob(int column) const;
   /// Rewinds and clears bindings (done by Store::query, and for every statement used when
   /// the outermost Store::read or Store::transaction ends).
   void reset();
