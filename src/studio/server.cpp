@@ -267,9 +267,6 @@ Studio::Studio(StudioOptions options) : options_(std::move(options)), http_(std:
   add_designer_routes(http, *this);
   add_study_routes(http, *this);
   add_static_routes(http, web_dir_);
-
-  if (options_.build_tables_at_start)
-    for (const auto& p : projects_) tables_.at(p->id)->start(*p, options_.cache_dir, options_.quiet);
 }
 
 Studio::~Studio() {
@@ -315,6 +312,10 @@ int Studio::bind() {
   // httplib 0.11.4 listens with a backlog of 5: 50 participants connecting at once had first
   // requests refused (docs/benchmarks.md, "Studio"). listen() again on the bound socket raises it.
   if (http_->listen_socket >= 0) ::listen(http_->listen_socket, SOMAXCONN);
+  // Only a studio that can serve builds its tables: one that cannot listen fails at once
+  // instead of waiting for builds (minutes for the arm under a sanitizer) on its way out.
+  if (options_.build_tables_at_start)
+    for (const auto& p : projects_) tables_.at(p->id)->start(*p, options_.cache_dir, options_.quiet);
   return port_;
 }
 

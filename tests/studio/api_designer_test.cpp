@@ -450,8 +450,12 @@ TEST(StudioCommand, BadFlagsExitWithTwo) {
   std::ofstream(tmp.path / "bad.json") << R"({"format": "ird.project", "id": "x"})";
   EXPECT_EQ(code("--port 0 --project " + (tmp.path / "bad.json").string()), 2);
   EXPECT_NE(slurp(tmp.path / "err").find("world"), std::string::npos) << slurp(tmp.path / "err");
-  EXPECT_EQ(slurp(tmp.path / "out"), "");             // no URL before the server can serve
-  EXPECT_EQ(code("--port 0 --host 203.0.113.9"), 2);  // not an address of this machine
+  EXPECT_EQ(slurp(tmp.path / "out"), "");  // no URL before the server can serve
+  // Not an address of this machine: refused before any proxy table is built (a studio that
+  // cannot listen once built its tables, minutes for the arm under ASan, before exiting).
+  const fs::path cache = tmp.path / "cache";
+  EXPECT_EQ(code("--port 0 --host 203.0.113.9 --cache-dir " + cache.string()), 2);
+  EXPECT_TRUE(!fs::exists(cache) || fs::is_empty(cache)) << "a table build ran";
   // A port another studio holds: refused (httplib's default SO_REUSEPORT would share it).
   ird::studio::StudioOptions o;
   o.db = ":memory:";
@@ -460,8 +464,9 @@ TEST(StudioCommand, BadFlagsExitWithTwo) {
   o.port = 0;
   ird::studio::Studio holder(o);
   const int port = holder.bind();
-  EXPECT_EQ(code("--port " + std::to_string(port)), 2);
+  EXPECT_EQ(code("--port " + std::to_string(port) + " --cache-dir " + cache.string()), 2);
   EXPECT_NE(slurp(tmp.path / "err").find("in use"), std::string::npos) << slurp(tmp.path / "err");
+  EXPECT_TRUE(!fs::exists(cache) || fs::is_empty(cache)) << "a table build ran";
 }
 
 TEST(StudioProjects, DefaultIsTheBundledGridAndArm) {

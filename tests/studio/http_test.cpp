@@ -71,7 +71,7 @@ TEST(StudioStore, TheWalStaysBoundedOverManyCombinesAndEvents) {
     auto& c = s.client();
     const std::string id = new_session(c);
     // Many acknowledged writes (each its own transaction), with reads in between, and Combines
-    // (each stores a ~1 MB posterior).
+    // (each stores a posterior, ~0.25 MB compressed).
     for (int combine = 0; combine < 3; ++combine) {
       for (int i = 0; i < 700; ++i) {
         ASSERT_EQ(

@@ -242,11 +242,10 @@ TEST(DesignerStore, ASessionKeepsOneCompressedPosteriorSoManyCombinesLeaveTheDat
       EXPECT_EQ(exported["posterior"]["mean"], status["result"]["posterior"]["mean"]) << "Combine " << i;
       text = exported["posterior"].dump();
       // SQLite writes a replaced value to new pages before it frees the old ones, so the file
-      // holds two posteriors' pages from the second Combine on, then reuses them.
+      // holds two posteriors' pages from the second Combine on, then mostly reuses them.
       if (i == 1) after_two = db_bytes();
     }
     const std::uintmax_t after_eight = db_bytes();
-    EXPECT_LE(after_eight, after_two + (64u << 10)) << "after 2 Combines " << after_two << ", after 8 " << after_eight;
 
     // Stored as one compressed BLOB, well under the text's size (measured: about a third).
     sqlite3* other = nullptr;
@@ -259,7 +258,15 @@ TEST(DesignerStore, ASessionKeepsOneCompressedPosteriorSoManyCombinesLeaveTheDat
     ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
     EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "blob");
     const auto stored = static_cast<std::size_t>(sqlite3_column_int64(st, 1));
+    RecordProperty("posterior_text_bytes", std::to_string(text.size()));
+    RecordProperty("posterior_stored_bytes", std::to_string(stored));
+    RecordProperty("database_bytes_after_2_and_8_combines",
+                   std::to_string(after_two) + " " + std::to_string(after_eight));
     EXPECT_LT(stored, text.size() / 2) << "stored " << stored << " bytes of a " << text.size() << "-byte posterior";
+    // Six more Combines add at most two posteriors' pages (posteriors differ in size, so freed
+    // pages are not always enough for the next), not one per Combine.
+    EXPECT_LE(after_eight, after_two + 2 * stored)
+        << "after 2 Combines " << after_two << ", after 8 " << after_eight << ", a posterior " << stored;
     EXPECT_LT(after_eight, 3 * text.size()) << after_eight;
     sqlite3_finalize(st);
 

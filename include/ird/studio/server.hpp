@@ -35,7 +35,7 @@ struct StudioOptions {
   int http_threads = 256;             ///< httplib workers (one per open connection, idle or slow ones too)
   std::size_t max_body = 8 << 20;     ///< request bodies larger than this get 413 (8 MiB: an imported
                                       ///< ird.posterior of `ird infer`'s default 20000 draws is ~2.5 MB)
-  bool build_tables_at_start = true;  ///< start building every project's tables in the background
+  bool build_tables_at_start = true;  ///< once bound, start building every project's tables in the background
   bool quiet = false;                 ///< no notes on stderr (tests)
   /// Called once per answered request with its method, path, status and the seconds from its
   /// routing to its reply being ready (an access log; the load benchmark's server-side timing).
@@ -123,7 +123,9 @@ class Studio {
   /// token>" (the scheme in any case, RFC 7235).
   void require_admin(const std::string& authorization) const;
 
-  /// Binds the listening socket (options().port; 0 picks one) and returns the port.
+  /// Binds the listening socket (options().port; 0 picks one) and returns the port; then, with
+  /// options().build_tables_at_start, starts every project's table build. Throws InputError
+  /// naming --host/--port when it cannot listen (no build started).
   int bind();
   /// Serves until stop() (blocks). bind() first.
   void listen();
