@@ -5,7 +5,8 @@
 # It links every layer but the studio (the domain-free core and the built-in domains), as the
 # CLI does.
 # NO_EXTRAS: no LTO and no strip (the layers are not LTO objects; a faster build).
-pybind11_add_module(ird_python MODULE NO_EXTRAS module.cpp settings_kwargs.cpp)
+pybind11_add_module(ird_python MODULE NO_EXTRAS module.cpp bind_worlds.cpp bind_inference.cpp bind_studies.cpp
+                    settings_kwargs.cpp)
 set_target_properties(ird_python PROPERTIES OUTPUT_NAME _ird LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ird)
 target_link_libraries(ird_python PRIVATE ird_core ird_grid ird_arm ird_domains ird_warnings)
 target_compile_features(ird_python PRIVATE cxx_std_20)

@@ -1,4 +1,4 @@
-# Type stubs of `import ird` (python/module.cpp; docs/python.md). Keyword defaults are the field
+# Type stubs of `import ird` (python/bind_*.cpp; docs/python.md). Keyword defaults are the field
 # lists' (include/ird/**: Serialize); python/tests/test_evaluation.py checks they agree.
 from typing import Any, Iterator, Mapping, Optional, Sequence, Tuple, Union
 
