@@ -7,7 +7,6 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Inference.
 
-
 DesignMode mode_of(py::handle mode, const DoubleArray& proxies, const std::string& where) {
   if (!mode.is_none()) {
     if (!py::isinstance<py::str>(mode))

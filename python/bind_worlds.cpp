@@ -46,8 +46,6 @@ py::object trajectory_or_none(const Plan& p) {
 // ---------------------------------------------------------------------------------------------
 // Tables.
 
-
-
 PyTables make_tables(py::handle envs, py::handle proxies, py::handle seed, py::handle threads) {
   Borrowed b = borrow(envs, "build_tables: envs");
   const Domain& d = *b.domain;
@@ -149,7 +147,6 @@ PyTables tables_from_list(const std::vector<std::shared_ptr<ProxyTable>>& list) 
   proxies->weights.resize(0, k);
   return {nullptr, proxies, tables};
 }
-
 
 }  // namespace
 

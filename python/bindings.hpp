@@ -106,7 +106,9 @@ struct Borrowed {
   std::vector<std::string> names;
 };
 
-inline std::string type_name(py::handle value) { return py::str(py::type::of(value).attr("__name__")).cast<std::string>(); }
+inline std::string type_name(py::handle value) {
+  return py::str(py::type::of(value).attr("__name__")).cast<std::string>();
+}
 
 /// `envs`: a World, an Environment, or a sequence of Environments of one domain.
 inline Borrowed borrow(py::handle envs, const std::string& where) {
@@ -180,7 +182,9 @@ inline py::array_t<double> rows_array(const std::vector<Vector>& rows, int k) {
   return a;
 }
 
-inline Execution execution_of(py::handle threads, const std::string& where) { return {threads_of(threads, where), false}; }
+inline Execution execution_of(py::handle threads, const std::string& where) {
+  return {threads_of(threads, where), false};
+}
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 /// A float64 array of `value` (a list, an array); throws InputError naming `where` otherwise.
@@ -204,7 +208,8 @@ inline void check_tables_match(const PyTables& t, const Borrowed& b, const std::
                        "\", not for " + b.names[i] + " as it is");
   }
 }
-inline Prior prior_of(py::handle prior, const Box& box, const std::vector<std::string>& names, const std::string& where) {
+inline Prior prior_of(py::handle prior, const Box& box, const std::vector<std::string>& names,
+                      const std::string& where) {
   if (prior.is_none()) return Prior::uniform(box);
   json j = to_json(prior, where);
   // Arrays for mean and sd are taken in the feature order (the file format names them).

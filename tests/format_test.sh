@@ -4,7 +4,7 @@
 #   format_test.sh <source dir>
 set -euo pipefail
 cd "$1"
-files=$(git ls-files '*.cpp' '*.hpp' '*.h' 2>/dev/null || find apps bench fuzz include src tests examples -name '*.[ch]pp')
+files=$(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' '*.h' 2>/dev/null || find apps bench fuzz include src tests examples -name '*.[ch]pp')
 count=$(echo "$files" | wc -w)
 [ "$count" -gt 100 ] || { echo "FAIL: found only $count C++ files to check"; exit 1; }
 if ! clang-format --dry-run --Werror $files; then
