@@ -278,6 +278,18 @@ TEST(Analysis, RegressionsOnTheTrainingSetsNumbers) {
   ASSERT_TRUE(h4.fit.ok) << h4.fit.why;
   EXPECT_EQ(h4.fit.n, 8);
   EXPECT_NEAR(h4.fit.slope, linear_regression(x4, y4).slope, 1e-9);
+  // Not a number in the CSV: an error naming the row and the column.
+  {
+    std::vector<Row> bad = rows;
+    bad[3].factors["feasible_fraction_b"] = "much";
+    try {
+      parse_study_csv(csv(bad, {"feasible_fraction_a", "feasible_fraction_b", "intersection_fraction"}), "x.csv");
+      ADD_FAILURE() << "a feasible fraction that is not a number was read";
+    } catch (const InputError& err) {
+      EXPECT_NE(std::string(err.what()).find("x.csv: row 5, column feasible_fraction_b"), std::string::npos)
+          << err.what();
+    }
+  }
   // Given for some participants only: said so, not fitted on a subset.
   rows[0].factors["intersection_fraction"] = rows[1].factors["intersection_fraction"] = "";
   rows[2].factors["feasible_fraction_a"] = rows[2].factors["feasible_fraction_b"] = "";
