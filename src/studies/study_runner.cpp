@@ -14,11 +14,9 @@
 #include "ird/core/parallel.hpp"
 #include "ird/core/progress.hpp"
 #include "ird/evaluation/evaluation.hpp"
-#include "ird/io/csv.hpp"
 #include "ird/io/formats.hpp"
 #include "ird/io/output_files.hpp"
 #include "ird/io/settings_json.hpp"
-#include "ird/io/text_file.hpp"
 #include "ird/studies/experiment.hpp"
 #include "study_csv.hpp"
 
