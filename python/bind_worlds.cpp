@@ -129,6 +129,7 @@ std::shared_ptr<ProxyTable> table_from_arrays(const FeatureMatrix& features, py:
     if (t->counts[static_cast<std::size_t>(i)] < 1)
       throw InputError(where + ": assignment: row " + std::to_string(i) + " has no proxy");
   t->status.assign(static_cast<std::size_t>(n), PlanStatus::kOptimal);
+  t->fixed_reward.assign(static_cast<std::size_t>(n), 0.0);  // no domain: no fixed reward
   t->plan_counts.add(PlanStatus::kOptimal, t->num_proxies());
   return t;
 }

@@ -20,16 +20,42 @@ bool infeasible_row(const ProxyTable& t, int row) {
   return !t.status.empty() && t.status[static_cast<std::size_t>(row)] == PlanStatus::kInfeasible;
 }
 
-// Ẑ_joint's sample: per proxy m, Σ_t φ_t(ξ*_θ_m), merged into distinct rows with counts. A
+// The fixed reward of a table's row (0 for tables made without one, e.g. by hand in tests).
+double fixed_of(const ProxyTable& t, int row) {
+  return t.fixed_reward.empty() ? 0.0 : t.fixed_reward[static_cast<std::size_t>(row)];
+}
+
+// Rows of identical features merge into one atom whose weight is Σ count·exp(β·fixed): the
+// fixed reward does not depend on θ, so exp(β(θ·φ + f₁)) c₁ + exp(β(θ·φ + f₂)) c₂ =
+// exp(βθ·φ)(c₁e^{βf₁} + c₂e^{βf₂}). Summed relative to the largest β·fixed so far (no
+// overflow), so with the grid's fixed reward 0 the weight is exactly what it was without it.
+struct AtomWeight {
+  double top = 0;  // the largest β·fixed added
+  double sum = 0;  // Σ count·exp(β·fixed − top)
+  void add(double count, double beta_fixed) {
+    if (sum == 0) {
+      top = beta_fixed, sum = count;
+    } else if (beta_fixed > top) {
+      sum = sum * std::exp(top - beta_fixed) + count, top = beta_fixed;
+    } else {
+      sum += count * std::exp(beta_fixed - top);
+    }
+  }
+  /// log(Σ count·exp(β·fixed) / n), rounded as log(count / n) was before fixed rewards.
+  double log_weight(double n) const { return top + std::log(sum / n); }
+};
+using MergedRows = std::map<std::vector<double>, AtomWeight>;
+
+// Ẑ_joint's sample: per proxy m, Σ_t φ_t(ξ*_θ_m) and Σ_t fixed_t, merged into distinct rows. A
 // proxy whose plan is infeasible in any environment is left out; *used counts the others.
-std::map<std::vector<double>, long> summed_features(const std::vector<ProxyTable>& tables, Eigen::Index k, long* used) {
+MergedRows summed_features(const std::vector<ProxyTable>& tables, Eigen::Index k, double beta, long* used) {
   const int m_count = tables[0].num_proxies();
   for (std::size_t t = 0; t < tables.size(); ++t)
     if (tables[t].num_proxies() != m_count)
       throw InputError("likelihood: joint_normaliser \"joint\": expected tables over the same proxies, table " +
                        std::to_string(t) + " has " + std::to_string(tables[t].num_proxies()) + " proxies, table 0 " +
                        std::to_string(m_count));
-  std::map<std::vector<double>, long> merged;
+  MergedRows merged;
   std::vector<double> sum(static_cast<std::size_t>(k));
   *used = 0;
   for (int m = 0; m < m_count; ++m) {
@@ -37,9 +63,12 @@ std::map<std::vector<double>, long> summed_features(const std::vector<ProxyTable
     for (const auto& t : tables) feasible = feasible && !infeasible_row(t, t.assignment[m]);
     if (!feasible) continue;
     std::fill(sum.begin(), sum.end(), 0.0);
-    for (const auto& t : tables)
+    double fixed = 0;
+    for (const auto& t : tables) {
       for (Eigen::Index d = 0; d < k; ++d) sum[static_cast<std::size_t>(d)] += t.features(t.assignment[m], d);
-    ++merged[sum];
+      fixed += fixed_of(t, t.assignment[m]);
+    }
+    merged[sum].add(1.0, beta * fixed);
     ++*used;
   }
   return merged;
@@ -67,16 +96,21 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables, const std::v
   offsets_.push_back(0);
   // Infeasible plans are left out: Ẑ averages over the proxies whose plan is feasible
   // (docs/algorithms.md, "Infeasible plans"); excluded() reports how many per table.
-  auto add_block = [&](const std::map<std::vector<double>, long>& merged, long feasible, const std::string& what) {
+  auto add_block = [&](const MergedRows& merged, long feasible, const std::string& what) {
     if (feasible == 0) throw InputError("likelihood: " + what + ", so the normaliser has no sample");
-    for (const auto& [f, count] : merged) {
+    for (const auto& [f, weight] : merged) {
       rows.push_back(f);
-      logw.push_back(std::log(static_cast<double>(count) / static_cast<double>(feasible)));
+      logw.push_back(weight.log_weight(static_cast<double>(feasible)));
     }
     offsets_.push_back(static_cast<int>(rows.size()));
   };
   for (const auto& t : tables) {
     IRD_CHECK(t.status.empty() || static_cast<int>(t.status.size()) == t.num_distinct(), "one status per trajectory");
+    IRD_CHECK(t.fixed_reward.empty() || static_cast<int>(t.fixed_reward.size()) == t.num_distinct(),
+              "one fixed reward per trajectory");
+    for (int i = 0; i < t.num_distinct(); ++i)
+      require_finite_scaled(std::isfinite(beta * fixed_of(t, i)), beta,
+                            "a proxy table's trajectory (its fixed reward)");
     long infeasible = 0;
     for (int i = 0; i < t.num_distinct(); ++i)
       if (infeasible_row(t, i)) infeasible += t.counts[i];
@@ -85,18 +119,18 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables, const std::v
   const bool joint = normaliser == JointNormaliser::kJoint;
   if (joint) {
     long used = 0;
-    const auto merged = summed_features(tables, k, &used);
+    const auto merged = summed_features(tables, k, beta, &used);
     add_block(merged, used,
               "joint_normaliser \"joint\": all " + std::to_string(tables[0].num_proxies()) +
                   " proxies plan infeasibly in some environment");
   } else {
     for (const auto& t : tables) {
-      std::map<std::vector<double>, long> merged;
+      MergedRows merged;
       long feasible = 0;
       for (int i = 0; i < t.num_distinct(); ++i) {
         if (infeasible_row(t, i)) continue;
         std::vector<double> f(t.features.row(i).data(), t.features.row(i).data() + k);
-        merged[f] += t.counts[i];
+        merged[f].add(static_cast<double>(t.counts[i]), beta * fixed_of(t, i));
         feasible += t.counts[i];
       }
       add_block(merged, feasible,
@@ -126,6 +160,9 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables, const std::v
     if (!joint) uses_[obs.table] += 1.0;
     require_finite_scaled((beta * obs.proxy_features).allFinite(), beta, "observation " + std::to_string(o));
     linear_ += beta * obs.proxy_features;
+    if (!std::isfinite(obs.proxy_fixed_reward))
+      throw InputError("likelihood: observation " + std::to_string(o) + ": fixed reward: expected a finite number");
+    constant_ += beta * obs.proxy_fixed_reward;
   }
   require_finite_scaled(linear_.allFinite(), beta, "the observations together");
   // Ẑ_joint normalises one proxy seen in every environment: exactly one observation per table.
@@ -144,7 +181,7 @@ double LogLikelihood::operator()(const Vector& theta, Workspace& ws) const {
   // All tables' scores in one matrix-vector product, then a log-sum-exp per table.
   ws.scores.noalias() = atoms_ * theta;
   ws.scores += log_weights_;
-  double value = linear_.dot(theta);
+  double value = constant_ + linear_.dot(theta);
   for (std::size_t t = 0; t + 1 < offsets_.size(); ++t) {
     if (uses_[t] == 0.0) continue;
     value -= uses_[t] * log_sum_exp(ws.scores.data() + offsets_[t], offsets_[t + 1] - offsets_[t]);

@@ -17,7 +17,7 @@ std::vector<Observation> observe_proxies(const Domain& domain, const Environment
     if (!plan.feasible())
       throw InputError("proxy for environment \"" + envs[e]->name() + "\": its plan is infeasible (" + plan.message +
                        "); the observation model needs a feasible plan, choose other weights");
-    obs.push_back({static_cast<int>(e), std::move(plan.features)});
+    obs.push_back({static_cast<int>(e), std::move(plan.features), envs[e]->fixed_reward(*plan.trajectory)});
   }
   return obs;
 }

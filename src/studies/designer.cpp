@@ -12,14 +12,17 @@ SimulatedDesigner::SimulatedDesigner(const Domain& domain, const EnvironmentSet&
     throw InputError("designer: joint_beta: expected a finite number >= 0 (0: same as beta)");
   if (o.candidates < 1) throw InputError("designer: candidates: expected >= 1");
   check_in_box(truth, domain.proxy_space(), "designer: true weights");
-  // Plan the candidates in every environment once; keep each one's true reward.
+  // Plan the candidates in every environment once; keep each one's true reward θ*·φ + f, the
+  // objective the planner maximises (f the environment's fixed reward, e.g. the arm's smoothness).
   pool_ = sample_proxies(domain.proxy_space(), o.candidates, o.seed);
   auto tables = build_tables(envs, pool_, execution);
   true_reward_.resize(static_cast<Eigen::Index>(envs.size()), o.candidates);
   for (std::size_t e = 0; e < envs.size(); ++e)
-    for (int m = 0; m < o.candidates; ++m)
+    for (int m = 0; m < o.candidates; ++m) {
+      const int row = tables[e].assignment[m];
       true_reward_(static_cast<Eigen::Index>(e), m) =
-          reward(truth, tables[e].features.row(tables[e].assignment[m]).transpose());
+          reward(truth, tables[e].features.row(row).transpose()) + tables[e].fixed_reward[row];
+    }
 }
 
 std::vector<Vector> SimulatedDesigner::design(DesignMode mode, Rng& rng) const {

@@ -1,5 +1,6 @@
 #include "ird/tables/proxy_table.hpp"
 
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <unordered_map>
@@ -27,6 +28,7 @@ namespace {
 struct RunTable {
   std::unordered_map<std::string, int> index;  ///< key → position in `distinct`
   std::vector<Plan> distinct;
+  std::vector<double> fixed_reward;  ///< per distinct plan: Environment::fixed_reward
   std::vector<int> counts;
   std::vector<int> assignment;  ///< per proxy of the run, in order
   void add(Plan plan, const Environment& env) {
@@ -34,6 +36,7 @@ struct RunTable {
     if (!plan.trajectory) throw InputError("proxy tables: environment \"" + env.name() + "\": " + plan.message);
     auto [it, inserted] = index.try_emplace(plan.trajectory->key(), static_cast<int>(distinct.size()));
     if (inserted) {
+      fixed_reward.push_back(env.fixed_reward(*plan.trajectory));
       distinct.push_back(std::move(plan));
       counts.push_back(0);
     }
@@ -57,6 +60,7 @@ struct TableBuilder {
       if (inserted) {
         table.trajectories.push_back(std::move(plan.trajectory));
         table.status.push_back(plan.status);
+        table.fixed_reward.push_back(run.fixed_reward[i]);
         table.counts.push_back(0);
         features.push_back(std::move(plan.features));
       }
@@ -140,10 +144,12 @@ json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tab
   for (int m = 0; m < proxies.size(); ++m) w.push_back(to_json_array(proxies.weights.row(m).transpose()));
   json ts = json::array();
   for (const auto& t : tables) {
+    IRD_CHECK(static_cast<int>(t.fixed_reward.size()) == t.num_distinct(), "one fixed reward per trajectory");
     json trajs = json::array();
     for (int i = 0; i < t.num_distinct(); ++i)
       trajs.push_back({{"trajectory", t.trajectories[i]->to_json()},
                        {"features", to_json_array(t.features.row(i).transpose())},
+                       {"fixed_reward", t.fixed_reward[i]},
                        {"count", t.counts[i]},
                        {"status", plan_status_name(t.status[i])}});
     ts.push_back({{"environment", t.environment},
@@ -201,6 +207,17 @@ std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, con
         throw InputError(rr.path("features") + ": do not match the trajectory's features in \"" + envs[e]->name() +
                          "\"");
       t.features.row(static_cast<Eigen::Index>(i)) = phi.transpose();
+      // Likewise the fixed reward, which files written before it was stored lack: then the
+      // environment's value for the trajectory.
+      const double fixed = envs[e]->fixed_reward(*t.trajectories.back());
+      if (const json* f = rr.optional("fixed_reward")) {
+        const double stored = require_number(*f, rr.path("fixed_reward"));
+        if (std::fabs(stored - fixed) > 1e-9 * std::max(1.0, std::fabs(fixed)))
+          throw InputError(rr.path("fixed_reward") + ": " + std::to_string(stored) +
+                           " does not match the trajectory's fixed reward in \"" + envs[e]->name() + "\" (" +
+                           std::to_string(fixed) + ")");
+      }
+      t.fixed_reward.push_back(fixed);
       t.counts.push_back(static_cast<int>(rr.integer("count", 1, m)));
       t.status.push_back(parse_plan_status(rr.string("status"), rr.path("status")));
       t.plan_counts.add(t.status.back(), t.counts.back());

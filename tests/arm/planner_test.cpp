@@ -324,6 +324,11 @@ TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
   auto a = build_tables(one, proxies, {1, false});
   auto b = build_tables(one, proxies, {2, false});
   EXPECT_EQ(tables_json(proxies, a), tables_json(proxies, b));
+  // The table's fixed reward per trajectory is the environment's (the smoothness cost, < 0).
+  for (int i = 0; i < a[0].num_distinct(); ++i) {
+    EXPECT_EQ(a[0].fixed_reward[i], one[0]->fixed_reward(*a[0].trajectories[i]));
+    EXPECT_LT(a[0].fixed_reward[i], 0.0);
+  }
   // Loaded back, the trajectories' features are recomputed and match.
   auto [p2, t2] = parse_tables(tables_json(proxies, b), "tables.json", *w.domain, one);
   EXPECT_EQ(tables_json(p2, t2), tables_json(proxies, a));

@@ -97,6 +97,7 @@ std::vector<ProxyTable> sequential_tables(const EnvironmentSet& envs, const Prox
       if (inserted) {
         t.trajectories.push_back(p.trajectory);
         t.status.push_back(p.status);
+        t.fixed_reward.push_back(env->fixed_reward(*p.trajectory));
         t.counts.push_back(0);
         feats.push_back(p.features);
       }

@@ -1,6 +1,7 @@
 // The observation model of independent reward design (the paper's eq. "obs" and its Monte
-// Carlo normaliser):
-//   log P(θ̃ᵢ | θ, Mᵢ) = β θ·φ(ξ*_θ̃ᵢ) − log Ẑᵢ(θ),   Ẑᵢ(θ) = (1/M) Σ_m exp(β θ·φ(ξ*_θ_m)).
+// Carlo normaliser), with R(ξ; θ) = θ·φ(ξ) + f(ξ), f the environment's fixed reward (the reward
+// the planner optimises besides θ·φ: the arm's smoothness cost, 0 for the grid):
+//   log P(θ̃ᵢ | θ, Mᵢ) = β R(ξ*_θ̃ᵢ; θ) − log Ẑᵢ(θ),   Ẑᵢ(θ) = (1/M) Σ_m exp(β R(ξ*_θ_m; θ)).
 // Each observation pairs the features of the proxy's optimum in its environment with that
 // environment's proxy table. Independent design has one observation per environment with its
 // own proxy; augmented joint design observes the one proxy in every environment.
@@ -19,7 +20,8 @@ namespace ird {
 ///             normalised on its own (the paper's formula read literally);
 ///   kJoint    Ẑ_joint(θ) = (1/M) Σ_m exp(β θ·Σᵢ φᵢ(ξ*_θ_m)): the model normalised as one
 ///             distribution over the proxy, ∝ exp(β Σᵢ Rᵢ), as the Boltzmann joint designer
-///             chooses (the tables share their M proxies, so this costs no planning).
+///             chooses (the tables share their M proxies, so this costs no planning); f summed
+///             over the environments likewise.
 enum class JointNormaliser { kProduct, kJoint };
 /// "product" or "joint".
 const char* joint_normaliser_name(JointNormaliser n);
@@ -30,6 +32,9 @@ JointNormaliser parse_joint_normaliser(const std::string& s, const std::string& 
 struct Observation {
   int table = 0;          ///< index of the environment's proxy table
   Vector proxy_features;  ///< φ(ξ*_θ̃) in that environment, size k
+  /// f(ξ*_θ̃), the trajectory's fixed reward (Environment::fixed_reward): a constant in θ, so
+  /// it shifts the log-likelihood but not the posterior.
+  double proxy_fixed_reward = 0;
 };
 
 /// Sum of log-likelihoods of observations, evaluated allocation-free with a Workspace.
@@ -49,7 +54,8 @@ class LogLikelihood {
   LogLikelihood(const std::vector<ProxyTable>& tables, const std::vector<Observation>& observations, double beta,
                 JointNormaliser normaliser = JointNormaliser::kProduct);
 
-  /// Σ_obs β θ·φ_obs − Σ_tables uses·log Ẑ_table(θ) (kJoint: − log Ẑ_joint(θ)), θ of size k.
+  /// Σ_obs β (θ·φ_obs + f_obs) − Σ_tables uses·log Ẑ_table(θ) (kJoint: − log Ẑ_joint(θ)), θ of
+  /// size k; Ẑ weighs each table row by exp(β f) of its trajectory (ProxyTable::fixed_reward).
   double operator()(const Vector& theta, Workspace& ws) const;
   Workspace workspace() const { return {Vector(atoms_.rows())}; }
 
@@ -68,6 +74,7 @@ class LogLikelihood {
   std::vector<double> uses_;   ///< how many observations use table t
   std::vector<int> excluded_;  ///< per table: proxies with an infeasible plan
   Vector linear_;              ///< β Σ_obs φ_obs
+  double constant_ = 0;        ///< β Σ_obs f_obs
 };
 
 }  // namespace ird

@@ -1,7 +1,8 @@
 // A simulated reward designer, Boltzmann-rational as the observation model says:
 // independent: θ̃ᵢ ~ exp(β_d R(ξ*_θ̃ᵢ(Mᵢ); θ*)) in each environment; joint: one θ̃ for all,
-// ~ Π_i exp(β_d R(ξ*_θ̃(Mᵢ); θ*)). The choice is made among a pool of candidate proxies drawn
-// from the proxy space (its own seed, independent of the inference tables).
+// ~ Π_i exp(β_d R(ξ*_θ̃(Mᵢ); θ*)), with R(ξ; θ*) = θ*·φ(ξ) + the environment's fixed reward
+// (ProxyTable::fixed_reward), the objective the planner maximises. The choice is made among a pool of candidate proxies
+// drawn from the proxy space (its own seed, independent of the inference tables).
 #pragma once
 
 #include <cstdint>
@@ -53,11 +54,15 @@ class SimulatedDesigner {
                     const DesignerOptions& options, const Execution& execution = {});
   /// Proxies chosen by one designer: one per environment (independent) or one (joint).
   std::vector<Vector> design(DesignMode mode, Rng& rng) const;
+  /// The candidate pool (candidates × k) and each candidate's true reward per environment
+  /// (environments × candidates), the scores design() chooses by.
+  const ProxySamples& pool() const { return pool_; }
+  const Matrix& true_reward() const { return true_reward_; }
 
  private:
   DesignerOptions options_;
   ProxySamples pool_;
-  Matrix true_reward_;  ///< environments × candidates: R(ξ*_candidate; θ*)
+  Matrix true_reward_;  ///< environments × candidates: R(ξ*_candidate; θ*) = θ*·φ + fixed reward
 };
 
 /// One designer choosing with a generator seeded derive_seed(options.seed, "choices")

@@ -30,6 +30,10 @@ struct ProxyTable {
   std::string fingerprint;                                      ///< of the environment it was built for
   std::vector<std::shared_ptr<const Trajectory>> trajectories;  ///< distinct, first-seen order
   FeatureMatrix features;                                       ///< distinct × k: φ of each distinct trajectory
+  /// Per distinct trajectory: Environment::fixed_reward, the reward the planner optimises
+  /// besides θ·φ (the arm's smoothness cost; 0 for the grid). Ẑ and the simulated designer
+  /// score a trajectory by θ·φ + fixed_reward.
+  std::vector<double> fixed_reward;
   std::vector<int> counts;      ///< multiplicity of each distinct trajectory (sums to M)
   std::vector<int> assignment;  ///< per proxy m: index of its trajectory
   /// Per distinct trajectory: the status of the plan that first found it. kInfeasible rows
