@@ -1,7 +1,9 @@
 #include "ird/grid/grid_domain.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <set>
@@ -39,10 +41,11 @@ json cell_json(Cell c) { return json::array({c.row, c.col}); }
 
 // Readies a workspace for a grid of n cells (no allocation once it has held n cells).
 void reset(GridWorkspace& ws, int n) {
-  ws.cost.assign(n, std::numeric_limits<double>::infinity());
-  ws.settled.assign(n, 0);
-  ws.heap.clear();
-  ws.heap.reserve(static_cast<std::size_t>(n));
+  ws.cost.assign(n + 1, std::numeric_limits<double>::infinity());
+  ws.bar.assign(n + 1, std::numeric_limits<double>::infinity());
+  ws.bar[n] = -std::numeric_limits<double>::infinity();  // "no cell": no offer improves it
+  ws.buckets.resize(GridWorkspace::kBuckets);
+  for (auto& b : ws.buckets) b.clear();
   ws.path.clear();
   ws.path.reserve(n);  // a shortest path visits each cell at most once
 }
@@ -51,10 +54,8 @@ void reset(GridWorkspace& ws, int n) {
 // in different orders differ in their last bits, and rounding must not decide ties.
 constexpr double kTieTolerance = 1e-12;
 double tie_tolerance(double cost) { return kTieTolerance * std::max(1.0, std::abs(cost)); }
-// True when `offered` is better than `current` by more than the tie tolerance.
-bool improves(double offered, double current) {
-  return current == std::numeric_limits<double>::infinity() || offered < current - tie_tolerance(current);
-}
+// What an offered cost must stay below to improve on `current` by more than the tie tolerance.
+double improvement_bar(double current) { return current - tie_tolerance(current); }
 
 // The costliest path visits every cell of the largest grid (40000 cells) by diagonal steps at
 // the dearest weight. A step must cost more than kStepMargin tie tolerances at that cost, so
@@ -141,6 +142,20 @@ GridEnvironment::GridEnvironment(std::shared_ptr<const GridSpec> spec, std::stri
   check(start_, "start");
   check(goal_, "goal");
   if (start_ == goal_) throw InputError(where + ".goal: must differ from start");
+  // The move table the planner reads instead of testing bounds, walls and corners per step.
+  const int n = rows * cols;
+  moves_.assign(8 * static_cast<std::size_t>(n), Move{n, 0, 0});
+  for (int i = 0; i < n; ++i) {
+    const Cell a{i / cols, i % cols};
+    if (terrain_[i] < 0) continue;
+    for (int k = 0; k < 8; ++k) {
+      const Cell b{a.row + kDr[k], a.col + kDc[k]};
+      if (!can_move(a, b)) continue;
+      const auto diagonal = static_cast<std::int16_t>(a.row != b.row && a.col != b.col);
+      moves_[8 * static_cast<std::size_t>(i) + k] = {
+          index(b), static_cast<std::int16_t>(2 * this->terrain(b) + diagonal), diagonal};
+    }
+  }
 }
 
 std::vector<bool> GridEnvironment::features_present() const {
@@ -181,55 +196,99 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
   const int n = env.rows() * env.cols(), cols = env.cols();
   reset(ws, n);
   const int source = env.index(env.start()), target = env.index(env.goal());
-  auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) {
-    return a > b;  // min-heap on (cost, cell index): deterministic settling order
+  // The cost of entering a cell of terrain t: −θ_t straight, −θ_t·√2 diagonally (slot 2t + diagonal).
+  ws.step_cost.resize(2 * static_cast<std::size_t>(theta.size()));
+  double dearest = 0;
+  for (Eigen::Index t = 0; t < theta.size(); ++t) {
+    ws.step_cost[2 * t] = -theta[t] * 1.0;
+    ws.step_cost[2 * t + 1] = -theta[t] * kSqrt2;
+    dearest = std::max(dearest, ws.step_cost[2 * t + 1]);
+  }
+
+  // The priority queue: Dial's buckets, popped in exactly the order of one min-heap on
+  // (cost, cell index), since a cost's bucket never decreases with the cost and ties share a
+  // bucket. A bucket is sorted when the queue reaches it (most hold one or two cells); a push
+  // goes to the end of a later bucket, or into its sorted place in the current one (only a
+  // step cheaper than a bucket's width lands there). A bit per bucket says which are waiting,
+  // so the next one is found without testing the empty ones (branches a CPU cannot predict).
+  const double per_bucket = std::min(GridWorkspace::kBucketsPerStep / dearest, 1e300);
+  constexpr int kSlotMask = GridWorkspace::kBuckets - 1;
+  std::uint64_t waiting_buckets = 0;  // bit s: bucket s holds cells
+  std::int64_t current = 0;           // the bucket being drained
+  bool current_sorted = false;
+  auto push = [&](double c, int cell) __attribute__((always_inline)) {  // the hot path: inline
+    const std::int64_t at = static_cast<std::int64_t>(c * per_bucket);  // ≥ current: c ≥ the last pop
+    auto& b = ws.buckets[at & kSlotMask];
+    b.push_back({c, cell});
+    waiting_buckets |= std::uint64_t{1} << (at & kSlotMask);
+    if (at == current && current_sorted)  // descending, so the least waits at the back
+      for (std::size_t i = b.size() - 1; i > 0 && b[i - 1] < b[i]; --i) std::swap(b[i - 1], b[i]);
   };
-  // Cost of entering cell b from its neighbour a.
-  auto step_cost = [&](Cell a, Cell b) { return -theta[env.terrain(b)] * step_length(a, b); };
 
   // Dijkstra from the start until the goal is settled; only clear improvements relax a cell.
+  // A cell's waiting entries carry falling costs, so the first one popped is its final cost and
+  // later ones are stale; a settled cell is never offered less, so it is never relaxed again.
   ws.cost[source] = 0.0;
-  ws.heap.push_back({0.0, source});
-  while (!ws.heap.empty()) {
-    std::pop_heap(ws.heap.begin(), ws.heap.end(), greater);
-    auto [d, u] = ws.heap.back();
-    ws.heap.pop_back();
-    if (ws.settled[u]) continue;
-    ws.settled[u] = 1;
-    if (u == target) break;
-    Cell cu{u / cols, u % cols};
+  ws.bar[source] = improvement_bar(0.0);
+  push(0.0, source);
+  bool reached = false;
+  while (waiting_buckets != 0) {
+    // The next waiting bucket: live costs span less than a dearest step, so fewer than
+    // kBuckets buckets, and the first set bit at or after the current slot is the next one.
+    const int slot = static_cast<int>(current & kSlotMask);
+    const int ahead = std::countr_zero(std::rotr(waiting_buckets, slot));
+    current_sorted = current_sorted && ahead == 0;  // (no branch: its outcome is a coin toss)
+    current += ahead;
+    auto& bucket = ws.buckets[(slot + ahead) & kSlotMask];
+    if (!current_sorted) {
+      std::sort(bucket.begin(), bucket.end(), std::greater<>());
+      current_sorted = true;
+    }
+    const auto [d, u] = bucket.back();
+    bucket.pop_back();
+    waiting_buckets &= ~(std::uint64_t{bucket.empty()} << ((slot + ahead) & kSlotMask));
+    if (d != ws.cost[u]) continue;  // stale: u was reached more cheaply since
+    if (u == target) {
+      reached = true;
+      break;
+    }
+    // All 8 offers first, without branches (an illegal move leads to "no cell", which no offer
+    // improves), then the improving ones: the neighbours are distinct, so the order is free.
+    const GridEnvironment::Move* m = env.moves(u);
+    const double* step_cost = ws.step_cost.data();
+    const double* bar = ws.bar.data();
+    double offer[8];
+    unsigned better = 0;
     for (int k = 0; k < 8; ++k) {
-      Cell cv{cu.row + kDr[k], cu.col + kDc[k]};
-      if (!env.can_move(cu, cv)) continue;
-      int v = env.index(cv);
-      if (ws.settled[v]) continue;
-      double nd = d + step_cost(cu, cv);
-      if (improves(nd, ws.cost[v])) {
-        ws.cost[v] = nd;
-        ws.heap.push_back({nd, v});
-        std::push_heap(ws.heap.begin(), ws.heap.end(), greater);
-      }
+      offer[k] = d + step_cost[m[k].cost_slot];
+      better |= static_cast<unsigned>(offer[k] < bar[m[k].to]) << k;
+    }
+    for (; better != 0; better &= better - 1) {
+      const int k = std::countr_zero(better), v = m[k].to;
+      ws.cost[v] = offer[k];
+      ws.bar[v] = improvement_bar(offer[k]);
+      push(offer[k], v);
     }
   }
-  if (!ws.settled[target]) return ws.path;  // empty: walls cut the goal off
+  if (!reached) return ws.path;  // empty: walls cut the goal off
 
   // Walk back from the goal: each cell's predecessor is its first neighbour, in the order N, NE,
-  // E, SE, S, SW, W, NW, that is settled, costs strictly less, and reaches it at its cost
-  // (within the tolerance). Every predecessor on an optimal path costs less than the cell, so
-  // it was settled before it; the neighbour that set the cell's cost matches exactly, so one is
-  // always found. Costs fall strictly along the walk, so it ends, within n cells.
+  // E, SE, S, SW, W, NW, that costs strictly less and reaches it at its cost (within the
+  // tolerance). Every predecessor on an optimal path costs less than the cell, so it was
+  // settled before it (a cell still waiting costs at least the goal); the neighbour that set
+  // the cell's cost matches exactly, so one is always found. Costs fall strictly along the
+  // walk, so it ends, within n cells.
   for (int v = target;;) {
-    Cell cv{v / cols, v % cols};
-    ws.path.push_back(cv);
+    ws.path.push_back({v / cols, v % cols});
     if (v == source) break;
     IRD_CHECK(static_cast<int>(ws.path.size()) < n, "grid plan: the walk back from the goal is longer than the grid");
+    const int into_v = 2 * env.terrain(ws.path.back());  // + diagonal: the slot of a step into v
     int pred = -1;
-    for (int k = 0; k < 8 && pred < 0; ++k) {
-      Cell cu{cv.row + kDr[k], cv.col + kDc[k]};
-      if (!env.can_move(cv, cu)) continue;  // moves are symmetric
-      const int u = env.index(cu);
-      if (!ws.settled[u] || !(ws.cost[u] < ws.cost[v])) continue;
-      double via = ws.cost[u] + step_cost(cu, cv);
+    const GridEnvironment::Move* moves = env.moves(v);  // legal moves are symmetric
+    for (const auto* m = moves; m != moves + 8 && pred < 0; ++m) {
+      const int u = m->to;  // "no cell" costs infinity: never a predecessor
+      if (!(ws.cost[u] < ws.cost[v])) continue;
+      double via = ws.cost[u] + ws.step_cost[into_v + m->diagonal];
       if (std::abs(via - ws.cost[v]) <= tie_tolerance(ws.cost[v])) pred = u;
     }
     IRD_CHECK(pred >= 0, "grid plan: no predecessor on the way back from the goal");

@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <queue>
 #include <set>
+#include <stdexcept>
 
 #include <unistd.h>
 
@@ -87,6 +90,89 @@ TEST(GridPlanner, MatchesBruteForceOnTinyGrids) {
     }
   }
   EXPECT_GT(compared, 500);
+}
+
+// The textbook planner the bucket queue replaced: one binary min-heap on (cost, cell index),
+// bounds, wall and corner checks per step, the same tie rule and walk back. Kept here as the
+// reference the fast planner must match bit for bit.
+std::vector<Cell> reference_shortest_path(const GridEnvironment& env, const Vector& theta) {
+  constexpr int dr[8] = {-1, -1, 0, 1, 1, 1, 0, -1}, dc[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+  const int n = env.rows() * env.cols(), cols = env.cols();
+  auto tol = [](double c) { return 1e-12 * std::max(1.0, std::abs(c)); };
+  auto step = [&](Cell a, Cell b) {
+    return -theta[env.terrain(b)] * ((a.row != b.row && a.col != b.col) ? std::sqrt(2.0) : 1.0);
+  };
+  std::vector<double> cost(n, INFINITY);
+  std::vector<char> settled(n, 0);
+  std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> heap;
+  const int source = env.index(env.start()), target = env.index(env.goal());
+  cost[source] = 0;
+  heap.push({0.0, source});
+  while (!heap.empty()) {
+    auto [d, u] = heap.top();
+    heap.pop();
+    if (settled[u]) continue;
+    settled[u] = 1;
+    if (u == target) break;
+    for (int k = 0; k < 8; ++k) {
+      Cell cu{u / cols, u % cols}, cv{cu.row + dr[k], cu.col + dc[k]};
+      if (!env.can_move(cu, cv) || settled[env.index(cv)]) continue;
+      const int v = env.index(cv);
+      const double nd = d + step(cu, cv);
+      if (cost[v] == INFINITY || nd < cost[v] - tol(cost[v])) cost[v] = nd, heap.push({nd, v});
+    }
+  }
+  std::vector<Cell> path;
+  if (!settled[target]) return path;
+  for (int v = target; path.push_back({v / cols, v % cols}), v != source;) {
+    int pred = -1;
+    for (int k = 0; k < 8 && pred < 0; ++k) {
+      Cell cv{v / cols, v % cols}, cu{cv.row + dr[k], cv.col + dc[k]};
+      if (!env.can_move(cv, cu)) continue;
+      const int u = env.index(cu);
+      if (settled[u] && cost[u] < cost[v] && std::abs(cost[u] + step(cu, cv) - cost[v]) <= tol(cost[v])) pred = u;
+    }
+    if (pred < 0) throw std::logic_error("reference planner: no predecessor");
+    v = pred;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+TEST(GridPlanner, BucketQueueMatchesTheReferenceHeapBitForBit) {
+  // Random grids of several sizes, with and without walls, under weight boxes from the default
+  // to the narrowest the spec allows (steps 20 000 times apart in cost): the same paths, and so
+  // the same features to the last bit, as the textbook heap planner.
+  Rng rng(7);
+  int compared = 0, unreachable = 0;
+  for (double weight_max : {-0.05, -0.5, -5e-5}) {
+    for (double walls : {0.0, 0.25}) {
+      for (int size : {5, 12, 30}) {
+        GridSpec spec;
+        spec.weight_max = weight_max;
+        spec.wall_fraction = walls;
+        spec.rows = spec.cols = size;
+        GridDomain domain(spec);
+        for (int e = 0; e < 4; ++e) {
+          auto env = domain.random_environment(rng, "random");
+          const auto& grid = dynamic_cast<const GridEnvironment&>(*env);
+          GridWorkspace ws;
+          for (int t = 0; t < 25; ++t) {
+            Vector theta = domain.proxy_space().sample(rng);
+            if (t % 5 == 0) theta.setConstant(theta[0]);  // all ties: the tie rule decides
+            const std::vector<Cell> expected = reference_shortest_path(grid, theta);
+            ASSERT_EQ(shortest_path(grid, theta, ws), expected) << "size " << size << ", walls " << walls;
+            Plan plan = grid.plan(theta, &ws);
+            ASSERT_EQ(plan.features, grid.path_features(expected));
+            ++compared;
+            unreachable += expected.empty();
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3 * 2 * 3 * 4 * 25);
+  EXPECT_EQ(unreachable, 0);  // random environments always reach their goal
 }
 
 TEST(GridPlanner, FeaturesAreDistancesInEachTerrain) {
@@ -198,7 +284,7 @@ TEST(GridPlanner, ShortestPathReusesItsWorkspace) {
   const std::vector<Cell>& first = shortest_path(env, Vector::Constant(5, -0.5), ws);
   const Cell* data = first.data();
   const double* cost = ws.cost.data();
-  const auto* heap = ws.heap.data();
+  const auto* bucket = ws.buckets[0].data();
   EXPECT_EQ(first.size(), 5u);
   const std::vector<Cell>& second = shortest_path(env, Vector::Constant(5, -0.2), ws);
   EXPECT_EQ(&first, &second);
@@ -208,7 +294,7 @@ TEST(GridPlanner, ShortestPathReusesItsWorkspace) {
   EXPECT_EQ(shortest_path(small, Vector::Constant(5, -0.5), ws).size(), 2u);
   EXPECT_EQ(ws.path.data(), data);
   EXPECT_EQ(ws.cost.data(), cost);
-  EXPECT_EQ(ws.heap.data(), heap);
+  EXPECT_EQ(ws.buckets[0].data(), bucket);
   // Through the seam: a workspace from the environment gives the same plan as none.
   auto made = env.make_workspace();
   ASSERT_NE(made, nullptr);

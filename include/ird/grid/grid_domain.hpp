@@ -124,12 +124,26 @@ class GridEnvironment final : public Environment {
   Vector path_features(const std::vector<Cell>& path) const;
   const GridSpec& spec() const { return *spec_; }
 
+  /// A move out of a cell, for the planner: tabled once per environment, so planning does no
+  /// bounds, wall or corner checks.
+  struct Move {
+    std::int32_t to;         ///< index of the cell entered; cells() (no cell) for an illegal move
+    std::int16_t cost_slot;  ///< 2 × terrain(to) + diagonal: where the step's cost is tabled
+    std::int16_t diagonal;   ///< 1 for a diagonal step (length √2), 0 for a straight one
+  };
+  int cells() const { return rows_ * cols_; }
+  /// The 8 moves out of cell index `i`, in the order N, NE, E, SE, S, SW, W, NW; an illegal
+  /// one (a wall, the edge, a cut corner, or any move out of a wall) leads to cells(). Legal
+  /// moves are symmetric: b is among a's exactly when a is among b's.
+  const Move* moves(int i) const { return moves_.data() + 8 * static_cast<std::size_t>(i); }
+
  private:
   std::shared_ptr<const GridSpec> spec_;
   std::string name_;
   int rows_, cols_;
   std::vector<std::int8_t> terrain_;
   Cell start_, goal_;
+  std::vector<Move> moves_;  // 8 per cell
 };
 
 /// The path of a grid trajectory, start to goal.
@@ -149,10 +163,16 @@ class GridPath final : public Trajectory {
 /// for any grid environment; its vectors keep their capacity, so once they have grown to the
 /// largest grid planned, a call allocates nothing.
 struct GridWorkspace final : PlannerWorkspace {
-  std::vector<double> cost;                  ///< per cell: best cost found so far
-  std::vector<char> settled;                 ///< per cell: 1 once its cost is final
-  std::vector<std::pair<double, int>> heap;  ///< (cost, cell index), a min-heap
-  std::vector<Cell> path;                    ///< the last shortest path, start to goal
+  /// The queue: 64 circular buckets, each a 32nd of the dearest step wide. A cell waits at
+  /// most one dearest step beyond the cheapest waiting one (33 buckets), so they never wrap
+  /// onto a live one, and one 64-bit word says which hold cells.
+  static constexpr int kBucketsPerStep = 32, kBuckets = 64;
+  /// Per cell, and one more for "no cell" (where illegal moves lead: never improved).
+  std::vector<double> cost;                                  ///< best cost found so far
+  std::vector<double> bar;                                   ///< an offer below it improves the cost
+  std::vector<double> step_cost;                             ///< per (terrain, diagonal): cost of a step into it
+  std::vector<std::vector<std::pair<double, int>>> buckets;  ///< kBuckets lists of (cost, cell index)
+  std::vector<Cell> path;                                    ///< the last shortest path, start to goal
 };
 
 /// Exact optimal planner: Dijkstra over the 8-connected grid with costs −θ·(step into cell).
