@@ -2,7 +2,7 @@
 //   BM_GridPlan          GridEnvironment::plan with a reused workspace (as tables plan): shortest
 //                        path + features + GridPath (its key)
 //   BM_GridShortestPath  the bare shortest_path, no features and no trajectory object
-// θ cycles over kBoxPoints points of the proxy box. Target: plan ≤ 10 µs median.
+// θ cycles over kBoxPoints points of the proxy box. Target (issue 14): plan ≤ 3 µs median.
 #include <benchmark/benchmark.h>
 
 #include "ird/grid/grid_domain.hpp"
