@@ -14,6 +14,10 @@ function(ird_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}"
                              IRD_CLI="$<TARGET_FILE:ird_cli>")
+  # A sanitizer build: the heaviest tests take a smaller sample (support/sanitized.hpp).
+  if(IRD_SANITIZE)
+    target_compile_definitions(${name} PRIVATE IRD_SANITIZED=1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${ird_test_env}")
 endfunction()
 

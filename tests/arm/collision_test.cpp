@@ -10,6 +10,7 @@
 #include "ird/arm/scene_io.hpp"
 #include "ird/config.hpp"
 #include "ird/io/world_file.hpp"
+#include "support/sanitized.hpp"
 
 namespace ird::arm {
 namespace {
@@ -182,12 +183,15 @@ TEST(Collision, SegmentRowsAndTheirGradientsMatchFiniteDifferences) {
 TEST(Collision, PlansAreCollisionFreeBetweenWaypoints) {
   // 200 random scenes × random weights: every plan is checked at 40 sub-steps per segment
   // against objects, base and the arm's own links; a plan that collides anywhere must say
-  // infeasible. And the planner's summary agrees with the rows recomputed here.
+  // infeasible. And the planner's summary agrees with the rows recomputed here. Under the
+  // sanitizers the first 20 scenes of the same sequence with the same bounds (200 took 44
+  // minutes on the shared machine, about 14 CPU-minutes; support/sanitized.hpp); the normal
+  // builds survey all 200.
   JacoKinematics kin;
   PlannerOptions o;
   Rng rng(2026);
   std::uniform_real_distribution<double> u(-1, 1);
-  const int n = 200;
+  const int n = test::full_or_sanitized(200, 20);
   int colliding = 0, infeasible = 0, converged = 0, passed_as_success = 0;
   for (int i = 0; i < n; ++i) {
     Scene s = random_scene(rng, "r" + std::to_string(i), kin);

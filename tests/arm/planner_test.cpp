@@ -10,6 +10,7 @@
 #include "ird/evaluation/evaluation.hpp"
 #include "ird/io/world_file.hpp"
 #include "ird/tables/proxy_table.hpp"
+#include "support/sanitized.hpp"
 
 namespace ird::arm {
 namespace {
@@ -188,29 +189,32 @@ TEST(ArmPlanner, IpoptAndOwnQpSolverGiveTheSamePlanObjective) {
 #endif
 
 TEST(ArmPlanner, SamePlansFromTwoThreads) {
+  // Six plans (two per bundled scene) in turn, then split between two threads planning at once.
+  // Under the sanitizers the first two, still split between both threads (support/sanitized.hpp).
   JacoKinematics kin;
   World w = bundled();
   PlannerOptions o;
   Rng rng(41);
   std::uniform_real_distribution<double> u(-1, 1);
+  const int n = test::full_or_sanitized(6, 2);
   std::vector<Vector> thetas;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n; ++i) {
     Vector t(4);
     for (int d = 0; d < 4; ++d) t[d] = u(rng);
     thetas.push_back(t);
   }
   auto plan_some = [&](int from, int step, std::vector<std::vector<Config>>& out) {
-    for (int i = from; i < 6; i += step) {
+    for (int i = from; i < n; i += step) {
       const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[i % 3]).scene();
       out[i] = plan_trajectory(kin, s, thetas[i], o).waypoints;
     }
   };
-  std::vector<std::vector<Config>> seq(6), par(6);
+  std::vector<std::vector<Config>> seq(n), par(n);
   plan_some(0, 1, seq);
   std::thread t1([&] { plan_some(0, 2, par); }), t2([&] { plan_some(1, 2, par); });
   t1.join();
   t2.join();
-  for (int i = 0; i < 6; ++i) EXPECT_TRUE(seq[i] == par[i]) << i;
+  for (int i = 0; i < n; ++i) EXPECT_TRUE(seq[i] == par[i]) << i;
 }
 
 TEST(ArmPlanner, DeterministicForTheSameInput) {
@@ -315,10 +319,11 @@ TEST(ArmPlanner, BadInputIsAnError) {
 }
 
 TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
-  // The default planner is thread-safe: 1 and 2 threads give the same tables.
+  // The default planner is thread-safe: 1 and 2 threads give the same tables. Six proxies,
+  // under the sanitizers two (one per thread; support/sanitized.hpp).
   World w = bundled();
   EXPECT_TRUE(w.environments[0]->concurrent_planning());
-  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 6, 3);
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), test::full_or_sanitized(6, 2), 3);
   EnvironmentSet one;
   one.push_back(w.domain->parse_environment(w.environments[0]->to_json(), "copy"));
   auto a = build_tables(one, proxies, {1, false});
