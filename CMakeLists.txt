@@ -9,6 +9,8 @@ option(IRD_BUILD_TESTS "Build the unit and CLI tests" ON)
 option(IRD_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(IRD_BUILD_EXAMPLES "Build the examples" ON)
 option(IRD_BUILD_WEB "Build the studio's front end (npm) and its browser tests" ON)
+set(IRD_WITH_MPI AUTO CACHE STRING "Open MPI for `ird tables` and `ird study` under mpirun: AUTO, ON or OFF")
+set_property(CACHE IRD_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 set(IRD_WITH_IPOPT AUTO CACHE STRING "Ipopt for the arm's `nlp` method and QP comparisons: AUTO, ON or OFF")
 set_property(CACHE IRD_WITH_IPOPT PROPERTY STRINGS AUTO ON OFF)
 # Warnings fail the build in a git checkout (developers, CI), not in a source release, where a
@@ -44,6 +46,20 @@ if(NOT IRD_WITH_IPOPT STREQUAL "OFF")
     set(IRD_HAVE_IPOPT 1)
   endif()
 endif()
+# MPI (Debian's libopenmpi-dev, openmpi-bin): only the `ird` program uses it, to split
+# `ird tables` and `ird study` across the ranks of an mpirun; the library sees an interface
+# (ird/core/ranks.hpp) and never links MPI.
+set(IRD_HAVE_MPI 0)
+if(NOT IRD_WITH_MPI STREQUAL "OFF")
+  if(IRD_WITH_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI QUIET COMPONENTS CXX)
+  endif()
+  if(MPI_CXX_FOUND)
+    set(IRD_HAVE_MPI 1)
+  endif()
+endif()
 # The Python module `import ird` (python/; docs/python.md): pybind11 and Python from Debian
 # (pybind11-dev, python3-dev, python3-numpy). On when both are found, so a C++-only build without
 # them configures as before; ON insists, OFF skips it (the C++-only configuration of `make
@@ -66,7 +82,7 @@ if(IRD_BUILD_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
   message(FATAL_ERROR "IRD_BUILD_PYTHON=ON needs Python 3 (python3-dev) and pybind11 (pybind11-dev); "
                       "install them (scripts/setup.sh) or configure with -DIRD_BUILD_PYTHON=OFF")
 endif()
-message(STATUS "ird ${PROJECT_VERSION}: Ipopt ${IRD_HAVE_IPOPT}, web ${IRD_BUILD_WEB}, Python ${IRD_BUILD_PYTHON}, "
+message(STATUS "ird ${PROJECT_VERSION}: Ipopt ${IRD_HAVE_IPOPT}, MPI ${IRD_HAVE_MPI}, web ${IRD_BUILD_WEB}, Python ${IRD_BUILD_PYTHON}, "
                "-Werror ${IRD_WERROR}, sanitizers ${IRD_SANITIZE}")
 
 # Warnings in our own code. -Wrestrict is off: g++ 12 at -O3 reports false positives inside

@@ -40,12 +40,12 @@ test: test-full test-minimal
 test-full: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# What a C++-only contributor builds: without Ipopt, without the web front end (no Node.js) and
-# without the Python module, and its C++ tests (docs/install.md, "Options"), built with clang so a second compiler is
+# What a C++-only contributor builds: without Ipopt, without MPI, without the web front end (no
+# Node.js) and without the Python module, and its C++ tests (docs/install.md, "Options"), built with clang so a second compiler is
 # checked; `make sanitize` below is the same configuration under ASan + UBSan.
 MINIMAL_CXX ?= clang++
 test-minimal: setup
-	cmake -S . -B $(MINIMAL) $(CONFIGURE) -DCMAKE_CXX_COMPILER=$(MINIMAL_CXX) -DIRD_WITH_IPOPT=OFF -DIRD_BUILD_WEB=OFF -DIRD_BUILD_PYTHON=OFF
+	cmake -S . -B $(MINIMAL) $(CONFIGURE) -DCMAKE_CXX_COMPILER=$(MINIMAL_CXX) -DIRD_WITH_IPOPT=OFF -DIRD_WITH_MPI=OFF -DIRD_BUILD_WEB=OFF -DIRD_BUILD_PYTHON=OFF
 	cmake --build $(MINIMAL) -j $(JOBS)
 	cd $(MINIMAL) && ctest --output-on-failure -j $(JOBS)
 
@@ -57,7 +57,7 @@ test-minimal: setup
 SANITIZE ?= $(BUILD)-sanitize
 TSAN     ?= $(BUILD)-tsan
 FUZZ_SECONDS ?= 30
-CLANG_CONFIGURE = $(CONFIGURE) -DCMAKE_CXX_COMPILER=clang++ -DIRD_WITH_IPOPT=OFF -DIRD_BUILD_WEB=OFF -DIRD_BUILD_PYTHON=OFF
+CLANG_CONFIGURE = $(CONFIGURE) -DCMAKE_CXX_COMPILER=clang++ -DIRD_WITH_IPOPT=OFF -DIRD_WITH_MPI=OFF -DIRD_BUILD_WEB=OFF -DIRD_BUILD_PYTHON=OFF
 SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
                 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
                 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1

@@ -7,6 +7,7 @@ packages=(cmake ninja-build g++ make libeigen3-dev nlohmann-json3-dev libcli11-d
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
           coinor-libipopt-dev pkg-config libcpp-httplib-dev libsqlite3-dev libboost-dev
           chromium chromium-driver zlib1g-dev nginx-core openssl curl
+          libopenmpi-dev openmpi-bin  # `ird tables` and `ird study` under mpirun (docs/scaling.md)
           libclang-rt-14-dev)  # clang's sanitizer runtimes (docs/robustness.md)
 missing=()
 for p in "${packages[@]}"; do

@@ -45,6 +45,7 @@ ird_add_layer(ird_core core
   core/settings.cpp
   tables/proxy_table.cpp
   tables/table_cache.cpp
+  tables/table_chunks.cpp
   evaluation/posterior_planning.cpp
   evaluation/evaluation.cpp
   studies/designer.cpp

@@ -108,3 +108,14 @@ set_tests_properties(studio_soak PROPERTIES ENVIRONMENT "${ird_test_env}" TIMEOU
 
 # The JSON Schemas' settings objects have the field lists' fields, types and ranges.
 add_test(NAME schemas_fields COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/schemas/fields_match.py $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR}/docs/schemas)
+
+# Under mpirun (issue 14, item 4): tables and a study split across 2 and 3 ranks write the same
+# files as one process; a killed `ird tables` resumes from its chunks. Only with MPI built in.
+find_program(IRD_MPIRUN mpirun)
+if(IRD_HAVE_MPI)
+  add_test(NAME mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(mpi PROPERTIES TIMEOUT 600)
+elseif(IRD_MPIRUN)
+  # Built without MPI (make test-minimal): under mpirun it refuses instead of racing.
+  add_test(NAME mpi_refused COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/no_mpi_test.sh $<TARGET_FILE:ird_cli> ${PROJECT_SOURCE_DIR})
+endif()

@@ -2,6 +2,7 @@
 // and simulated designs.
 #include "commands.hpp"
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -9,6 +10,8 @@
 #include "ird/io/formats.hpp"
 #include "ird/studies/experiment.hpp"
 #include "ird/studies/training_set.hpp"
+#include "ird/tables/table_chunks.hpp"
+#include "mpi_ranks.hpp"
 
 namespace ird::cli {
 
@@ -106,10 +109,16 @@ Command add_tables(CLI::App& app) {
   struct State : Common {
     std::string world;
     int proxies = 10000;
+    int chunk_proxies = 1000;
   };
   auto s = std::make_shared<State>();
   app.add_option("-w,--world", s->world, "Environments file")->required();
   add_proxies_flag(app, s->proxies, "Proxies M sampled from the proxy space");
+  app.add_option("--chunk-proxies", s->chunk_proxies,
+                 "Proxies per chunk: the unit split across MPI ranks and kept in OUT.chunks/ until the tables "
+                 "are written, so a killed run resumes")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   add_seed(app, *s);
   add_threads(app, *s);
   add_out(app, *s, true);
@@ -118,13 +127,23 @@ Command add_tables(CLI::App& app) {
     expect_out(out, *s);
     World w = read_world(s->world);
     ProxySamples proxies = sample_proxies(w.domain->proxy_space(), s->proxies, s->seed);
-    auto tables = build_tables(w.environments, proxies, {s->threads, true});
+    // Chunks beside the output file, removed once the tables are written (none for standard
+    // output or a device).
+    std::error_code ec;
+    const bool file =
+        s->out != "-" && (!std::filesystem::exists(s->out, ec) || std::filesystem::is_regular_file(s->out, ec));
+    const std::string folder = file ? s->out + ".chunks" : std::string();
+    const Ranks& r = ranks();
+    auto tables = build_tables_in_chunks(w.environments, *w.domain, proxies, {s->threads, r.root()}, r,
+                                         {folder, s->chunk_proxies});
+    if (!r.root()) return;  // rank 0 writes
     for (const auto& t : tables)
       std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies()
-                << " proxies\n";
+                << " proxies" << (r.size() > 1 ? " (" + std::to_string(r.size()) + " ranks)" : std::string()) << "\n";
     std::cerr << tables_status_note(tables);
     emit(out, *s, tables_json(proxies, tables));
     out.commit();
+    if (!folder.empty()) std::filesystem::remove_all(folder, ec);  // a leftover folder only costs disk
   };
 }
 

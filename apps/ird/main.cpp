@@ -9,6 +9,7 @@
 #include "ird/core/common.hpp"
 #include "ird/core/data_dir.hpp"
 #include "ird/domains/builtin.hpp"
+#include "mpi_ranks.hpp"
 #include "studio_command.hpp"
 #include "study_command.hpp"
 
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
       data = std::string("not found (") + e.what() + ")";
     }
     return std::string("ird " IRD_VERSION "\nIpopt: ") + (IRD_HAVE_IPOPT ? "yes" : "no (the arm's nlp method is off)") +
+           "\nMPI: " + (IRD_HAVE_MPI ? "yes (tables and study split across the ranks of an mpirun)" : "no") +
            "\nbundled data: " + data;
   });
   app.require_subcommand(1);
@@ -76,18 +78,25 @@ int main(int argc, char** argv) {
     return 2;  // a bad flag is bad input
   }
   ird::register_builtin_domains();
+  // A rank that fails stops every rank of an mpirun (stop_ranks), so none waits for it.
+  auto failed = [](int code) {
+    ird::cli::stop_ranks(true, code);
+    return code;
+  };
   try {
+    ird::cli::start_ranks(&argc, &argv);
     for (auto& [sub, run] : commands)
       if (sub->parsed()) run();
   } catch (const ird::InputError& e) {
     std::cerr << "ird: error: " << e.what() << "\n";
-    return 2;
+    return failed(2);
   } catch (const ird::SystemError& e) {
     std::cerr << "ird: system error: " << e.what() << "\n";
-    return 3;  // the input was fine; the system failed (a full disk, a closed pipe)
+    return failed(3);  // the input was fine; the system failed (a full disk, a closed pipe)
   } catch (const std::exception& e) {
     std::cerr << "ird: internal error: " << e.what() << "\n";
-    return 1;
+    return failed(1);
   }
+  ird::cli::stop_ranks();
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "ird/studies/study_runner.hpp"
+#include "mpi_ranks.hpp"
 
 namespace ird::cli {
 
@@ -31,12 +32,16 @@ Command add_study(CLI::App& app) {
       if (p == p.parent_path()) break;
     }
     StudyConfig c = read_study_config(s->config);
-    StudySummary r =
-        run_study(c, s->out_dir, Execution{s->threads < 0 ? 0 : s->threads, !s->quiet}, {{"--config", s->config}});
+    const Ranks& cluster = ranks();
+    StudySummary r = run_study(c, s->out_dir, Execution{s->threads < 0 ? 0 : s->threads, !s->quiet && cluster.root()},
+                               {{"--config", s->config}}, cluster);
+    if (!cluster.root()) return;  // rank 0 reports
     int resumed = 0;
     for (const auto& cell : r.cells) resumed += cell.resumed ? 1 : 0;
     std::cerr << "study " << study_kind_name(c.kind) << ": " << r.cells.size() << " cells (" << resumed
-              << " resumed) in " << r.wall_seconds << " s; report " << r.report_file << "\n";
+              << " resumed) in " << r.wall_seconds << " s"
+              << (cluster.size() > 1 ? " on " + std::to_string(cluster.size()) + " ranks" : std::string())
+              << "; report " << r.report_file << "\n";
     for (const auto& f : r.csv_files) std::cout << f << "\n";
   };
 }

@@ -76,7 +76,7 @@ struct ParticipantResult {
 }  // namespace
 
 StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const Execution& execution,
-                       std::vector<std::pair<std::string, std::string>> inputs) {
+                       std::vector<std::pair<std::string, std::string>> inputs, const Ranks& ranks) {
   const auto start = std::chrono::steady_clock::now();
   const Domain& domain = *c.training.domain;
   const auto& features = domain.feature_names();
@@ -205,12 +205,24 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
   };
 
   StudySummary summary;
-  Progress progress("study: designers", static_cast<long>(variants.size() * c.models.size()) * c.designers,
-                    execution.progress);
-  for (const Variant& v : variants) {
+  // Under MPI, cell j (variant-major) is this rank's when j mod ranks == rank; rank 0 gathers
+  // the others' cells at the end (from the cells folder, which every rank must see).
+  const int n_models = static_cast<int>(c.models.size());
+  auto mine = [&](std::size_t vi, int mi) {
+    return static_cast<int>((vi * static_cast<std::size_t>(n_models) + static_cast<std::size_t>(mi)) %
+                            static_cast<std::size_t>(ranks.size())) == ranks.rank();
+  };
+  long my_cells = 0;
+  for (std::size_t vi = 0; vi < variants.size(); ++vi)
+    for (int mi = 0; mi < n_models; ++mi) my_cells += mine(vi, mi);
+  Progress progress("study: designers", my_cells * c.designers, execution.progress);
+  for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+    const Variant& v = variants[vi];
     // 3. Cells of this variant already on disk are kept; the rest run now.
     std::vector<DesignerModel> todo;
-    for (DesignerModel m : c.models) {
+    for (int mi = 0; mi < n_models; ++mi) {
+      const DesignerModel m = c.models[mi];
+      if (!mine(vi, mi)) continue;
       const std::string id = v.id + "-" + designer_model_name(m);
       if (cell_done(dir, id)) {
         StudyCell cell;
@@ -401,6 +413,33 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
     }
   }
   progress.finish();
+  // The other ranks' cells, on rank 0 (they are on disk, like resumed cells); the other ranks
+  // are done.
+  json sent = json::array();
+  for (const StudyCell& cell : summary.cells)
+    sent.push_back({{"id", cell.id},
+                    {"model", designer_model_name(cell.model)},
+                    {"factors", cell.factors},
+                    {"training", cell.training_summary},
+                    {"resumed", cell.resumed},
+                    {"seconds", cell.seconds}});
+  const std::vector<std::string> gathered = ranks.gather(ranks.root() ? std::string() : sent.dump());
+  if (!ranks.root()) return summary;
+  for (std::size_t r = 1; r < gathered.size(); ++r)
+    for (const json& j : json::parse(gathered[r])) {
+      StudyCell cell;
+      cell.id = j.at("id").get<std::string>();
+      for (DesignerModel m : c.models)
+        if (j.at("model") == designer_model_name(m)) cell.model = m;
+      cell.factors = j.at("factors");
+      cell.training_summary = j.at("training");
+      cell.resumed = j.at("resumed").get<bool>();
+      cell.seconds = j.at("seconds").get<double>();
+      if (!cell_done(dir, cell.id))
+        throw InputError("study: cell " + cell.id + ", finished by rank " + std::to_string(r) + ", is not in " +
+                         (dir / "cells").string() + ": under MPI, --out-dir must be on a file system every rank sees");
+      summary.cells.push_back(std::move(cell));
+    }
   // Cells in the study's order (resumed ones were listed as met).
   std::vector<StudyCell> ordered;
   for (const Variant& v : variants)

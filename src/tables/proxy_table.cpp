@@ -1,4 +1,5 @@
 #include "ird/tables/proxy_table.hpp"
+#include "ird/tables/table_chunks.hpp"
 
 #include <cmath>
 #include <mutex>
@@ -124,6 +125,37 @@ std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamp
   IRD_CHECK(next_to_append == n_chunks, "proxy tables: a chunk was never appended");
   progress.finish();
 
+  std::vector<ProxyTable> tables;
+  tables.reserve(n_env);
+  for (auto& b : builders) tables.push_back(b.finish(k));
+  return tables;
+}
+
+std::vector<ProxyTable> join_tables(std::vector<std::vector<ProxyTable>> parts) {
+  IRD_CHECK(!parts.empty(), "join_tables: no parts");
+  const std::size_t n_env = parts[0].size();
+  const Eigen::Index k = n_env > 0 ? parts[0][0].features.cols() : 0;
+  std::vector<TableBuilder> builders(n_env);
+  for (std::size_t e = 0; e < n_env; ++e) {
+    builders[e].table.environment = parts[0][e].environment;
+    builders[e].table.fingerprint = parts[0][e].fingerprint;
+  }
+  for (auto& part : parts) {
+    IRD_CHECK(part.size() == n_env, "join_tables: parts with different environments");
+    for (std::size_t e = 0; e < n_env; ++e) {
+      ProxyTable& t = part[e];
+      IRD_CHECK(t.fingerprint == builders[e].table.fingerprint, "join_tables: parts of different environments");
+      // The part as a run of plans, in its first-seen order: appending runs in order is exact.
+      RunTable run;
+      for (int i = 0; i < t.num_distinct(); ++i) {
+        run.distinct.push_back(Plan{std::move(t.trajectories[i]), t.features.row(i).transpose(), t.status[i], {}});
+        run.fixed_reward.push_back(t.fixed_reward[i]);
+        run.counts.push_back(t.counts[i]);
+      }
+      run.assignment = std::move(t.assignment);
+      builders[e].append(run);
+    }
+  }
   std::vector<ProxyTable> tables;
   tables.reserve(n_env);
   for (auto& b : builders) tables.push_back(b.finish(k));

@@ -4,12 +4,15 @@
 #include <fstream>
 
 #include "ird/tables/table_cache.hpp"
+#include "ird/tables/table_chunks.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
 #include <unordered_map>
+
+#include <unistd.h>
 
 #include "ird/inference/likelihood.hpp"
 #include "ird/inference/posterior.hpp"
@@ -350,6 +353,83 @@ TEST(TableCache, SecondRequestPlansNothingAndKeysSeparateInputs) {
   EXPECT_FALSE(hit);
   EXPECT_EQ(tables_json(proxies, rebuilt), tables_json(proxies, built));
   std::filesystem::remove_all(dir);
+}
+
+// Two ranks of one run, played in turn in this process: rank 1 plans its chunks and "sends"
+// them (kept in `sent`); rank 0 then plans its own and receives rank 1's.
+class TwoRanksInTurn final : public Ranks {
+ public:
+  TwoRanksInTurn(int rank, std::string* sent) : rank_(rank), sent_(sent) {}
+  int rank() const override { return rank_; }
+  int size() const override { return 2; }
+  std::vector<std::string> gather(std::string mine) const override {
+    if (rank_ == 1) {
+      *sent_ = std::move(mine);
+      return {};
+    }
+    return {std::move(mine), *sent_};
+  }
+
+ private:
+  int rank_;
+  std::string* sent_;
+};
+
+TEST(TableChunks, JoinedChunksAreTheTablesOfOnePassForAnyChunkSizeAndRanks) {
+  World w = bundled();
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 1000, 21);
+  const json expected = tables_json(proxies, sequential_tables(w.environments, proxies));
+  int compared = 0;
+  for (int chunk : {1000, 256, 333, 7}) {
+    auto one = build_tables_in_chunks(w.environments, *w.domain, proxies, {2, false}, single_process(), {"", chunk});
+    EXPECT_EQ(tables_json(proxies, one), expected) << "chunks of " << chunk;
+    std::string sent;
+    auto rank1 =
+        build_tables_in_chunks(w.environments, *w.domain, proxies, {1, false}, TwoRanksInTurn(1, &sent), {"", chunk});
+    EXPECT_TRUE(rank1.empty());  // only rank 0 holds the tables
+    EXPECT_FALSE(sent.empty());
+    auto rank0 =
+        build_tables_in_chunks(w.environments, *w.domain, proxies, {1, false}, TwoRanksInTurn(0, &sent), {"", chunk});
+    EXPECT_EQ(tables_json(proxies, rank0), expected) << "two ranks, chunks of " << chunk;
+    compared += 2;
+  }
+  EXPECT_EQ(compared, 8);
+  // The stand-in environments: 200 buckets first seen in a scrambled order, across chunks.
+  EnvironmentSet envs = bucket_world(true, w.domain->proxy_space());
+  EXPECT_EQ(tables_json(proxies, join_tables({build_tables(envs, proxy_range(proxies, 0, 400), {1, false}),
+                                              build_tables(envs, proxy_range(proxies, 400, 600), {1, false})})),
+            tables_json(proxies, sequential_tables(envs, proxies)));
+}
+
+TEST(TableChunks, FinishedChunksAreReusedAndDamagedOnesPlannedAgain) {
+  World w = bundled();
+  ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 900, 5);
+  const auto folder = std::filesystem::temp_directory_path() / ("ird-chunks-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  const json expected = tables_json(proxies, build_tables(w.environments, proxies, {2, false}));
+  auto first =
+      build_tables_in_chunks(w.environments, *w.domain, proxies, {2, false}, single_process(), {folder.string(), 300});
+  EXPECT_EQ(tables_json(proxies, first), expected);
+  for (const char* name : {"chunk-0-300.json", "chunk-300-300.json", "chunk-600-300.json"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(folder / name)) << name;
+  // A damaged chunk is planned again (the others are read), and the tables are the same.
+  std::ofstream(folder / "chunk-300-300.json") << "{\"format\": \"ird.proxy_tables\", \"prox";
+  testing::internal::CaptureStderr();
+  auto second =
+      build_tables_in_chunks(w.environments, *w.domain, proxies, {2, false}, single_process(), {folder.string(), 300});
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(tables_json(proxies, second), expected);
+  EXPECT_NE(err.find("chunk-300-300.json is not a chunk of these tables"), std::string::npos) << err;
+  EXPECT_NE(err.find("2 finished chunks reused"), std::string::npos) << err;
+  // Chunks of other proxies (another seed) are not taken for these.
+  ProxySamples other = sample_proxies(w.domain->proxy_space(), 900, 6);
+  testing::internal::CaptureStderr();
+  auto third =
+      build_tables_in_chunks(w.environments, *w.domain, other, {2, false}, single_process(), {folder.string(), 300});
+  const std::string err3 = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(tables_json(other, third), tables_json(other, build_tables(w.environments, other, {2, false})));
+  EXPECT_NE(err3.find("holds other proxies"), std::string::npos) << err3;
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace

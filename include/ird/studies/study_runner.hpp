@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ird/core/parallel.hpp"
+#include "ird/core/ranks.hpp"
 #include "ird/studies/study_config.hpp"
 
 namespace ird {
@@ -41,7 +42,12 @@ struct StudySummary {
 /// (the CSVs, study.json, report.md) are checked before any work and written together at the
 /// end (OutputFiles): a run that fails leaves those of an earlier run as they were. `inputs`:
 /// (flag, path) of the files the caller read (the study file), which no output may replace.
+/// `ranks`: under MPI, the cells are split across the ranks (cell j, variant-major, on rank j
+/// mod size); every rank writes its finished cells into out_dir/cells, which all of them must
+/// see, and rank 0 alone writes the study's files and returns every cell (the others return
+/// their own). The files are the same for any number of ranks.
 StudySummary run_study(const StudyConfig& config, const std::string& out_dir, const Execution& execution = {},
-                       std::vector<std::pair<std::string, std::string>> inputs = {});
+                       std::vector<std::pair<std::string, std::string>> inputs = {},
+                       const Ranks& ranks = single_process());
 
 }  // namespace ird

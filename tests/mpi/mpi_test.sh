@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# `ird tables` and `ird study` under mpirun (issue 14, item 4): the files are the same as one
+# process's for 2 and 3 ranks (3 on 2 cores: --oversubscribe), a killed `ird tables` resumes
+# from the chunks it wrote, and a damaged chunk is planned again.
+#   mpi_test.sh <ird> <source dir>
+set -euo pipefail
+ird=$(realpath "$1")
+src=$(realpath "$2")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+# mpirun refuses root unless told (CI runs as root); the test's ranks are not a security boundary.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Loopback only: no network interface is needed or probed.
+export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none
+world="$src/examples/grid/train5.json"
+fail() { echo "FAIL: $*"; exit 1; }
+
+# 1. Tables: one process, then 2 and 3 ranks; byte-identical files, no chunks left behind.
+"$ird" tables -w "$world" -m 3000 --chunk-proxies 400 --threads 1 -o one.json 2>/dev/null
+mpirun -np 2 "$ird" tables -w "$world" -m 3000 --chunk-proxies 400 --threads 1 -o two.json 2>two.err
+mpirun -np 3 --oversubscribe "$ird" tables -w "$world" -m 3000 --chunk-proxies 400 --threads 1 -o three.json 2>three.err
+cmp one.json two.json || fail "2 ranks wrote other tables than one process"
+cmp one.json three.json || fail "3 ranks wrote other tables than one process"
+grep -q "(2 ranks)" two.err || fail "2 ranks: no rank count on stderr: $(cat two.err)"
+[ "$(grep -c 'distinct trajectories' three.err)" -eq 5 ] || fail "3 ranks: expected one summary per environment from rank 0 only"
+[ ! -e two.json.chunks ] && [ ! -e three.json.chunks ] || fail "the chunk folder was left behind"
+# Other chunk sizes give the same tables too (chunks are joined exactly).
+"$ird" tables -w "$world" -m 3000 --chunk-proxies 7 --threads 2 -o sevens.json 2>/dev/null
+cmp one.json sevens.json || fail "chunks of 7 proxies gave other tables"
+
+# 2. A damaged chunk is planned again, with a note on stderr.
+"$ird" tables -w "$world" -m 2000 --chunk-proxies 500 --threads 1 -o ref.json 2>/dev/null
+mkdir damaged.json.chunks
+echo '{"format": "ird.proxy_tables", "proxy_seed": 1, "prox' > damaged.json.chunks/chunk-0-500.json
+mpirun -np 2 "$ird" tables -w "$world" -m 2000 --chunk-proxies 500 --threads 1 -o damaged.json 2>damaged.err
+cmp ref.json damaged.json || fail "tables after a damaged chunk differ"
+grep -q "chunk-0-500.json is not a chunk of these tables" damaged.err || fail "no note of the damaged chunk: $(cat damaged.err)"
+
+# 3. Killed midway (kill -9 once a few chunks are on disk), then run again: it reuses them.
+"$ird" tables -w "$world" -m 40000 --chunk-proxies 500 --threads 1 -o full.json 2>/dev/null
+killed=0
+for attempt in 1 2 3; do
+  rm -rf resumed.json resumed.json.chunks
+  mpirun -np 2 "$ird" tables -w "$world" -m 40000 --chunk-proxies 500 --threads 1 -o resumed.json 2>/dev/null &
+  pid=$!
+  for _ in $(seq 1 400); do
+    [ "$(ls resumed.json.chunks 2>/dev/null | grep -c '^chunk-')" -ge 4 ] && break
+    sleep 0.05
+  done
+  kill -9 $pid 2>/dev/null || true
+  pkill -9 -P $pid 2>/dev/null || true
+  wait $pid 2>/dev/null || true
+  sleep 0.5
+  if [ ! -e resumed.json ] && [ "$(ls resumed.json.chunks 2>/dev/null | grep -c '^chunk-')" -ge 1 ]; then killed=1; break; fi
+done
+[ "$killed" -eq 1 ] || fail "could not kill a run midway in 3 attempts"
+before=$(ls resumed.json.chunks | grep -c '^chunk-')
+mpirun -np 2 "$ird" tables -w "$world" -m 40000 --chunk-proxies 500 --threads 1 -o resumed.json 2>resumed.err
+cmp full.json resumed.json || fail "the resumed run wrote other tables"
+grep -q "reused" resumed.err || fail "the resumed run did not say it reused chunks: $(cat resumed.err)"
+echo "tables: identical for 1, 2, 3 ranks and chunk sizes 400, 7; resumed with $before chunks on disk"
+
+# 4. A small features study: the CSVs and the report are the same for 1 and 2 ranks.
+python3 - "$src" <<'PY'
+import json, sys
+src = sys.argv[1]
+c = json.load(open(src + "/examples/studies/features.json"))
+c.update(training=src + "/examples/grid/train5.json", designers=2, proxies=500, test_count=4,
+         features_per_environment=[2, 3])
+json.dump(c, open("study.json", "w"))
+PY
+"$ird" study -c study.json --out-dir s1 --threads 1 --quiet >/dev/null 2>s1.err
+mpirun -np 2 "$ird" study -c study.json --out-dir s2 --threads 1 --quiet >/dev/null 2>s2.err
+mpirun -np 3 --oversubscribe "$ird" study -c study.json --out-dir s3 --threads 1 --quiet >/dev/null 2>s3.err
+compared=0
+for f in s1/study-*.csv s1/report.md; do
+  cmp "$f" "s2/${f#s1/}" || fail "2 ranks: ${f#s1/} differs"
+  cmp "$f" "s3/${f#s1/}" || fail "3 ranks: ${f#s1/} differs"
+  compared=$((compared + 1))
+done
+[ "$compared" -ge 2 ] || fail "no study files compared"
+grep -q "on 2 ranks" s2.err || fail "2 ranks: no rank count in the study's summary: $(cat s2.err)"
+echo "study: $compared files identical for 1, 2 and 3 ranks"
