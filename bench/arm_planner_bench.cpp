@@ -4,6 +4,9 @@
 // BM_ArmPlan/0 ≤ 20 ms median (docs/benchmarks.md).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <ctime>
+
 #include "ird/arm/arm_domain.hpp"
 #include "ird/arm/block_qp.hpp"
 #include "ird/arm/scene_io.hpp"
@@ -92,6 +95,52 @@ void BM_ArmPlanSurvey(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ArmPlanSurvey)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The starts survey (issue 12, item 2; docs/arm.md, "Starts"): 50 random scenes (seed 5) × θ
+// uniform in [−1, 1]⁴, planned with the default options plus range(0) via starts; reference:
+// the best of that plan and of 20 starts (the line and 19 noisy restarts). Counters: the
+// fraction within 0.02 of the reference (target ≥ 0.9), converged (≥ 0.98), the median CPU
+// time per plan on this thread (≤ 20 ms), and the gap's median and 90th percentile.
+double thread_cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+void BM_ArmStartsSurvey(benchmark::State& state) {
+  const arm::JacoKinematics kin;
+  arm::PlannerOptions o, reference;
+  o.via_starts = static_cast<int>(state.range(0));
+  reference.restarts = 19;
+  for (auto _ : state) {
+    Rng rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const int n = 50;
+    int within = 0, converged = 0;
+    std::vector<double> gaps, cpu;
+    for (int i = 0; i < n; ++i) {
+      arm::Scene s = arm::random_scene(rng, "r", kin);
+      Vector theta(4);
+      for (int d = 0; d < 4; ++d) theta[d] = u(rng);
+      const double t0 = thread_cpu_seconds();
+      arm::ArmPlan a = arm::plan_trajectory(kin, s, theta, o);
+      cpu.push_back(thread_cpu_seconds() - t0);
+      const arm::ArmPlan b = arm::plan_trajectory(kin, s, theta, reference, {a.waypoints});
+      const double gap = a.summary.objective - std::min(a.summary.objective, b.summary.objective);
+      gaps.push_back(gap);
+      within += gap <= 0.02;
+      converged += a.summary.status == arm::PlannerSummary::Status::kConverged;
+    }
+    std::sort(gaps.begin(), gaps.end());
+    std::sort(cpu.begin(), cpu.end());
+    state.counters["within_0.02"] = double(within) / n;
+    state.counters["converged"] = double(converged) / n;
+    state.counters["median_cpu_ms"] = 1e3 * 0.5 * (cpu[n / 2 - 1] + cpu[n / 2]);
+    state.counters["gap_median"] = 0.5 * (gaps[n / 2 - 1] + gaps[n / 2]);
+    state.counters["gap_p90"] = gaps[n * 9 / 10];
+  }
+}
+BENCHMARK(BM_ArmStartsSurvey)->Arg(0)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
 
 // A QP shaped like the planner's: 23 blocks, smoothness Hessian plus a random PSD block per
 // waypoint, 150 hinge rows, a trust-region box. Seeded, the same problem for both solvers.

@@ -26,6 +26,18 @@ double rbf(const Vec3& p, const Vec3& nearest, double sigma, Vec3& gradient) {
 
 }  // namespace
 
+FeatureVec point_features(const Scene& scene, const FeatureParams& params, const Vec3& ee) {
+  FeatureVec phi;
+  Vec3 g, nearest;
+  phi[0] = rbf(ee, scene.head.center, params.sigma_head, g);
+  distance_to_segment(ee, scene.torso.a, scene.torso.b, &nearest);
+  phi[1] = rbf(ee, nearest, params.sigma_torso, g);
+  distance_to_segment(ee, scene.vase.a, scene.vase.b, &nearest);
+  phi[2] = rbf(ee, nearest, params.sigma_vase, g);
+  phi[3] = distance(ee, scene.table, &nearest);
+  return phi;
+}
+
 void waypoint_features(const JacoKinematics& kin, const Scene& scene, const FeatureParams& params,
                        const KinematicsData& data, FeatureVec& phi, FeatureJacobian* jacobian) {
   const Vec3 ee = data.frame[kEndEffector].translation();

@@ -9,10 +9,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "ird/arm/block_qp.hpp"
 #include "ird/arm/collision.hpp"
+#include "ird/arm/scene_io.hpp"
 #include "ird/config.hpp"
+#include "ird/core/parallel.hpp"
 
 #include "waypoint_problem.hpp"
 
@@ -398,6 +401,67 @@ Attempt optimise_sco(Problem& p, ScoModel& model, VectorXd x, BlockQpSolver& sol
   return a;
 }
 
+// Via starts: where the reward pulls the hand far from the straight line (towards the head,
+// up, away from the table), SCO from the line stays in the line's basin. The features depend
+// only on the end effector's position, so the reward of holding the hand at a point p for the
+// T − 2 interior waypoints, (T − 2)·θ·φ(p), less a travel term c_s·3·(|p − a| + |p − b|)
+// (a, b the start's and goal's end effector; the weight 3 /m from a 50-scene trial), scores
+// the points of a 10 cm grid over the reachable workspace above the table. The k best, at
+// least 30 cm apart and solved by position IK (1 cm, 3 cm of clearance, from the line's
+// middle), become starts: to the via configuration over the first 30 % of the waypoints, held,
+// and on to the goal over the last 30 %.
+std::vector<VectorXd> via_starts(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                                 const PlannerOptions& o) {
+  std::vector<VectorXd> out;
+  if (o.via_starts <= 0) return out;
+  const int T = o.waypoints;
+  KinematicsData d;
+  kin.forward(scene.start, d);
+  const Vec3 a = d.frame[kEndEffector].translation();
+  kin.forward(scene.goal, d);
+  const Vec3 b = d.frame[kEndEffector].translation();
+  const double top = scene.table.center.z() + scene.table.half_extent.z();
+  const Vec3 shoulder(0, 0, 0.2755);  // joint 2 (0.15675 + 0.11875 m above the base)
+  std::vector<std::pair<double, Vec3>> points;
+  for (int i = 0; i <= 14; ++i)
+    for (int j = 0; j <= 18; ++j)
+      for (int k = 1; top + 0.1 * k <= 1.1 + 1e-9; ++k) {
+        const Vec3 p(-0.4 + 0.1 * i, -0.9 + 0.1 * j, top + 0.1 * k);
+        if ((p - shoulder).norm() > 0.8 || std::hypot(p.x(), p.y()) < 0.2) continue;  // out of reach, over the base
+        const double score = (T - 2) * theta.dot(Vector(point_features(scene, o.features, p))) -
+                             o.smoothness_weight * 3.0 * ((p - a).norm() + (p - b).norm());
+        points.emplace_back(-score, p);
+      }
+  // Best first; ties (equal scores) by position, so the order is the same on every platform.
+  std::sort(points.begin(), points.end(), [](const auto& u, const auto& v) {
+    if (u.first != v.first) return u.first < v.first;
+    return std::lexicographical_compare(u.second.data(), u.second.data() + 3, v.second.data(), v.second.data() + 3);
+  });
+  const Config mid = 0.5 * (scene.start + scene.goal);
+  std::vector<Vec3> used;
+  int tried = 0;
+  for (const auto& [score, p] : points) {
+    if (static_cast<int>(out.size()) >= o.via_starts || tried >= 5 * o.via_starts) break;
+    bool near = false;
+    for (const Vec3& u : used) near = near || (u - p).norm() < 0.3;
+    if (near) continue;
+    ++tried;
+    const std::optional<Config> q = solve_position_ik(kin, scene, p, mid, 1e-2, 0.03);
+    if (!q) continue;
+    used.push_back(p);
+    VectorXd x(static_cast<Eigen::Index>(T - 2) * kDof);
+    for (int t = 1; t < T - 1; ++t) {
+      const double u = double(t) / (T - 1);
+      const Config w = u < 0.3   ? Config(scene.start + (u / 0.3) * (*q - scene.start))
+                       : u > 0.7 ? Config(*q + ((u - 0.7) / 0.3) * (scene.goal - *q))
+                                 : *q;
+      x.segment<kDof>((t - 1) * kDof) = w;
+    }
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
 }  // namespace
 
 ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
@@ -440,16 +504,25 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   for (int t = 1; t < T - 1; ++t)
     line.segment<kDof>((t - 1) * kDof) = scene.start + (scene.goal - scene.start) * (double(t) / (T - 1));
   ScoModel model(problem, kin, scene, theta);
-  BlockQpSolver solver;
   Rng rng(options.seed);
   std::normal_distribution<double> noise(0.0, options.restart_noise);
-  Attempt best;
-  bool have = false;
+  auto clamp_to_limits = [&](VectorXd& x) {
+    for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
+  };
+  // The starts, in order: the straight line, the noisy restarts, the exploration and via
+  // starts (SCO only), the caller's warm starts.
+  std::vector<VectorXd> starts{line};
+  for (int r = 0; r < options.restarts; ++r) {
+    VectorXd x0 = line;
+    for (int i = 0; i < n; ++i) x0[i] += noise(rng);
+    clamp_to_limits(x0);
+    starts.push_back(std::move(x0));
+  }
+  const bool sco = options.method == PlannerOptions::Method::kSco;
   // Exploration start (SCO only): the line plus the step that would be optimal if the reward's
   // gradient at the line held everywhere, i.e. the gradient preconditioned by the smoothness
   // Hessian (a smooth bump towards where the reward grows), clamped to the limits.
-  const int explore = options.method == PlannerOptions::Method::kSco ? options.exploration_starts : 0;
-  VectorXd flung;
+  const int explore = sco ? options.exploration_starts : 0;
   if (explore > 0) {
     Evaluation e0;
     problem.evaluate(line, true, e0);
@@ -462,60 +535,76 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
     Eigen::MatrixXd G(N, kDof);
     for (int i = 0; i < N; ++i) G.row(i) = e0.reward_grad.segment<kDof>(i * kDof).transpose();
     Eigen::MatrixXd D = Hs.llt().solve(G);
-    flung.resize(n);
+    VectorXd flung(n);
     for (int i = 0; i < N; ++i) flung.segment<kDof>(i * kDof) = D.row(i).transpose();
-  }
-  const int total_starts = options.restarts + 1 + explore;
-  // Rescue starts: while the best plan is infeasible, up to infeasible_restarts more noisy
-  // straight lines, from their own seeded stream (so they leave the restarts' noise as it was).
-  Rng rescue_rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
-  int rescues = 0;
-  auto feasible = [&](const Attempt& t) { return t.max_violation <= options.constraint_tolerance && t.clearance >= 0; };
-  const int planned = total_starts + static_cast<int>(warm_starts.size());
-  for (int r = 0; r < planned || (rescues < options.infeasible_restarts && !feasible(best)); ++r) {
-    VectorXd x0 = line;
-    if (r >= total_starts && r < planned) {
-      const auto& w = warm_starts[static_cast<std::size_t>(r - total_starts)];
-      for (int t = 1; t < T - 1; ++t)
-        for (int j = 0; j < kDof; ++j)
-          x0[(t - 1) * kDof + j] = std::clamp(w[t][j], kin.limits().lower[j], kin.limits().upper[j]);
-    } else if (r >= planned) {
-      ++rescues;
-      for (int i = 0; i < n; ++i)
-        x0[i] = std::clamp(x0[i] + noise(rescue_rng), kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
-    } else if (r > options.restarts) {
-      x0 = line + double(r - options.restarts) * flung;
-      for (int i = 0; i < n; ++i) x0[i] = std::clamp(x0[i], kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
-    } else if (r > 0) {
-      for (int i = 0; i < n; ++i)
-        x0[i] = std::clamp(x0[i] + noise(rng), kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
+    for (int k = 1; k <= explore; ++k) {
+      VectorXd x0 = line + double(k) * flung;
+      clamp_to_limits(x0);
+      starts.push_back(std::move(x0));
     }
-    Attempt a = options.method == PlannerOptions::Method::kNlp ? optimise_nlp(problem, kin, x0)
-                                                               : optimise_sco(problem, model, x0, solver);
-    out.summary.iterations += a.iterations;
-    // Every method is judged by the swept constraints (the nlp method optimises waypoints only)
-    // and, where those hold, by the dense check.
+  }
+  const std::vector<VectorXd> vias = sco ? via_starts(kin, scene, theta, options) : std::vector<VectorXd>{};
+  starts.insert(starts.end(), vias.begin(), vias.end());
+  const int own_starts = static_cast<int>(starts.size());
+  for (const auto& w : warm_starts) {
+    VectorXd x0(n);
+    for (int t = 1; t < T - 1; ++t) x0.segment<kDof>((t - 1) * kDof) = w[t];
+    clamp_to_limits(x0);
+    starts.push_back(std::move(x0));
+  }
+  auto feasible = [&](const Attempt& t) { return t.max_violation <= options.constraint_tolerance && t.clearance >= 0; };
+  // One start, with its own workspace (so starts may run in parallel): optimise, then judge by
+  // the swept constraints (the nlp method optimises waypoints only) and, where those hold, by
+  // the dense check.
+  auto run = [&](const VectorXd& x0) {
+    Problem p(kin, scene, theta, options);
+    ScoModel m(p, kin, scene, theta);
+    BlockQpSolver solver;
+    Attempt a =
+        options.method == PlannerOptions::Method::kNlp ? optimise_nlp(p, kin, x0) : optimise_sco(p, m, x0, solver);
     PairEvaluation swept;
-    model.evaluate(a.x, false, nullptr, swept);
+    m.evaluate(a.x, false, nullptr, swept);
     a.max_violation = swept.max_violation;
     a.worst_row = swept.worst_row;
     if (a.max_violation <= options.constraint_tolerance) {
       std::vector<Config> w;
-      for (int t = 0; t < T; ++t) w.push_back(problem.waypoint(a.x, t));
+      for (int t = 0; t < T; ++t) w.push_back(p.waypoint(a.x, t));
       a.dense = min_swept_clearance(kin, scene, w, kDenseSubsteps);
       a.clearance = a.dense.clearance;
     }
-    // What ran, not what was asked: restarts and rescue starts, exploration starts.
-    if (r >= planned || (r > 0 && r <= options.restarts))
-      ++out.summary.restarts_run;
-    else if (r > options.restarts && r < total_starts)
-      ++out.summary.exploration_starts_run;
-    // Keep the best: feasible before infeasible, then the lower objective.
-    auto key = [&](const Attempt& t) {
-      return std::make_pair(!feasible(t), options.smoothness_weight * t.eval.smooth - t.eval.reward);
-    };
-    if (!have || key(a) < key(best)) best = std::move(a), have = true;
+    return a;
+  };
+  std::vector<Attempt> attempts(starts.size());
+  parallel_for(static_cast<int>(starts.size()), Execution{options.start_threads, false},
+               [&](int i) { attempts[static_cast<std::size_t>(i)] = run(starts[static_cast<std::size_t>(i)]); });
+  // Keep the best: feasible before infeasible, then the lower objective, then the earlier start.
+  auto key = [&](const Attempt& t) {
+    return std::make_pair(!feasible(t), options.smoothness_weight * t.eval.smooth - t.eval.reward);
+  };
+  Attempt best;
+  bool have = false;
+  for (std::size_t i = 0; i < attempts.size(); ++i) {
+    out.summary.iterations += attempts[i].iterations;
+    if (!have || key(attempts[i]) < key(best))
+      best = std::move(attempts[i]), have = true, out.summary.best_start = int(i);
   }
+  // What ran, not what was asked.
+  out.summary.restarts_run = options.restarts;
+  out.summary.exploration_starts_run = explore;
+  out.summary.via_starts_run = static_cast<int>(vias.size());
+  // Rescue starts: while the best plan is infeasible, up to infeasible_restarts more noisy
+  // straight lines, from their own seeded stream (so they leave the restarts' noise as it was).
+  Rng rescue_rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
+  for (int rescues = 0; rescues < options.infeasible_restarts && !feasible(best); ++rescues) {
+    VectorXd x0 = line;
+    for (int i = 0; i < n; ++i) x0[i] += noise(rescue_rng);
+    clamp_to_limits(x0);
+    Attempt a = run(x0);
+    out.summary.iterations += a.iterations;
+    ++out.summary.restarts_run;
+    if (key(a) < key(best)) best = std::move(a), out.summary.best_start = static_cast<int>(starts.size()) + rescues;
+  }
+  (void)own_starts;
   for (int t = 0; t < T; ++t) out.waypoints.push_back(problem.waypoint(best.x, t));
   out.features = best.eval.phi;
   out.summary.objective = options.smoothness_weight * best.eval.smooth - best.eval.reward;

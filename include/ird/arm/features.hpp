@@ -21,6 +21,9 @@ struct FeatureParams {
 /// Feature names in order: "head", "torso", "vase", "table".
 const std::array<const char*, kNumFeatures>& feature_names();
 
+/// φ of an end-effector position `ee` (m, base frame): the features depend on nothing else.
+FeatureVec point_features(const Scene& scene, const FeatureParams& params, const Vec3& ee);
+
 /// φ of one waypoint given `data` from JacoKinematics::forward at that waypoint; when
 /// `jacobian` is not null, also dφ/dq (4 × 7). Allocation-free.
 void waypoint_features(const JacoKinematics& kin, const Scene& scene, const FeatureParams& params,

@@ -62,6 +62,13 @@ struct PlannerOptions {
   /// While the best plan is infeasible (a constraint violated or a collision between
   /// sub-steps), up to this many more starts from noisy straight lines (seeded).
   int infeasible_restarts = 4;
+  /// SCO only: extra starts through "via" configurations, the k best end-effector points of a
+  /// 10 cm workspace grid by the per-waypoint reward θ·φ(p) less a travel term, each solved by
+  /// position IK: the start goes there, dwells and goes on to the goal (docs/arm.md, "Starts").
+  int via_starts = 0;
+  /// Threads planning the starts (1: the calling thread). The plan is the same for any count:
+  /// each start has its own workspace and the best is chosen by (feasible, objective, order).
+  int start_threads = 1;
   double restart_noise = 0.3;  ///< rad: sd of the perturbation of interior waypoints
   std::uint64_t seed = 1;      ///< of the restarts' perturbations
   FeatureParams features;
@@ -156,6 +163,15 @@ struct PlannerOptions {
                  .doc("while the best plan is infeasible, up to this many more starts from noisy straight lines")
                  .why("without them 5 of 50 survey plans stayed stuck inside the vase, with them 0; they cost nothing "
                       "when the first start is feasible"));
+    a->Visit(field("via_starts", via_starts)
+                 .range(0, 10)
+                 .doc("SCO: extra starts through the best end-effector points by the per-waypoint reward, solved by IK")
+                 .why("off: 2 of them reach the best of 20 starts in 22 of 50 survey problems instead of 13, at 2.5x "
+                      "the time per plan (arm.md, Starts)"));
+    a->Visit(field("start_threads", start_threads)
+                 .range(1, 64)
+                 .doc("threads planning one plan's starts; the plan is the same for any count")
+                 .why("1: tables and studies already plan in parallel, one plan per thread"));
     a->Visit(field("restart_noise", restart_noise)
                  .at_least(0)
                  .doc("rad: sd of the restarts' perturbation of interior waypoints")
@@ -193,6 +209,8 @@ struct PlannerSummary {
   double seconds = 0;
   int restarts_run = 0;            ///< perturbed restarts and rescue starts that ran
   int exploration_starts_run = 0;  ///< exploration starts that ran (SCO only: 0 for kNlp whatever was asked)
+  int via_starts_run = 0;          ///< via starts that ran (SCO only; fewer than asked where IK found fewer points)
+  int best_start = 0;              ///< which start gave the plan: 0 the straight line, then in order of the others
   std::string message;
   static const char* status_name(Status s);
 };
