@@ -14,6 +14,7 @@
 #include "ird/io/formats.hpp"
 #include "ird/io/plot.hpp"
 #include "ird/studies/experiment.hpp"
+#include "mpi_ranks.hpp"
 
 namespace ird::cli {
 
@@ -240,9 +241,13 @@ Command add_demo(CLI::App& app) {
     ExperimentConfig& c = f.config;
     apply_given_flags(app, s->overrides, c, overridable);
     const Domain& d = *f.training.domain;
-    std::cout << "ird demo: " << f.training.environments.size() << " training environments (" << f.training_path
-              << "), " << c.proxies << " proxies, " << c.test_count << " test environments, seed " << c.seed << "\n";
-    ExperimentResult r = run_experiment(f.training, c, {s->threads, true});
+    const Ranks& cluster = ranks();  // under mpirun: tables and regret split across ranks; rank 0 writes
+    if (cluster.root())
+      std::cout << "ird demo: " << f.training.environments.size() << " training environments (" << f.training_path
+                << "), " << c.proxies << " proxies, " << c.test_count << " test environments, seed " << c.seed
+                << (cluster.size() > 1 ? ", " + std::to_string(cluster.size()) + " ranks" : std::string()) << "\n";
+    ExperimentResult r = run_experiment(f.training, c, {s->threads, cluster.root()}, cluster);
+    if (!cluster.root()) return;
     int poor = 0;
     for (const auto& run : r.designers) poor += !run.independent.is_success() + !run.augmented.is_success();
     const DesignerRun& first = r.designers[0];

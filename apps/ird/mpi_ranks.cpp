@@ -56,6 +56,15 @@ class MpiRanks final : public Ranks {
     for (int r = 0; rank_ == 0 && r < size_; ++r) out.push_back(all.substr(offsets[r], lengths[r]));
     return out;
   }
+  std::string broadcast(std::string mine) const override {
+    if (rank_ == 0 && mine.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw SystemError("MPI: rank 0's results exceed 2 GB; use fewer proxies per run");
+    int length = static_cast<int>(mine.size());
+    MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    mine.resize(static_cast<std::size_t>(length));
+    MPI_Bcast(mine.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+    return mine;
+  }
   void barrier() const override { MPI_Barrier(MPI_COMM_WORLD); }
 
  private:

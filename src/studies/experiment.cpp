@@ -2,11 +2,13 @@
 
 #include "ird/io/formats.hpp"
 #include "ird/io/settings_json.hpp"
+#include "ird/tables/table_chunks.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 namespace ird {
@@ -44,7 +46,69 @@ json experiment_json(const ExperimentConfig& c, const std::vector<std::string>& 
 }
 
 // --- the study ------------------------------------------------------------------------------
-ExperimentResult run_experiment(const World& training, const ExperimentConfig& c, const Execution& execution) {
+namespace {
+
+// The regret of `policies` on this rank's share of the test environments (t on rank t mod
+// size), gathered on rank 0 into the report of all of them: the same numbers as one
+// evaluate_regret over all (each test environment is planned on its own, its reference
+// included). Other ranks get their share. NaN (an infeasible plan) travels as JSON null.
+RegretReport regret_on_ranks(EnvironmentSet& tests, const Vector& truth, const std::vector<Policy>& policies,
+                             const Execution& execution, const Ranks& ranks) {
+  const int n = static_cast<int>(tests.size());
+  EnvironmentSet mine;
+  std::vector<int> index;
+  for (int t = ranks.rank(); t < n; t += ranks.size()) {
+    mine.push_back(std::move(tests[t]));
+    index.push_back(t);
+  }
+  RegretReport part = evaluate_regret(mine, truth, policies, execution);
+  for (std::size_t k = 0; k < index.size(); ++k) tests[index[k]] = std::move(mine[k]);  // given back
+  auto number = [](double x) { return std::isnan(x) ? json(nullptr) : json(x); };
+  json rows = json::array();
+  for (std::size_t k = 0; k < index.size(); ++k) {
+    const auto e = static_cast<Eigen::Index>(k);
+    json regret = json::array(), status = json::array();
+    for (Eigen::Index p = 0; p < part.regret.cols(); ++p) regret.push_back(number(part.regret(e, p)));
+    for (PlanStatus st : part.status[k]) status.push_back(plan_status_name(st));
+    rows.push_back({{"test", index[k]},
+                    {"planned", number(part.planned[e])},
+                    {"reference", number(part.reference[e])},
+                    {"planned_status", plan_status_name(part.planned_status[k])},
+                    {"regret", regret},
+                    {"status", status}});
+  }
+  const std::vector<std::string> gathered = ranks.gather(rows.dump());
+  if (!ranks.root()) return part;
+  auto value = [](const json& x) { return x.is_null() ? std::numeric_limits<double>::quiet_NaN() : x.get<double>(); };
+  const auto p_count = static_cast<Eigen::Index>(policies.size());
+  RegretReport all;
+  all.policies = part.policies;
+  all.planned = Vector::Constant(n, std::numeric_limits<double>::quiet_NaN());
+  all.reference = all.planned;
+  all.regret = Matrix::Constant(n, p_count, std::numeric_limits<double>::quiet_NaN());
+  all.status.assign(static_cast<std::size_t>(n), {});
+  all.planned_status.assign(static_cast<std::size_t>(n), PlanStatus::kOptimal);
+  int filled = 0;
+  for (const std::string& g : gathered)
+    for (const json& row : json::parse(g)) {
+      const int t = row.at("test").get<int>();
+      all.planned[t] = value(row.at("planned"));
+      all.reference[t] = value(row.at("reference"));
+      all.planned_status[static_cast<std::size_t>(t)] =
+          parse_plan_status(row.at("planned_status").get<std::string>(), "regret rows");
+      for (Eigen::Index p = 0; p < p_count; ++p) all.regret(t, p) = value(row.at("regret")[p]);
+      for (const json& st : row.at("status"))
+        all.status[static_cast<std::size_t>(t)].push_back(parse_plan_status(st.get<std::string>(), "regret rows"));
+      ++filled;
+    }
+  IRD_CHECK(filled == n, "regret: a test environment was never gathered");
+  return all;
+}
+
+}  // namespace
+
+ExperimentResult run_experiment(const World& training, const ExperimentConfig& c, const Execution& execution,
+                                const Ranks& ranks) {
   auto start = std::chrono::steady_clock::now();
   const Domain& domain = *training.domain;
   const EnvironmentSet& envs = training.environments;
@@ -60,7 +124,15 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
   d.seed = derive_seed(c.seed, "candidates");
   SimulatedDesigner designer(domain, envs, c.truth, d, execution);
   ProxySamples proxies = sample_proxies(domain.proxy_space(), c.proxies, derive_seed(c.seed, "proxies"));
-  auto tables = build_tables(envs, proxies, execution);
+  std::vector<ProxyTable> tables;
+  if (ranks.size() == 1) {
+    tables = build_tables(envs, proxies, execution);
+  } else {
+    // Planned in chunks across the ranks, then every rank infers with the same tables.
+    tables = build_tables_in_chunks(envs, domain, proxies, execution, ranks, {});
+    const std::string shared = ranks.broadcast(ranks.root() ? tables_json(proxies, tables).dump() : std::string());
+    if (!ranks.root()) tables = parse_tables(json::parse(shared), "proxy tables from rank 0", domain, envs).second;
+  }
   for (const auto& t : tables) r.table_status.emplace_back(t.environment, t.plan_counts);
   r.feasible = feasible_sets(envs, tables, c.truth, domain.feasible_epsilon());
   Rng test_rng(derive_seed(c.seed, "tests"));
@@ -105,7 +177,9 @@ ExperimentResult run_experiment(const World& training, const ExperimentConfig& c
                           return plan_risk_averse(e, *ind, ind_mean, risk);
                         }});
   }
-  RegretReport all = evaluate_regret(tests, c.truth, policies, execution);
+  RegretReport all = ranks.size() == 1 ? evaluate_regret(tests, c.truth, policies, execution)
+                                       : regret_on_ranks(tests, c.truth, policies, execution, ranks);
+  if (!ranks.root()) return r;  // rank 0 holds the regret of every test environment
   // Rows (designer, test environment), designer-major; columns the five methods.
   constexpr Eigen::Index kMethods = 5;
   r.regret.policies.assign(all.policies.begin(), all.policies.begin() + kMethods);

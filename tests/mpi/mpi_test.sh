@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# `ird tables` and `ird study` under mpirun (issue 14, item 4): the files are the same as one
-# process's for 2 and 3 ranks (3 on 2 cores: --oversubscribe), a killed `ird tables` resumes
-# from the chunks it wrote, and a damaged chunk is planned again.
+# `ird tables`, `ird study` and `ird demo` under mpirun (issue 14, item 4): the files are the
+# same as one process's for 2 and 3 ranks (3 on 2 cores: --oversubscribe), a killed `ird
+# tables` resumes from the chunks it wrote, and a damaged chunk is planned again.
 #   mpi_test.sh <ird> <source dir>
 set -euo pipefail
 ird=$(realpath "$1")
@@ -82,3 +82,23 @@ done
 [ "$compared" -ge 2 ] || fail "no study files compared"
 grep -q "on 2 ranks" s2.err || fail "2 ranks: no rank count in the study's summary: $(cat s2.err)"
 echo "study: $compared files identical for 1, 2 and 3 ranks"
+
+# 5. The demo: the same results (but for its timings) and figures for 1, 2 and 3 ranks.
+"$ird" demo --out-dir d1 -n 12 --designers 3 --threads 1 >d1.out 2>/dev/null
+mpirun -np 2 "$ird" demo --out-dir d2 -n 12 --designers 3 --threads 1 >d2.out 2>/dev/null
+mpirun -np 3 --oversubscribe "$ird" demo --out-dir d3 -n 12 --designers 3 --threads 1 >d3.out 2>/dev/null
+untimed() { python3 -c '
+import json, sys
+def strip(x):
+    if isinstance(x, dict): return {k: strip(v) for k, v in x.items() if k != "wall_seconds"}
+    if isinstance(x, list): return [strip(v) for v in x]
+    return x
+print(json.dumps(strip(json.load(open(sys.argv[1]))), sort_keys=True))' "$1"; }
+for d in d2 d3; do
+  [ "$(untimed d1/results.json)" = "$(untimed $d/results.json)" ] || fail "$d: demo results differ"
+  cmp d1/regret.svg $d/regret.svg || fail "$d: regret.svg differs"
+  cmp d1/posterior.svg $d/posterior.svg || fail "$d: posterior.svg differs"
+done
+grep -q "2 ranks" d2.out || fail "demo: no rank count on stdout: $(head -2 d2.out)"
+[ "$(grep -c '^ird demo' d3.out)" -eq 1 ] || fail "demo: rank 0 alone should print"
+echo "demo: results and figures identical for 1, 2 and 3 ranks"

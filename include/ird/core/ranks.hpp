@@ -16,6 +16,8 @@ class Ranks {
   bool root() const { return rank() == 0; }
   /// Rank 0 receives every rank's bytes, in rank order; the other ranks get an empty vector.
   virtual std::vector<std::string> gather(std::string mine) const { return {std::move(mine)}; }
+  /// Every rank receives rank 0's bytes (`mine` on rank 0; ignored elsewhere).
+  virtual std::string broadcast(std::string mine) const { return mine; }
   /// Returns once every rank has called it.
   virtual void barrier() const {}
 };

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "ird/core/ranks.hpp"
 #include "ird/core/settings.hpp"
 #include "ird/evaluation/evaluation.hpp"
 #include "ird/evaluation/posterior_planning.hpp"
@@ -93,7 +94,12 @@ struct ExperimentResult {
 };
 
 /// Runs the study; the seed fixes every random choice; identical for any thread count.
-ExperimentResult run_experiment(const World& training, const ExperimentConfig& config, const Execution& execution = {});
+/// `ranks`: under MPI, the proxy tables (chunks of proxies) and the regret evaluation (test
+/// environments, t on rank t mod size) are split across the ranks; every rank designs and
+/// infers (cheap, and the same everywhere), rank 0 returns the whole result, the same as one
+/// process's, and the other ranks a result without regret.
+ExperimentResult run_experiment(const World& training, const ExperimentConfig& config, const Execution& execution = {},
+                                const Ranks& ranks = single_process());
 
 /// Results file {"format": "ird.experiment_result", ...}.
 json experiment_result_json(const ExperimentResult& r, const World& training, const ExperimentConfig& c);
