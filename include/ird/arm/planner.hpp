@@ -45,7 +45,7 @@ struct PlannerOptions {
   /// margin + check_distance (TrajOpt's d_check); the merit still counts every pair.
   double check_distance = 0.1;
   int max_penalty_iterations = 5;
-  int max_convexify_iterations = 40;
+  int max_convexify_iterations = 100;
   double initial_trust = 0.2;   ///< rad: trust-region half-width per joint
   double min_trust = 1e-4;      ///< rad: stop shrinking below this
   double improve_ratio = 0.25;  ///< accept a step when true/predicted improvement exceeds this
@@ -126,7 +126,8 @@ struct PlannerOptions {
     a->Visit(field("max_convexify_iterations", max_convexify_iterations)
                  .range(1, 100000)
                  .doc("convex subproblems per penalty value")
-                 .why("a bound on the time per penalty value (not tuned)"));
+                 .why("with 40, 2 of the 50 survey plans stopped at the limit; with 100 none, the median time the same "
+                      "(arm.md, Starts)"));
     a->Visit(field("initial_trust", initial_trust)
                  .above(0)
                  .doc("rad: trust-region half-width per joint at the start")
