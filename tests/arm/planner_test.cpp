@@ -155,20 +155,24 @@ TEST(ArmPlanner, SequentialConvexMatchesTheWholeProblemMethodOnRandomScenes) {
 #endif
 
 TEST(ArmPlanner, ExplorationStartsNeverMakeThePlanWorse) {
-  // Extra starts keep the best feasible attempt, so the objective can only go down.
+  // Extra starts keep the best feasible attempt, so the objective can only go down (unless the
+  // line alone was infeasible and its plan came from a rescue start, which b need not run).
   JacoKinematics kin;
   World w = bundled();
   PlannerOptions one, two;
   two.exploration_starts = 1;
   Vector theta(4);
   theta << 0.8, -0.2, 0.5, 0.9;
+  int compared = 0;
   for (const auto& env : w.environments) {
     const Scene& s = dynamic_cast<const ArmEnvironment&>(*env).scene();
     ArmPlan a = plan_trajectory(kin, s, theta, one), b = plan_trajectory(kin, s, theta, two);
-    if (a.summary.max_violation <= one.constraint_tolerance) {
+    if (a.summary.max_violation <= one.constraint_tolerance && a.summary.restarts_run == 0) {
       EXPECT_LE(b.summary.objective, a.summary.objective + 1e-12);
+      ++compared;
     }
   }
+  EXPECT_GE(compared, 1);
 }
 
 #if IRD_HAVE_IPOPT  // compared with Ipopt: only in builds with it (ird/config.hpp)
