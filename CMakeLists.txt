@@ -33,6 +33,9 @@ find_package(Threads REQUIRED)
 # Boost.Math (header-only, Debian's libboost-dev): the F and t distributions and quadrature.
 find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
+# libzip (Debian's libzip-dev): the binary proxy tables, NumPy's .npz archives (docs/formats.md).
+# By pkg-config: Debian's CMake config of libzip names tools (zipcmp) its -dev package lacks.
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip>=1.7)
 # Ipopt (Debian's coinor-libipopt-dev): only the arm's `nlp` method (the whole problem at once)
 # and the Ipopt side of the QP comparisons use it; the default planner does not.
 set(IRD_HAVE_IPOPT 0)

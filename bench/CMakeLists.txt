@@ -12,6 +12,7 @@ add_executable(ird_bench
   support.cpp
   grid_bench.cpp
   tables_bench.cpp
+  tables_io_bench.cpp
   likelihood_bench.cpp
   sampler_bench.cpp
   experiment_bench.cpp

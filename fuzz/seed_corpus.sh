@@ -8,7 +8,7 @@ mkdir -p "$out"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 export IRD_CACHE_DIR="$tmp/cache"
 ex="$src/examples"
-for f in world plan weights proxies prior posterior tables experiment study project studio; do mkdir -p "$out/$f"; done
+for f in world plan weights proxies prior posterior tables tables_npz experiment study project studio; do mkdir -p "$out/$f"; done
 
 # Files the CLI writes, on the bundled grid training set (small settings: seeds should be short).
 cat >"$tmp/truth.json" <<'J'
@@ -24,6 +24,7 @@ J
 "$ird" generate -n 2 --seed 3 -o "$tmp/generated.json"
 "$ird" generate --spec "$tmp/walls.json" -n 2 --seed 4 -o "$tmp/walls-world.json"
 "$ird" tables -w "$ex/grid/train5.json" -m 12 --seed 2 -o "$tmp/tables.json" 2>/dev/null
+"$ird" tables -w "$ex/grid/train5.json" -m 12 --seed 2 -o "$tmp/tables.npz" 2>/dev/null
 "$ird" design -w "$ex/grid/train5.json" --truth "$tmp/truth.json" --candidates 50 -o "$tmp/independent.json"
 "$ird" design -w "$ex/grid/train5.json" --truth "$tmp/truth.json" --mode joint --candidates 50 -o "$tmp/joint.json"
 "$ird" infer -w "$ex/grid/train5.json" -d "$tmp/independent.json" -t "$tmp/tables.json" --chains 2 --warmup 10 \
@@ -45,6 +46,7 @@ echo '{"kind": "gaussian", "mean": {"road": -0.5, "grass": -0.5, "sand": -0.5, "
   >"$out/prior/gaussian.json"
 cp "$tmp/posterior.json" "$out/posterior/posterior.json"
 cp "$tmp/tables.json" "$out/tables/tables.json"
+cp "$tmp/tables.npz" "$out/tables_npz/tables.npz"
 cp "$ex/grid/demo.json" "$out/experiment/demo.json"
 cp "$ex/grid/demo-harder-joint.json" "$out/experiment/demo-harder-joint.json"
 for f in "$ex"/studies/*.json; do cp "$f" "$out/study/$(basename "$f")"; done

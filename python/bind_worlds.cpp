@@ -83,7 +83,7 @@ PyTables make_tables(py::handle envs, py::handle proxies, py::handle seed, py::h
 
 PyTables load_tables(const std::string& path, py::handle envs) {
   Borrowed b = borrow(envs, "load_tables: envs");
-  auto [proxies, tables] = parse_tables(read_json_file(path), path, *b.domain, b.set);
+  auto [proxies, tables] = read_tables_file(path, *b.domain, b.set);
   return {b.domain, std::make_shared<ProxySamples>(std::move(proxies)),
           std::make_shared<std::vector<ProxyTable>>(std::move(tables))};
 }
@@ -423,9 +423,9 @@ void bind_worlds(py::module_& m) {
           "save",
           [](const PyTables& t, const std::string& path) {
             if (!t.domain) throw InputError("Tables.save: tables made from arrays have no trajectories to write");
-            write_json_file(path, tables_json(*t.proxies, *t.tables));
+            write_tables_file(path, *t.proxies, *t.tables);
           },
-          "path"_a, "Writes the tables file (ird.proxy_tables), as `ird tables`.");
+          "path"_a, "Writes the tables file as `ird tables -o path`: binary (.npz, NumPy reads it) or JSON.");
 
   m.def("build_tables", &make_tables, "envs"_a, py::kw_only(), "proxies"_a = 10000, "seed"_a = 1, "threads"_a = 0,
         "Plans M proxies in every environment, as `ird tables -m M --seed S`: proxies is M (drawn from the proxy "

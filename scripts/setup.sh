@@ -8,6 +8,7 @@ packages=(cmake ninja-build g++ make libeigen3-dev nlohmann-json3-dev libcli11-d
           coinor-libipopt-dev pkg-config libcpp-httplib-dev libsqlite3-dev libboost-dev
           chromium chromium-driver zlib1g-dev nginx-core openssl curl
           libopenmpi-dev openmpi-bin  # `ird tables` and `ird study` under mpirun (docs/scaling.md)
+          libzip-dev  # the binary proxy tables (.npz archives; docs/formats.md)
           libclang-rt-14-dev)  # clang's sanitizer runtimes (docs/robustness.md)
 missing=()
 for p in "${packages[@]}"; do

@@ -46,6 +46,7 @@ ird_add_layer(ird_core core
   tables/proxy_table.cpp
   tables/table_cache.cpp
   tables/table_chunks.cpp
+  tables/tables_file.cpp
   evaluation/posterior_planning.cpp
   evaluation/evaluation.cpp
   studies/designer.cpp
@@ -61,6 +62,7 @@ ird_add_layer(ird_core core
   io/xml.cpp
   io/json_reader.cpp
   io/text_file.cpp
+  io/npz.cpp
   io/csv.cpp
   io/output_files.cpp
   io/world_file.cpp
@@ -78,7 +80,7 @@ ird_add_layer(ird_core core
   analysis/report.cpp
 )
 target_link_libraries(ird_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE $<BUILD_INTERFACE:Boost::headers>)  # header-only, in .cpp files only
+                      PRIVATE $<BUILD_INTERFACE:Boost::headers> PkgConfig::LIBZIP)  # header-only, in .cpp files only
 if(IRD_SANITIZE)  # instrumented libraries need the sanitizer runtimes in whatever links them
   target_link_options(ird_core PUBLIC -fsanitize=${IRD_SANITIZE})
 endif()

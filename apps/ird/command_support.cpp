@@ -81,7 +81,7 @@ void add_table_flags(CLI::App& app, TableFlags& t) {
 std::vector<ProxyTable> load_or_build_tables(const TableFlags& t, const World& w, std::uint64_t seed, int threads) {
   std::vector<ProxyTable> tables;
   if (!t.file.empty()) {
-    tables = parse_tables(read_json_file(t.file), t.file, *w.domain, w.environments).second;
+    tables = read_tables_file(t.file, *w.domain, w.environments).second;
   } else {
     ProxySamples proxies = sample_proxies(w.domain->proxy_space(), t.size, seed);
     if (t.no_cache) {

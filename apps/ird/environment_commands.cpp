@@ -141,7 +141,8 @@ Command add_tables(CLI::App& app) {
       std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies()
                 << " proxies" << (r.size() > 1 ? " (" + std::to_string(r.size()) + " ranks)" : std::string()) << "\n";
     std::cerr << tables_status_note(tables);
-    emit(out, *s, tables_json(proxies, tables));
+    // -o FILE.npz: binary tables; else JSON.
+    out.add(out_path(*s), tables_file_bytes(out_path(*s), proxies, tables), "--out");
     out.commit();
     if (!folder.empty()) std::filesystem::remove_all(folder, ec);  // a leftover folder only costs disk
   };

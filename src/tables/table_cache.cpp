@@ -43,10 +43,11 @@ std::string default_table_cache_dir() {
 
 std::vector<ProxyTable> cached_tables(const Domain& domain, const EnvironmentSet& envs, const ProxySamples& proxies,
                                       const Execution& execution, const std::string& dir, bool* hit) {
-  const std::string path = dir + "/tables-" + table_cache_key(domain, envs, proxies) + ".json";
+  // Binary (.npz): loading 10^5 proxies' tables takes milliseconds, not the JSON's second.
+  const std::string path = dir + "/tables-" + table_cache_key(domain, envs, proxies) + ".npz";
   if (std::filesystem::exists(path)) {
     try {
-      auto loaded = parse_tables(read_json_file(path), path, domain, envs);
+      auto loaded = read_tables_file(path, domain, envs);
       if (loaded.first.weights == proxies.weights) {
         if (hit) *hit = true;
         return std::move(loaded.second);
@@ -57,7 +58,7 @@ std::vector<ProxyTable> cached_tables(const Domain& domain, const EnvironmentSet
   }
   if (hit) *hit = false;
   auto tables = build_tables(envs, proxies, execution);
-  write_json_file(path, tables_json(proxies, tables));
+  write_tables_file(path, proxies, tables);
   return tables;
 }
 

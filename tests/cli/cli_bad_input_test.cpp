@@ -376,6 +376,29 @@ TEST_F(Cli, TablesFromAnotherWorldAreRejected) {
   EXPECT_EQ(run("feasible -w world.json -t tables.json --truth weights.json").code, 0);
 }
 
+TEST_F(Cli, BinaryTablesThatAreDamagedOrForeignAreRejected) {
+  ASSERT_EQ(run("tables -w world.json -m 20 -o tables.npz").code, 0);
+  const std::string good = read("tables.npz");
+  ASSERT_EQ(good.substr(0, 4), std::string("PK\x03\x04", 4));  // chosen by the extension: a zip archive
+  EXPECT_EQ(run("feasible -w world.json -t tables.npz --truth weights.json").code, 0);
+  // Truncated, corrupted (a flipped byte in proxies.npy's data), for another world, a JSON file
+  // named .npz.
+  write("truncated.npz", good.substr(0, good.size() / 2));
+  expect_input_error("feasible -w world.json -t truncated.npz --truth weights.json",
+                     {"truncated.npz", "not a readable .npz"});
+  std::string flipped = good;
+  const std::size_t at = good.find("proxies.npy") + 200;
+  flipped[at] = static_cast<char>(flipped[at] ^ 0x01);
+  write("flipped.npz", flipped);
+  expect_input_error("feasible -w world.json -t flipped.npz --truth weights.json",
+                     {"flipped.npz", "proxies.npy", "CRC"});
+  write("other.json", world(environment("a", {"rrrr", "rrrr"}) + ", " + environment("b", {"rgrr", "rrsr"})));
+  expect_input_error("feasible -w other.json -t tables.npz --truth weights.json",
+                     {"tables.npz (header.json): tables[1].fingerprint", "rebuild"});
+  write("json.npz", read("weights.json"));
+  expect_input_error("feasible -w world.json -t json.npz --truth weights.json", {"json.npz", "not a readable .npz"});
+}
+
 TEST_F(Cli, TablesFileWithWrongFormat) {
   expect_input_error("feasible -w world.json -t weights.json --truth weights.json",
                      {"weights.json: format", "ird.proxy_tables"});

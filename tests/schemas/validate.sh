@@ -60,6 +60,8 @@ run generate --spec spec.json -n 2 -o walls.json
 run generate --training -n 3 --proxies 500 --truth truth.json -o training.json
 run plan -w world.json --weights truth.json -o plans.json
 run tables -w world.json -m 200 -o tables.json
+run tables -w world.json -m 200 -o tables.npz
+"$py" -c 'import zipfile; open("tables_npz_header.json", "wb").write(zipfile.ZipFile("tables.npz").read("header.json"))'
 run design -w world.json --truth truth.json --candidates 500 -o proxies_independent.json
 run design -w world.json --truth truth.json --candidates 500 --mode joint --joint-beta 4 -o proxies_joint.json
 run infer -w world.json -d proxies_independent.json -t tables.json --samples 100 --warmup 100 -o posterior_independent.json
@@ -113,6 +115,7 @@ environments training.json ird-generate-training
 weights truth.json hand-written-weights
 plans plans.json ird-plan
 proxy_tables tables.json ird-tables
+proxy_tables_npz tables_npz_header.json ird-tables-npz-header
 proxies proxies_independent.json ird-design-independent
 proxies proxies_joint.json ird-design-joint
 experiment#/properties/prior prior.json hand-written-prior

@@ -347,8 +347,9 @@ TEST(TableCache, SecondRequestPlansNothingAndKeysSeparateInputs) {
   cached_tables(*w.domain, w.environments, other, {1, false}, dir, &hit);
   EXPECT_FALSE(hit);
   // A damaged cache file is rebuilt, not trusted.
-  std::string file = dir + "/tables-" + table_cache_key(*w.domain, w.environments, proxies) + ".json";
-  std::ofstream(file) << "{\"format\": \"ird.proxy_tables\"";
+  std::string file = dir + "/tables-" + table_cache_key(*w.domain, w.environments, proxies) + ".npz";
+  ASSERT_TRUE(std::filesystem::exists(file));
+  std::ofstream(file) << "PK\x03\x04 truncated";
   auto rebuilt = cached_tables(*w.domain, w.environments, proxies, {1, false}, dir, &hit);
   EXPECT_FALSE(hit);
   EXPECT_EQ(tables_json(proxies, rebuilt), tables_json(proxies, built));

@@ -15,4 +15,9 @@ namespace ird {
 std::string read_text_file(const std::string& path, const std::string& expected,
                            std::uint64_t max_bytes = kMaxInputBytes);
 
+/// The whole content of `path`, any bytes (a binary file), with the bounds and errors of
+/// read_text_file but no NUL check.
+std::string read_binary_file(const std::string& path, const std::string& expected,
+                             std::uint64_t max_bytes = kMaxInputBytes);
+
 }  // namespace ird

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ird/core/domain.hpp"
@@ -63,5 +64,27 @@ json tables_json(const ProxySamples& proxies, const std::vector<ProxyTable>& tab
 /// fingerprints, in order) and the proxy space; `where` names the file in errors.
 std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables(const json& j, const std::string& where,
                                                               const Domain& domain, const EnvironmentSet& envs);
+
+/// True when `path` names a binary tables file (it ends in ".npz").
+bool is_npz_path(const std::string& path);
+/// Binary tables file (docs/formats.md, "Binary proxy tables"): the bytes of an .npz archive of
+/// header.json (format "ird.proxy_tables_npz", version, seed, counts, the distinct trajectories
+/// and their statuses), proxies.npy (M × k float64), assignment.npy (environments × M int32)
+/// and features_E.npy (distinct × k float64) per environment E. NumPy reads it (numpy.load).
+std::string tables_npz(const ProxySamples& proxies, const std::vector<ProxyTable>& tables);
+/// Reads an archive written by tables_npz (or by numpy.savez in that layout) with the checks of
+/// parse_tables: the header's shapes against the arrays', finite values, proxies inside the
+/// proxy space, features equal to the environments' own, indices in range, the format version.
+/// Throws InputError naming `where` (the file), the member and what is wrong.
+std::pair<ProxySamples, std::vector<ProxyTable>> parse_tables_npz(std::string_view bytes, const std::string& where,
+                                                                  const Domain& domain, const EnvironmentSet& envs);
+/// The tables file at `path`, chosen by its extension: .npz binary, anything else JSON.
+std::pair<ProxySamples, std::vector<ProxyTable>> read_tables_file(const std::string& path, const Domain& domain,
+                                                                  const EnvironmentSet& envs);
+/// The bytes of a tables file for `path` (.npz: binary; else JSON text).
+std::string tables_file_bytes(const std::string& path, const ProxySamples& proxies,
+                              const std::vector<ProxyTable>& tables);
+/// Writes tables_file_bytes atomically (as write_json_file).
+void write_tables_file(const std::string& path, const ProxySamples& proxies, const std::vector<ProxyTable>& tables);
 
 }  // namespace ird

@@ -16,7 +16,7 @@ std::string table_cache_key(const Domain& domain, const EnvironmentSet& envs, co
 /// Where tables are cached: $IRD_CACHE_DIR, else $XDG_CACHE_HOME/ird, else $HOME/.cache/ird.
 std::string default_table_cache_dir();
 
-/// The tables for (envs, proxies): read from `dir`/tables-KEY.json when present and valid,
+/// The tables for (envs, proxies): read from `dir`/tables-KEY.npz (binary tables) when present and valid,
 /// else built and written there (atomically). A cache file that fails to load (edited,
 /// truncated) is rebuilt, with a note on stderr. `hit` (if given) tells which happened.
 std::vector<ProxyTable> cached_tables(const Domain& domain, const EnvironmentSet& envs, const ProxySamples& proxies,
