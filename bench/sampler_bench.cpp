@@ -47,6 +47,32 @@ BENCHMARK(BM_SamplePosterior)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
+// Issue 14, item 2: the Metropolis steps alone. One chain of 20,000 steps keeping only 200 draws
+// (thin 100), so the diagnostics afterwards cost microseconds; time per step = time / 20,000.
+// Compared in docs/benchmarks.md with the FLOP bound of a step (N·k FMAs + N exps, N atoms).
+void BM_MetropolisSteps(benchmark::State& state) {
+  const LogLikelihood& ll = loglik();
+  const Prior prior = Prior::uniform(train5().domain->proxy_space());
+  SamplerOptions o;
+  o.chains = 1;
+  o.warmup = 0;
+  o.samples = 200;
+  o.thin = 100;
+  o.seed = 7;
+  const Execution one{1, false};
+  for (auto _ : state) {
+    SamplerResult r = sample_posterior(ll, prior, o, one);
+    benchmark::DoNotOptimize(r);
+  }
+  const long steps = static_cast<long>(o.samples) * o.thin;
+  state.SetItemsProcessed(state.iterations() * steps);
+  state.counters["ns_per_step"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["num_atoms"] = ll.num_atoms();
+  state.SetLabel(LogLikelihood::kernel_name());
+}
+BENCHMARK(BM_MetropolisSteps)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
 void BM_SamplerDiagnostics(benchmark::State& state) {
   const Prior prior = Prior::uniform(train5().domain->proxy_space());
   const SamplerOptions o = measured_options();

@@ -68,6 +68,7 @@ ird_add_layer(ird_core core
   io/world_file.cpp
   io/formats.cpp
   inference/likelihood.cpp
+  inference/lse_kernel.cpp
   inference/prior.cpp
   inference/diagnostics.cpp
   inference/metropolis.cpp
@@ -79,6 +80,14 @@ ird_add_layer(ird_core core
   analysis/figures.cpp
   analysis/report.cpp
 )
+# The likelihood kernel (docs/algorithms.md, "The likelihood kernel"): a portable scalar version
+# and, on x86-64, an AVX2 one chosen at run time; no FMA contraction in either, so both give the
+# same bits and results never depend on the CPU.
+set_source_files_properties(inference/lse_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  target_sources(ird_core PRIVATE inference/lse_kernel_avx2.cpp)
+  set_source_files_properties(inference/lse_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+endif()
 target_link_libraries(ird_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE $<BUILD_INTERFACE:Boost::headers> PkgConfig::LIBZIP)  # header-only, in .cpp files only
 if(IRD_SANITIZE)  # instrumented libraries need the sanitizer runtimes in whatever links them

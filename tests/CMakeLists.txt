@@ -23,7 +23,7 @@ endfunction()
 
 ird_add_test(test_grid grid/grid_domain_test.cpp)
 ird_add_test(test_inference inference/likelihood_test.cpp inference/metropolis_test.cpp inference/joint_normaliser_test.cpp
-             inference/diagnostics_test.cpp inference/fixed_reward_test.cpp)
+             inference/diagnostics_test.cpp inference/fixed_reward_test.cpp inference/likelihood_kernel_test.cpp)
 ird_add_test(test_core core/parallel_test.cpp tables/proxy_table_test.cpp tables/tables_npz_test.cpp evaluation/evaluation_test.cpp studies/experiment_test.cpp
              studies/study_measures_test.cpp studies/slider_designer_test.cpp studies/study_runner_test.cpp)
 ird_add_test(test_io io/json_reader_test.cpp io/formats_test.cpp io/settings_test.cpp io/domain_kinds_test.cpp)

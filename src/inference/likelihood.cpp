@@ -1,8 +1,11 @@
 #include "ird/inference/likelihood.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
+
+#include "lse_kernel.hpp"
 
 namespace ird {
 
@@ -175,12 +178,48 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables, const std::v
             std::to_string(t) + " has " + std::to_string(observed[t]));
     uses_[0] = 1.0;
   }
+  // The kernel's padded structure of arrays.
+  const int n_tables = static_cast<int>(offsets_.size()) - 1;
+  begin_soa_.push_back(0);
+  for (int t = 0; t < n_tables; ++t)
+    begin_soa_.push_back(begin_soa_.back() + (offsets_[t + 1] - offsets_[t] + 3) / 4 * 4);
+  stride_ = begin_soa_.back();
+  atoms_soa_.assign(static_cast<std::size_t>(k * stride_), 0.0);
+  log_w_soa_.assign(static_cast<std::size_t>(stride_), -std::numeric_limits<double>::infinity());
+  for (int t = 0; t < n_tables; ++t)
+    for (int i = offsets_[t]; i < offsets_[t + 1]; ++i) {
+      const int col = begin_soa_[t] + (i - offsets_[t]);
+      for (Eigen::Index d = 0; d < k; ++d) atoms_soa_[static_cast<std::size_t>(d * stride_ + col)] = atoms_(i, d);
+      log_w_soa_[static_cast<std::size_t>(col)] = log_weights_[i];
+    }
 }
 
+namespace {
+detail::LseProblem problem(const std::vector<double>& atoms, const std::vector<double>& log_w,
+                           const std::vector<int>& begin, const std::vector<double>& uses, int k, int stride) {
+  return {atoms.data(), log_w.data(), begin.data(), uses.data(), static_cast<int>(uses.size()), k, stride};
+}
+}  // namespace
+
 double LogLikelihood::operator()(const Vector& theta, Workspace& ws) const {
+  static const detail::LseKernel kernel = detail::lse_kernel();
+  return constant_ + linear_.dot(theta) -
+         kernel(problem(atoms_soa_, log_w_soa_, begin_soa_, uses_, dim(), stride_), theta.data(), ws.scores.data());
+}
+
+double LogLikelihood::evaluate_scalar(const Vector& theta, Workspace& ws) const {
+  return constant_ + linear_.dot(theta) -
+         detail::lse_scalar(problem(atoms_soa_, log_w_soa_, begin_soa_, uses_, dim(), stride_), theta.data(),
+                            ws.scores.data());
+}
+
+const char* LogLikelihood::kernel_name() { return detail::lse_kernel_name(); }
+
+double LogLikelihood::evaluate_reference(const Vector& theta, Workspace& ws) const {
   // All tables' scores in one matrix-vector product, then a log-sum-exp per table.
-  ws.scores.noalias() = atoms_ * theta;
-  ws.scores += log_weights_;
+  Eigen::Ref<Vector> scores = ws.scores.head(atoms_.rows());
+  scores.noalias() = atoms_ * theta;
+  scores += log_weights_;
   double value = constant_ + linear_.dot(theta);
   for (std::size_t t = 0; t + 1 < offsets_.size(); ++t) {
     if (uses_[t] == 0.0) continue;

@@ -7,6 +7,7 @@
 // own proxy; augmented joint design observes the one proxy in every environment.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,17 @@ class LogLikelihood {
 
   /// Σ_obs β (θ·φ_obs + f_obs) − Σ_tables uses·log Ẑ_table(θ) (kJoint: − log Ẑ_joint(θ)), θ of
   /// size k; Ẑ weighs each table row by exp(β f) of its trajectory (ProxyTable::fixed_reward).
+  /// Evaluated by the vectorised kernel for this CPU (AVX2 or scalar, chosen at run time; the
+  /// same bits either way: docs/algorithms.md, "The likelihood kernel").
   double operator()(const Vector& theta, Workspace& ws) const;
-  Workspace workspace() const { return {Vector(atoms_.rows())}; }
+  /// The same value by the portable scalar kernel (for tests and benchmarks).
+  double evaluate_scalar(const Vector& theta, Workspace& ws) const;
+  /// The same value by a plain loop over std::exp and Eigen (the reference the kernels are
+  /// tested against: equal to a few ulps, not bit for bit).
+  double evaluate_reference(const Vector& theta, Workspace& ws) const;
+  Workspace workspace() const { return {Vector(static_cast<Eigen::Index>(std::max<long>(stride_, atoms_.rows())))}; }
+  /// "avx2" or "scalar": the kernel operator() uses on this CPU.
+  static const char* kernel_name();
 
   int dim() const { return static_cast<int>(atoms_.cols()); }
   double beta() const { return beta_; }
@@ -75,6 +85,11 @@ class LogLikelihood {
   std::vector<int> excluded_;  ///< per table: proxies with an infeasible plan
   Vector linear_;              ///< β Σ_obs φ_obs
   double constant_ = 0;        ///< β Σ_obs f_obs
+  // The kernel's layout (structure of arrays): row j of atoms_soa_ is feature j of every atom,
+  // each table's block padded to a multiple of 4 with zero features and log-weight −∞.
+  std::vector<double> atoms_soa_, log_w_soa_;
+  std::vector<int> begin_soa_;
+  int stride_ = 0;
 };
 
 }  // namespace ird
