@@ -30,12 +30,14 @@ demo: build
 	$(BUILD)/apps/ird study --config examples/studies/main.json --out-dir results/study
 
 # Everything: the full build's tests (g++; with the install + find_package consumer test and the
-# browser tests), then the clang build's (the C++-only configuration); last, both builds must
-# draw the same random environments for the same seed (issue 15, finding 6). The sanitizer
-# suite with the fuzzers (`make sanitize`) is not part of it yet: it has not yet passed end to
-# end on this tree (docs/robustness.md, "What runs where").
-test: test-full test-minimal
-	scripts/compare_builds.sh $(BUILD)/apps/ird $(MINIMAL)/apps/ird
+# browser tests), then the sanitizer suite (`sanitize`: the C++-only configuration built with
+# clang, -Werror, ASan + UBSan, and each fuzzer for FUZZ_SECONDS, 10 here), then the threaded
+# tests under TSan; last, the g++ and the clang build must draw the same random environments for
+# the same seed (issue 15, finding 6). The sanitizer build is the clang and C++-only check that
+# `test-minimal` (still a target) was; CI's budget: docs/robustness.md, "What runs where".
+test: FUZZ_SECONDS = 10
+test: test-full sanitize tsan
+	scripts/compare_builds.sh $(BUILD)/apps/ird $(SANITIZE)/apps/ird
 
 test-full: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
