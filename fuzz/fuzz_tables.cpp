@@ -1,9 +1,7 @@
 // Parse, then use: proxy tables (ird.proxy_tables) of the bundled grid training set, then a
 // short Metropolis run on them.
+#include "fuzz_sampling.hpp"
 #include "fuzz_support.hpp"
-#include "ird/core/parallel.hpp"
-#include "ird/inference/posterior.hpp"
-#include "ird/inference/prior.hpp"
 #include "ird/tables/proxy_table.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -14,20 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     auto [proxies, tables] = parse_tables(read_json_file(path), path, d, w.environments);
     IRD_CHECK(tables.size() == w.environments.size(), "one table per environment");
-    const Box& box = d.proxy_space();
-    std::vector<Vector> designed(w.environments.size(), (box.lower + box.upper) / 2);
-    SamplerOptions so;
-    so.chains = 1;
-    so.warmup = 20;
-    so.samples = 20;
-    so.thin = 1;
-    Execution one;
-    one.threads = 1;
-    one.progress = false;
-    const SamplerResult r = infer_posterior(d, w.environments, tables, designed, DesignMode::kIndependent, 20.0,
-                                            Prior::uniform(box), so, JointNormaliser::kProduct, one);
-    for (Eigen::Index i = 0; i < r.posterior.draws.rows(); ++i)
-      IRD_CHECK(box.contains(r.posterior.draws.row(i).transpose()), "a draw outside the proxy space");
+    fuzz::sample_briefly(w, tables);
   } catch (const InputError&) {
   }
   return 0;
