@@ -117,7 +117,7 @@ Command add_tables(CLI::App& app) {
   app.add_option("--chunk-proxies", s->chunk_proxies,
                  "Proxies per chunk: the unit split across MPI ranks and kept in OUT.chunks/ until the tables "
                  "are written, so a killed run resumes")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, 10000000))
       ->capture_default_str();
   add_seed(app, *s);
   add_threads(app, *s);

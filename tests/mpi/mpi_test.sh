@@ -29,6 +29,18 @@ grep -q "(2 ranks)" two.err || fail "2 ranks: no rank count on stderr: $(cat two
 "$ird" tables -w "$world" -m 3000 --chunk-proxies 7 --threads 2 -o sevens.json 2>/dev/null
 cmp one.json sevens.json || fail "chunks of 7 proxies gave other tables"
 
+# Bad input: a chunk size out of range, or a chunk folder that is a file: exit 2 naming it, and
+# the output left as it was.
+echo keep > kept.json
+for bad in 0 -3 abc 10000001; do
+  set +e; "$ird" tables -w "$world" -m 100 --chunk-proxies "$bad" -o kept.json 2>bad.err; code=$?; set -e
+  [ "$code" -eq 2 ] && grep -q -- "--chunk-proxies" bad.err || fail "--chunk-proxies $bad: exit $code: $(cat bad.err)"
+done
+touch kept.json.chunks
+set +e; "$ird" tables -w "$world" -m 100 -o kept.json 2>bad.err; code=$?; set -e
+[ "$code" -eq 2 ] && grep -q "chunk folder kept.json.chunks" bad.err || fail "chunk folder a file: exit $code: $(cat bad.err)"
+[ "$(cat kept.json)" = keep ] || fail "a failed run changed its output"
+
 # 2. A damaged chunk is planned again, with a note on stderr.
 "$ird" tables -w "$world" -m 2000 --chunk-proxies 500 --threads 1 -o ref.json 2>/dev/null
 mkdir damaged.json.chunks
