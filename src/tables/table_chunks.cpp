@@ -4,7 +4,7 @@
 #include <iostream>
 #include <optional>
 
-#include "ird/io/json_reader.hpp"
+#include "ird/io/npz.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,7 +21,7 @@ ProxySamples proxy_range(const ProxySamples& proxies, int first, int count) {
 namespace {
 
 std::string chunk_path(const std::string& folder, int first, int count) {
-  return (fs::path(folder) / ("chunk-" + std::to_string(first) + "-" + std::to_string(count) + ".json")).string();
+  return (fs::path(folder) / ("chunk-" + std::to_string(first) + "-" + std::to_string(count) + ".npz")).string();
 }
 
 // A finished chunk from an earlier run, if the file is one of exactly these tables: the same
@@ -31,7 +31,7 @@ std::optional<std::vector<ProxyTable>> finished_chunk(const std::string& path, c
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return std::nullopt;
   try {
-    auto [proxies, tables] = parse_tables(read_json_file(path), path, domain, envs);
+    auto [proxies, tables] = read_tables_file(path, domain, envs);
     if (proxies.seed == part.seed && proxies.weights == part.weights) return std::move(tables);
     std::cerr << "proxy tables: " << path << " holds other proxies; planning that chunk again\n";
   } catch (const InputError& e) {
@@ -55,11 +55,13 @@ std::vector<ProxyTable> build_tables_in_chunks(const EnvironmentSet& envs, const
     fs::create_directories(chunks.folder, ec);
     if (ec) throw InputError("proxy tables: chunk folder " + chunks.folder + ": " + ec.message());
   }
-  // This rank's chunks, in order. Rank 0 keeps its own; the others send theirs as compact
-  // tables files of their proxies.
+  // This rank's chunks, in order. Rank 0 keeps its own; the others send theirs as one .npz
+  // archive whose members are binary tables files of their proxies ("7.npz" for chunk 7):
+  // the bytes a chunk file holds, parsed on rank 0 with the file's checks.
   std::vector<std::vector<ProxyTable>> parts(n_chunks);
   std::vector<char> have(n_chunks, 0);
-  json sent = json::array();
+  NpzWriter sent;
+  int n_sent = 0;
   int reused = 0;
   for (int c = ranks.rank(); c < n_chunks; c += ranks.size()) {
     const int first = c * size, count = std::min(size, m - first);
@@ -70,27 +72,32 @@ std::vector<ProxyTable> build_tables_in_chunks(const EnvironmentSet& envs, const
     const bool planned = !tables;
     reused += !planned;
     if (planned) tables = build_tables(envs, part, execution);
-    if (!path.empty() && planned) write_json_file(path, tables_json(part, *tables));  // atomic: whole chunks only
+    if (!path.empty() && planned) write_tables_file(path, part, *tables);  // atomic: whole chunks only
     if (ranks.root()) {
       parts[c] = std::move(*tables);
       have[c] = 1;
     } else {
-      sent.push_back({{"chunk", c}, {"tables", tables_json(part, *tables)}});
+      sent.add_raw(std::to_string(c) + ".npz", tables_npz(part, *tables));
+      ++n_sent;
     }
   }
   if (reused > 0)
     std::cerr << "proxy tables: " << reused << " finished chunks reused from " << chunks.folder
               << (ranks.size() > 1 ? " by rank " + std::to_string(ranks.rank()) : std::string()) << "\n";
-  std::vector<std::string> gathered = ranks.gather(ranks.root() ? std::string() : sent.dump());
+  std::vector<std::string> gathered =
+      ranks.gather(n_sent > 0 ? sent.finish() : std::string());  // libzip writes no empty archive
   if (!ranks.root()) return {};
 
   // Rank 0: the other ranks' chunks, then all of them joined in chunk order.
   for (std::size_t r = 1; r < gathered.size(); ++r) {
+    if (gathered[r].empty()) continue;  // a rank with no chunk (fewer chunks than ranks)
     const std::string where = "proxy tables: chunks from rank " + std::to_string(r);
-    for (const json& chunk : json::parse(gathered[r])) {
-      const int c = chunk.at("chunk").get<int>();
+    const NpzReader archive(gathered[r], where);
+    for (const std::string& name : archive.names()) {
+      const int c = std::stoi(name);
       IRD_CHECK(c >= 0 && c < n_chunks && !have[c], "proxy tables: a chunk gathered twice");
-      parts[c] = parse_tables(chunk.at("tables"), where, domain, envs).second;
+      const std::string bytes = archive.raw(name, gathered[r].size());
+      parts[c] = parse_tables_npz(bytes, where + ", chunk " + name, domain, envs).second;
       have[c] = 1;
     }
   }

@@ -44,10 +44,10 @@ set +e; "$ird" tables -w "$world" -m 100 -o kept.json 2>bad.err; code=$?; set -e
 # 2. A damaged chunk is planned again, with a note on stderr.
 "$ird" tables -w "$world" -m 2000 --chunk-proxies 500 --threads 1 -o ref.json 2>/dev/null
 mkdir damaged.json.chunks
-echo '{"format": "ird.proxy_tables", "proxy_seed": 1, "prox' > damaged.json.chunks/chunk-0-500.json
+printf 'PK\003\004 cut short' > damaged.json.chunks/chunk-0-500.npz
 mpirun -np 2 "$ird" tables -w "$world" -m 2000 --chunk-proxies 500 --threads 1 -o damaged.json 2>damaged.err
 cmp ref.json damaged.json || fail "tables after a damaged chunk differ"
-grep -q "chunk-0-500.json is not a chunk of these tables" damaged.err || fail "no note of the damaged chunk: $(cat damaged.err)"
+grep -q "chunk-0-500.npz is not a chunk of these tables" damaged.err || fail "no note of the damaged chunk: $(cat damaged.err)"
 
 # 3. Killed midway (kill -9 once a few chunks are on disk), then run again: it reuses them.
 "$ird" tables -w "$world" -m 40000 --chunk-proxies 500 --threads 1 -o full.json 2>/dev/null

@@ -387,8 +387,8 @@ TEST(TableChunks, JoinedChunksAreTheTablesOfOnePassForAnyChunkSizeAndRanks) {
     std::string sent;
     auto rank1 =
         build_tables_in_chunks(w.environments, *w.domain, proxies, {1, false}, TwoRanksInTurn(1, &sent), {"", chunk});
-    EXPECT_TRUE(rank1.empty());  // only rank 0 holds the tables
-    EXPECT_FALSE(sent.empty());
+    EXPECT_TRUE(rank1.empty());              // only rank 0 holds the tables
+    EXPECT_EQ(sent.empty(), chunk == 1000);  // one chunk: rank 1 has none to send
     auto rank0 =
         build_tables_in_chunks(w.environments, *w.domain, proxies, {1, false}, TwoRanksInTurn(0, &sent), {"", chunk});
     EXPECT_EQ(tables_json(proxies, rank0), expected) << "two ranks, chunks of " << chunk;
@@ -411,16 +411,16 @@ TEST(TableChunks, FinishedChunksAreReusedAndDamagedOnesPlannedAgain) {
   auto first =
       build_tables_in_chunks(w.environments, *w.domain, proxies, {2, false}, single_process(), {folder.string(), 300});
   EXPECT_EQ(tables_json(proxies, first), expected);
-  for (const char* name : {"chunk-0-300.json", "chunk-300-300.json", "chunk-600-300.json"})
+  for (const char* name : {"chunk-0-300.npz", "chunk-300-300.npz", "chunk-600-300.npz"})
     EXPECT_TRUE(std::filesystem::is_regular_file(folder / name)) << name;
   // A damaged chunk is planned again (the others are read), and the tables are the same.
-  std::ofstream(folder / "chunk-300-300.json") << "{\"format\": \"ird.proxy_tables\", \"prox";
+  std::ofstream(folder / "chunk-300-300.npz") << "PK\x03\x04 cut short";
   testing::internal::CaptureStderr();
   auto second =
       build_tables_in_chunks(w.environments, *w.domain, proxies, {2, false}, single_process(), {folder.string(), 300});
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(tables_json(proxies, second), expected);
-  EXPECT_NE(err.find("chunk-300-300.json is not a chunk of these tables"), std::string::npos) << err;
+  EXPECT_NE(err.find("chunk-300-300.npz is not a chunk of these tables"), std::string::npos) << err;
   EXPECT_NE(err.find("2 finished chunks reused"), std::string::npos) << err;
   // Chunks of other proxies (another seed) are not taken for these.
   ProxySamples other = sample_proxies(w.domain->proxy_space(), 900, 6);

@@ -12,7 +12,7 @@
 namespace ird {
 
 struct ChunkedBuild {
-  /// Folder of finished chunks (chunk-<first>-<count>.json, tables files of those proxies);
+  /// Folder of finished chunks (chunk-<first>-<count>.npz, binary tables files of those proxies);
   /// empty: keep none.
   std::string folder;
   int chunk_proxies = 1000;  ///< proxies per chunk
