@@ -241,7 +241,10 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
     current += ahead;
     auto& bucket = ws.buckets[(slot + ahead) & kSlotMask];
     if (!current_sorted) {
-      std::sort(bucket.begin(), bucket.end(), std::greater<>());
+      // Insertion sort, descending: a bucket holds a handful of cells, and std::sort's set-up
+      // cost more than the sorting (measured: BENCHMARK BM_GridShortestPath).
+      for (std::size_t i = 1; i < bucket.size(); ++i)
+        for (std::size_t j = i; j > 0 && bucket[j - 1] < bucket[j]; --j) std::swap(bucket[j - 1], bucket[j]);
       current_sorted = true;
     }
     const auto [d, u] = bucket.back();
