@@ -92,7 +92,13 @@ Command add_plan(CLI::App& app) {
                    {"trajectory", p.trajectory ? p.trajectory->to_json() : json(nullptr)},
                    {"features", named_vector(p.features, w.domain->feature_names())},
                    {"reward", reward(theta, p.features)}};
-      if (!p.trajectory) plan["reward"] = nullptr;
+      if (p.trajectory) {  // what the planner maximised: θ·φ plus the reward not under design
+        const double fixed = env->fixed_reward(*p.trajectory);
+        plan["fixed_reward"] = fixed;
+        plan["objective"] = reward(theta, p.features) + fixed;
+      } else {
+        plan["reward"] = plan["fixed_reward"] = plan["objective"] = nullptr;
+      }
       plans.push_back(std::move(plan));
     }
     if (!counts.all_converged()) std::cerr << "plan: " << counts.brief() << "\n";

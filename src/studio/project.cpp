@@ -153,7 +153,10 @@ json Project::plan_runs(const Vector& w, int e, bool with_reward, const Executio
               {"features", weights_json(plan.features)},
               {"status", plan_status_name(plan.status)},
               {"message", plan.message}};
-    if (with_reward) j["reward"] = reward(w, plan.features);
+    if (with_reward) {  // and the reward not under design (the arm's smoothness) the plan also maximised
+      j["reward"] = reward(w, plan.features);
+      j["fixed_reward"] = plan.trajectory ? json(env.fixed_reward(*plan.trajectory)) : json(nullptr);
+    }
     planned[static_cast<std::size_t>(k)] = std::move(j);  // each plan in its own slot
   };
   const int n = static_cast<int>(which.size());

@@ -85,6 +85,8 @@ TEST_F(Cli, PlanRewardIsWeightsDotFeatures) {
       length += phi;
     }
     EXPECT_NEAR(plans[i]["reward"].get<double>(), dot, 1e-9);
+    EXPECT_EQ(plans[i]["fixed_reward"].get<double>(), 0.0);  // the grid has none
+    EXPECT_EQ(plans[i]["objective"].get<double>(), plans[i]["reward"].get<double>());
     EXPECT_LT(dot, 0.0);  // every step costs
     const auto& path = plans[i]["trajectory"]["path"];
     ASSERT_GE(path.size(), 2u);
@@ -202,6 +204,18 @@ TEST_F(Cli, ArmPlanExportsEverythingAViewerNeeds) {
     const char* names[] = {"head", "torso", "vase", "table"};
     for (int i = 0; i < 4; ++i) r_check += w[i] * p["features"][names[i]].get<double>();
     EXPECT_NEAR(p["reward"].get<double>(), r_check, 1e-9);
+    // The fixed reward is the smoothness cost −c_s Σ|q_{t+1} − q_t|² (c_s = 1, the bundled
+    // world's default), from the exported waypoints; the objective adds it to θ·φ.
+    const auto& q = p["trajectory"]["waypoints"];
+    double smooth = 0;
+    for (std::size_t t = 0; t + 1 < q.size(); ++t)
+      for (std::size_t j = 0; j < 7; ++j) {
+        const double dq = q[t + 1][j].get<double>() - q[t][j].get<double>();
+        smooth += dq * dq;
+      }
+    EXPECT_GT(smooth, 0.0);
+    EXPECT_NEAR(p["fixed_reward"].get<double>(), -smooth, 1e-9);
+    EXPECT_NEAR(p["objective"].get<double>(), r_check - smooth, 1e-9);
   }
 }
 

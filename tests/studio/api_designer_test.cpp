@@ -160,6 +160,7 @@ TEST(StudioRun, CountsRunsAndEqualsIrdPlan) {
     EXPECT_EQ(a["trajectory"], b["trajectory"]) << i;
     EXPECT_EQ(a["features"], b["features"]) << i;
     EXPECT_DOUBLE_EQ(a["reward"].get<double>(), b["reward"].get<double>()) << i;
+    EXPECT_EQ(a["fixed_reward"], b["fixed_reward"]) << i;
   }
   EXPECT_EQ(one.body["plans"][0]["trajectory"], cli["plans"][2]["trajectory"]);
 

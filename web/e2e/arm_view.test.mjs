@@ -148,6 +148,8 @@ test('the arm 3-D view renders in the designer (not blank, animated)', { timeout
     await panel.locator('button.run').click();
     await panel.locator('[data-shown-plans="1"]').waitFor({ timeout: TIMEOUT });
     await panel.locator('.plan-info', { hasText: 'waypoints' }).waitFor({ timeout: TIMEOUT });
+    // The smoothness cost the planner also maximised is shown after θ·φ (a move costs: < 0).
+    assert.match(await panel.locator('.plan-info').innerText(), /reward −?[\d.]+ under these weights \+ fixed reward −[\d.]+/);
     const readout = panel.locator('.arm-waypoint-value');
     const total = Number((await readout.textContent()).split('/')[1]);
     assert.ok(total >= 2, `the trajectory has ${total} waypoints`);

@@ -12,7 +12,9 @@ function summary(plan) {
   const cells = plan.trajectory?.path?.length;
   const waypoints = plan.trajectory?.waypoints?.length;
   const size = cells !== undefined ? `${cells} cells` : waypoints !== undefined ? `${waypoints} waypoints` : 'planned';
-  const reward = Number.isFinite(plan.reward) ? `, reward ${displayNumber(plan.reward)} under these weights` : '';
+  // The arm's planner also maximises a reward no slider sets (smoothness): shown after θ·φ.
+  const fixed = Number.isFinite(plan.fixed_reward) && plan.fixed_reward !== 0 ? ` + fixed reward ${displayNumber(plan.fixed_reward)}` : '';
+  const reward = Number.isFinite(plan.reward) ? `, reward ${displayNumber(plan.reward)} under these weights${fixed}` : '';
   const note = planStatusNote(plan);  // a plan that did not converge or is infeasible says so
   return `Path: ${size}${reward}.${note ? ` ${note}` : ''}`;
 }
