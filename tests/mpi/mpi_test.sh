@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `ird tables`, `ird study` and `ird demo` under mpirun (issue 14, item 4): the files are the
 # same as one process's for 2 and 3 ranks (3 on 2 cores: --oversubscribe), a killed `ird
-# tables` resumes from the chunks it wrote, and a damaged chunk is planned again.
+# tables` resumes from the chunks it wrote, a damaged chunk is planned again, and one failing
+# rank stops them all.
 #   mpi_test.sh <ird> <source dir>
 set -euo pipefail
 ird=$(realpath "$1")
@@ -114,3 +115,18 @@ done
 grep -q "2 ranks" d2.out || fail "demo: no rank count on stdout: $(head -2 d2.out)"
 [ "$(grep -c '^ird demo' d3.out)" -eq 1 ] || fail "demo: rank 0 alone should print"
 echo "demo: results and figures identical for 1, 2 and 3 ranks"
+
+# 6. One rank fails (rank 1 is given a damaged world: mpirun's colon form runs two commands as
+# one job): every rank stops (MPI_Abort, no rank left waiting in a gather), exit 2, the error
+# names the file, and the output already there is kept.
+printf '{"format":' > bad-world.json
+echo keep > aborted.json
+set +e
+timeout 120 mpirun -np 1 "$ird" tables -w "$world" -m 3000 --threads 1 -o aborted.json : \
+  -np 1 "$ird" tables -w bad-world.json -m 3000 --threads 1 -o aborted.json >/dev/null 2>aborted.err
+code=$?
+set -e
+[ "$code" -eq 2 ] || fail "one failing rank: exit $code (124: a rank was left waiting): $(cat aborted.err)"
+grep -q "bad-world.json: malformed JSON" aborted.err || fail "one failing rank: the error does not name the file: $(cat aborted.err)"
+[ "$(cat aborted.json)" = keep ] || fail "one failing rank: the output was changed"
+echo "a failing rank stops the run: exit 2, file named, output kept"
