@@ -95,6 +95,17 @@ done
 [ "$compared" -ge 2 ] || fail "no study files compared"
 grep -q "on 2 ranks" s2.err || fail "2 ranks: no rank count in the study's summary: $(cat s2.err)"
 echo "study: $compared files identical for 1, 2 and 3 ranks"
+# An --out-dir the ranks do not share (faked: rank 1 is given another folder): rank 0 does not
+# find rank 1's cells and says what --out-dir must be, exit 2.
+set +e
+timeout 300 mpirun -np 1 "$ird" study -c study.json --out-dir ns0 --threads 1 --quiet : \
+  -np 1 "$ird" study -c study.json --out-dir ns1 --threads 1 --quiet >/dev/null 2>ns.err
+code=$?
+set -e
+[ "$code" -eq 2 ] && grep -q "out-dir must be on a file system every rank sees" ns.err ||
+  fail "study with an unshared --out-dir: exit $code: $(cat ns.err)"
+[ ! -e ns0/report.md ] || fail "study with an unshared --out-dir wrote a report"
+echo "study: an --out-dir the ranks do not share is refused"
 
 # 5. The demo: the same results (but for its timings) and figures for 1, 2 and 3 ranks.
 "$ird" demo --out-dir d1 -n 12 --designers 3 --threads 1 >d1.out 2>/dev/null
