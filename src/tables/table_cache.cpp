@@ -44,11 +44,20 @@ std::string default_table_cache_dir() {
 std::vector<ProxyTable> cached_tables(const Domain& domain, const EnvironmentSet& envs, const ProxySamples& proxies,
                                       const Execution& execution, const std::string& dir, bool* hit) {
   // Binary (.npz): loading 10^5 proxies' tables takes milliseconds, not the JSON's second.
-  const std::string path = dir + "/tables-" + table_cache_key(domain, envs, proxies) + ".npz";
-  if (std::filesystem::exists(path)) {
+  // A cache written before the binary format (tables-KEY.json, the same key) is read once and
+  // turned into the binary file, so an upgrade does not replan (minutes for the arm).
+  const std::string stem = dir + "/tables-" + table_cache_key(domain, envs, proxies);
+  const std::string path = stem + ".npz", old_json = stem + ".json";
+  for (const std::string& file : {path, old_json}) {
+    if (!std::filesystem::exists(file)) continue;
     try {
-      auto loaded = read_tables_file(path, domain, envs);
+      auto loaded = read_tables_file(file, domain, envs);
       if (loaded.first.weights == proxies.weights) {
+        if (file == old_json) {
+          write_tables_file(path, loaded.first, loaded.second);
+          std::error_code ec;
+          std::filesystem::remove(old_json, ec);  // a stale copy left behind costs only disk
+        }
         if (hit) *hit = true;
         return std::move(loaded.second);
       }

@@ -311,5 +311,36 @@ TEST(TablesNpz, TheCacheStoresBinaryTables) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(TablesNpz, TheCacheTurnsAnOlderJsonEntryIntoABinaryOne) {
+  // The cache before the binary format kept tables-KEY.json: it is read (no planning), written
+  // as tables-KEY.npz and removed.
+  const World& w = train5();
+  const auto dir = (std::filesystem::temp_directory_path() / ("ird-json-cache-" + std::to_string(::getpid()))).string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const ProxySamples& proxies = built().proxies;
+  const std::string stem = dir + "/tables-" + table_cache_key(*w.domain, w.environments, proxies);
+  write_tables_file(stem + ".json", proxies, built().tables);
+  bool hit = false;
+  auto loaded = cached_tables(*w.domain, w.environments, proxies, {1, false}, dir, &hit);
+  EXPECT_TRUE(hit);
+  EXPECT_EQ(tables_json(proxies, loaded), tables_json(proxies, built().tables));
+  EXPECT_TRUE(std::filesystem::exists(stem + ".npz"));
+  EXPECT_FALSE(std::filesystem::exists(stem + ".json"));
+  auto [p, t] = read_tables_file(stem + ".npz", *w.domain, w.environments);
+  EXPECT_EQ(tables_json(p, t), tables_json(proxies, built().tables));
+  // A damaged older entry is planned again, with a note, and the binary one written.
+  std::filesystem::remove(stem + ".npz");
+  std::ofstream(stem + ".json") << "{\"format\": \"ird.proxy_tables\"";
+  testing::internal::CaptureStderr();
+  auto rebuilt = cached_tables(*w.domain, w.environments, proxies, {1, false}, dir, &hit);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(hit);
+  EXPECT_NE(err.find("rebuilding a cached table that did not load"), std::string::npos) << err;
+  EXPECT_EQ(tables_json(proxies, rebuilt), tables_json(proxies, built().tables));
+  EXPECT_TRUE(std::filesystem::exists(stem + ".npz"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace ird
