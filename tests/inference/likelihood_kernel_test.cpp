@@ -69,7 +69,12 @@ TEST(LikelihoodKernel, DispatchTargetsGiveTheSameBitsAndMatchTheReference) {
         ASSERT_EQ(std::bit_cast<std::uint64_t>(fast), std::bit_cast<std::uint64_t>(scalar)) << beta << " " << i;
         compared_with_avx2 += std::string(LogLikelihood::kernel_name()) == "avx2";
         // The reference: std::exp, Eigen's products, sequential sums; a few ulps of the terms.
-        EXPECT_NEAR(fast, reference, 1e-13 * std::max(1.0, std::fabs(reference)));
+        // The terms are the scores β θ·φ (and their log-sum-exps), so the rounding error is
+        // bounded by ulps of the largest score per table, not of the result, which can be small
+        // beside them (a difference of large terms).
+        double scale = 1.0;
+        for (const auto& t : tables) scale += beta * (t.features * theta).cwiseAbs().maxCoeff();
+        EXPECT_NEAR(fast, reference, 16 * std::numeric_limits<double>::epsilon() * scale) << beta << " " << i;
         ++evaluations;
       }
     }

@@ -88,8 +88,21 @@ TEST(SliderDesigner, JointEqualsIndependentWithOneEnvironment) {
   // With one environment both conditions are the same task: same draws, same actions, same
   // time. Anything that made joint harder by fiat would show here.
   World w = read_world(std::string(IRD_DATA_DIR) + "/examples/grid/train5.json");
+  // The first environment whose path at the studio's initial sliders (the middle of the proxy
+  // space) is not the desired one, so the designer has to move sliders.
+  const Box& box = w.domain->proxy_space();
+  const Vector initial = (box.lower + box.upper) / 2;
+  const Environment* chosen = nullptr;
+  for (const auto& e : w.environments) {
+    const Plan start = e->plan(initial), desired = e->plan(kTruth);
+    if (e->distance(*start.trajectory, *desired.trajectory) > w.domain->feasible_epsilon()) {
+      chosen = e.get();
+      break;
+    }
+  }
+  ASSERT_NE(chosen, nullptr) << "every environment starts at its desired path";
   EnvironmentSet one;
-  one.push_back(w.domain->parse_environment(w.environments[2]->to_json(), "copy"));
+  one.push_back(w.domain->parse_environment(chosen->to_json(), "copy"));
   SliderDesigner designer(*w.domain, one, kTruth, {});
   int with_sliders = 0;
   for (int seed = 1; seed <= 8; ++seed) {
