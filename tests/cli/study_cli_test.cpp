@@ -63,4 +63,36 @@ TEST_F(StudyCli, SmallStudyWritesCsvsAndResumes) {
   EXPECT_EQ(slurp(dir_ / "out" / "study-slider-product.csv"), csv);
 }
 
+TEST_F(StudyCli, ProgressOnATerminalOnly) {
+  write_study("study.json", R"("kind": "main", "models": ["boltzmann"])");
+  // Under a pseudo-terminal (util-linux `script`, Essential in Debian) stderr is a terminal:
+  // the designers' progress line is drawn; with --quiet, or into a file, it is not.
+  auto on_terminal = [&](const std::string& args) {
+    const std::string cmd = "cd '" + dir_.string() + "' && timeout -k 10 300 script -qec \"'" + std::string(IRD_CLI) +
+                            "' " + args + "\" /dev/null > terminal.txt 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return slurp(dir_ / "terminal.txt");
+  };
+  const std::string shown = on_terminal("study --config study.json --out-dir a");
+  EXPECT_NE(shown.find("study: designers: "), std::string::npos) << shown;
+  EXPECT_NE(shown.find("study main: 1 cells (0 resumed)"), std::string::npos) << shown;
+  const std::string quiet = on_terminal("study --config study.json --out-dir b --quiet");
+  EXPECT_EQ(quiet.find("study: designers"), std::string::npos) << quiet;
+  Result to_file = run("study --config study.json --out-dir c");
+  ASSERT_EQ(to_file.code, 0) << to_file.err;
+  EXPECT_EQ(to_file.err.find("study: designers"), std::string::npos) << to_file.err;
+  // The progress changes nothing in the results.
+  EXPECT_EQ(slurp(dir_ / "a" / "study-boltzmann-product.csv"), slurp(dir_ / "c" / "study-boltzmann-product.csv"));
+}
+
+TEST_F(StudyCli, CellWithoutATrainingSetExitsTwoNamingItAndKeepsFinishedCells) {
+  // environments-3 is drawn from the main set; environments-7 cannot meet an intersection of 0.9.
+  write_study("study.json", R"("kind": "environments", "environments": [3, 7], "models": ["boltzmann"],
+      "generator": {"proxies": 100, "min_intersection": 0.9, "max_intersection": 1.0, "max_attempts": 2})");
+  Result r = run("study --config study.json --out-dir out --quiet");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("environments-7-boltzmann"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "cells" / "environments-3-boltzmann.json"));
+}
+
 }  // namespace

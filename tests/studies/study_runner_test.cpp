@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "ird/io/csv.hpp"
 #include "ird/io/json_reader.hpp"
+#include "ird/io/world_file.hpp"
+#include "ird/studies/training_set.hpp"
 
 namespace fs = std::filesystem;
 
@@ -135,6 +138,64 @@ TEST_F(Study, EnvironmentsStudyRemovesAndAddsEnvironments) {
   const std::string head = csv.substr(0, csv.find('\r'));
   EXPECT_NE(head.find(",environments"), std::string::npos) << head;
   EXPECT_NE(head.find("runs_train-6"), std::string::npos) << head;
+}
+
+TEST_F(Study, FeaturesStudyShowsExactlyFFeaturesInEveryEnvironment) {
+  StudyConfig c = read_study_config(config(
+      {{"kind", "features"}, {"features_per_environment", {2, 4, 5}}, {"models", {"boltzmann"}}, {"designers", 2}}));
+  StudySummary s = run_study(c, (dir_ / "out").string(), kQuiet);
+  ASSERT_EQ(s.cells.size(), 3u);
+  const std::size_t k = c.training.domain->feature_names().size();
+  int checked = 0;
+  for (const StudyCell& cell : s.cells) {
+    const int f = cell.factors.at("features_per_environment").get<int>();
+    // The cell's training set as the run kept it, read back as a world.
+    const json record = read_json_file((dir_ / "out" / "cells" / (cell.id + ".json")).string());
+    const World w = parse_world(record.at("training_set"), cell.id);
+    ASSERT_EQ(w.environments.size(), c.training.environments.size()) << cell.id;
+    for (const auto& e : w.environments) {
+      const std::vector<bool> present = e->features_present();
+      ASSERT_EQ(present.size(), k) << cell.id;
+      EXPECT_EQ(std::count(present.begin(), present.end(), true), f) << cell.id << " " << e->name();
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 3 * 5);
+  // The factor column, one level per cell.
+  const std::string csv = slurp(s.csv_files[0]);
+  EXPECT_NE(csv.substr(0, csv.find('\r')).find(",features_per_environment"), std::string::npos);
+}
+
+TEST_F(Study, FactorialCellsSitOnTheirSideOfTheMedians) {
+  StudyConfig c = read_study_config(config({{"kind", "factorial"},
+                                            {"factorial", {{"samples", 12}}},
+                                            {"generator", {{"proxies", 1000}}},
+                                            {"models", {"boltzmann"}},
+                                            {"designers", 1}}));
+  StudySummary s = run_study(c, (dir_ / "out").string(), kQuiet);
+  ASSERT_EQ(s.cells.size(), 4u);
+  std::vector<int> picked;
+  for (const StudyCell& cell : s.cells) {
+    const json& t = cell.training_summary;
+    const int sample = t.at("sample").get<int>();
+    picked.push_back(sample);
+    // The sampled set again, from its own seed: its estimates (the generator's proxies) are
+    // those the split used, and the cell's labels must say on which side of each median it is.
+    TrainingSetOptions o = c.generator;
+    o.count = static_cast<int>(c.training.environments.size());
+    o.seed = derive_seed(c.seed, "training sample", static_cast<std::uint64_t>(sample));
+    const TrainingSetSummary again = generate_training_set(*c.training.domain, c.truth, o, nullptr, kQuiet).second;
+    ASSERT_TRUE(again.success) << cell.id;
+    double mean = 0;
+    for (double x : again.feasible) mean += x / static_cast<double>(again.feasible.size());
+    const bool large_feasible = cell.factors.at("feasible_size") == "large";
+    const bool large_intersection = cell.factors.at("intersection_size") == "large";
+    EXPECT_EQ(mean > t.at("median_mean_feasible").get<double>(), large_feasible) << cell.id;
+    EXPECT_EQ(again.intersection > t.at("median_intersection").get<double>(), large_intersection) << cell.id;
+  }
+  // Four quadrants, four different sets.
+  std::sort(picked.begin(), picked.end());
+  EXPECT_EQ(std::unique(picked.begin(), picked.end()), picked.end());
 }
 
 TEST_F(Study, CellWithoutATrainingSetIsNamedAndFinishedCellsStay) {
