@@ -318,5 +318,35 @@ TEST(TrainingSet, RejectionMeetsTheBounds) {
   EXPECT_LE(fresh_intersection, o.max_intersection + slack(fresh_intersection));
 }
 
+TEST(TrainingSet, NoEnvironmentShowsEveryFeatureUnlessAllowed) {
+  // The paper: "not all the features are present in a single environment". The default grid
+  // draws 2 to 5 of its 5 terrains uniformly, so a quarter of raw draws show all of them.
+  World w = bundled();
+  const std::size_t k = w.domain->feature_names().size();
+  auto shows_all = [&](const Environment& e) {
+    const std::vector<bool> p = e.features_present();
+    return p.size() == k && std::count(p.begin(), p.end(), true) == static_cast<long>(k);
+  };
+  int all_by_default = 0, all_when_allowed = 0, environments = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    TrainingSetOptions o;
+    o.proxies = 300;
+    o.seed = seed;
+    auto [envs, s] = generate_training_set(*w.domain, truth(), o, nullptr, {0, false});
+    ASSERT_TRUE(s.success) << s.message;
+    for (const auto& e : envs) all_by_default += shows_all(*e), ++environments;
+    o.allow_all_features = true;
+    o.allow_alike = true;  // so the rule is the only change that can let such an environment in
+    auto [allowed, s2] = generate_training_set(*w.domain, truth(), o, nullptr, {0, false});
+    ASSERT_TRUE(s2.success) << s2.message;
+    for (const auto& e : allowed) all_when_allowed += shows_all(*e);
+  }
+  EXPECT_EQ(environments, 4 * 5);
+  EXPECT_EQ(all_by_default, 0);
+  EXPECT_GT(all_when_allowed, 0);  // the rule, not the generator's luck, kept them out
+  // The bundled training set follows the rule too.
+  for (const auto& e : w.environments) EXPECT_FALSE(shows_all(*e)) << e->name();
+}
+
 }  // namespace
 }  // namespace ird
