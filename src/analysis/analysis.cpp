@@ -50,8 +50,8 @@ double measure_value(int m, const StudyRecord& r) {
     // IRD-augmented: joint's augmented posterior against independent's (already IRD) nominal.
     case 3:
       return r.condition == "joint" ? *r.regret_augmented : *r.regret_nominal;
-    case 4:
-      return *r.regret_risk_averse;
+    case 4:  // empty in every row of a study that did not plan risk-averse
+      return r.regret_risk_averse ? *r.regret_risk_averse : kNaN;
     default: {
       if (!r.likert) return kNaN;  // no questionnaire: left out of ease_of_use only
       return ease_of_use(*r.likert);
@@ -209,12 +209,13 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
   };
 
   // 3. Per measure: summaries, mixed ANOVA, Tukey over condition × cells, planned contrasts.
-  const int ease = nm - 1;
+  const int ease = nm - 1, risk = 4;
   for (int m = 0; m < nm; ++m) {
-    // Everyone scored; for ease of use, those who answered the questionnaire.
+    // Everyone scored; for ease of use, those who answered the questionnaire; for risk-averse
+    // regret, everyone when the study measured it (then every row has it), else no one.
     std::vector<const Participant*> ps;
     for (const auto& p : a.participants)
-      if (m != ease || p.rated) ps.push_back(&p);
+      if ((m != ease || p.rated) && (m != risk || !std::isnan(p.values[m][0]))) ps.push_back(&p);
     std::vector<std::vector<int>> ps_levels;
     for (const Participant* p : ps) ps_levels.push_back(p->levels);
     MeasureAnalysis ma;
@@ -263,8 +264,9 @@ StudyAnalysis analyze_study(const StudyExport& data, const AnalysisOptions& opti
                                   paired_t(u, v));
       }
     // Ease of use without a single answer: say why in the questionnaire's words.
-    if (m == ease && ps.empty() && !a.participants.empty()) {
-      const std::string why = "no participant answered the questionnaire";
+    if ((m == ease || m == risk) && ps.empty() && !a.participants.empty()) {
+      const std::string why = m == ease ? "no participant answered the questionnaire"
+                                        : "no risk-averse regret in this export (the study did not plan it)";
       for (Effect& e : ma.anova) e.why = why;
       ma.posthoc.why = why;
       for (auto& c : ma.contrasts) c.second.why = why;

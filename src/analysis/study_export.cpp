@@ -57,6 +57,10 @@ std::optional<double> parse_number(const std::string& text, const std::string& w
 void check_records(StudyExport& e) {
   std::map<std::pair<std::string, std::string>, std::string> seen;
   std::map<std::string, const StudyRecord*> first_row;
+  // Risk-averse regret is optional as a whole (a simulated study may not plan it), never per row.
+  const StudyRecord* with_risk = nullptr;
+  for (const StudyRecord& r : e.records)
+    if (r.regret_state == "done" && r.regret_risk_averse && !with_risk) with_risk = &r;
   for (const StudyRecord& r : e.records) {
     const std::string at = e.source + ": " + r.row;
     if (r.participant.empty())
@@ -73,8 +77,9 @@ void check_records(StudyExport& e) {
                        r.regret_state + "\"");
     if (r.regret_state == "done") {
       if (!r.regret_nominal) throw InputError(at + ", column regret_nominal: empty although regret_state is done");
-      if (!r.regret_risk_averse)
-        throw InputError(at + ", column regret_risk_averse: empty although regret_state is done");
+      if (!r.regret_risk_averse && with_risk)
+        throw InputError(at + ", column regret_risk_averse: empty although regret_state is done (" + with_risk->row +
+                         " has one; leave it empty in every row when risk-averse regret was not measured)");
       if (r.condition == "joint" && !r.regret_augmented)
         throw InputError(at + ", column regret_augmented: empty although regret_state is done (joint)");
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "ird/core/parallel.hpp"
@@ -52,14 +53,113 @@ int RegretReport::reference_improved() const {
   return static_cast<int>(((reference - planned).array() > 1e-9).count());  // NaN compares false
 }
 
-RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth, const std::vector<Policy>& policies,
-                             const Execution& execution) {
+int RegretReport::base_beaten() const {
+  int n = 0;
+  for (Eigen::Index t = 0; t < reference.size(); ++t)
+    n += reference[t] - base[t] > 1e-9 || (std::isnan(base[t]) && std::isfinite(reference[t]));
+  return n;
+}
+
+// --- shared plans -----------------------------------------------------------------------------
+PolicyPlanCache::Entry PolicyPlanCache::plan(const Environment& env, const Vector& weights) {
+  std::string bytes(static_cast<std::size_t>(weights.size()) * sizeof(double), '\0');
+  if (weights.size() > 0) std::memcpy(bytes.data(), weights.data(), bytes.size());
+  auto key = std::make_pair(&env, std::move(bytes));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto it = entries_.find(key); it != entries_.end()) {
+      ++hits_;
+      return it->second;
+    }
+  }
+  // Planned outside the lock; two threads planning the same key get the same plan.
+  const Plan p = env.plan(weights);
+  Entry e;
+  e.status = p.status;
+  e.features = p.features;
+  e.has_trajectory = p.trajectory != nullptr;
+  e.fixed_reward = p.trajectory ? env.fixed_reward(*p.trajectory) : 0.0;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++misses_;
+  entries_.emplace(std::move(key), e);
+  return e;
+}
+
+long PolicyPlanCache::hits() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return hits_;
+}
+
+long PolicyPlanCache::misses() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return misses_;
+}
+
+double RegretReference::planner_gap() const {
+  Vector gap = Vector::Constant(best.size(), std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index t = 0; t < best.size(); ++t)
+    if (std::isfinite(best[t]) && std::isfinite(planned[t])) gap[t] = best[t] - planned[t];
+  return mean_of_finite(gap);
+}
+
+int RegretReference::improved() const {
+  int n = 0;
+  for (Eigen::Index t = 0; t < best.size(); ++t)
+    n += best[t] - planned[t] > 1e-9 || (std::isnan(planned[t]) && std::isfinite(best[t]));
+  return n;
+}
+
+RegretReference regret_reference(const EnvironmentSet& tests, const Vector& truth, const EnvironmentSet* searched,
+                                 const Execution& execution) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  IRD_CHECK(!searched || searched->size() == tests.size(), "one searched environment per test environment");
+  const auto rows = static_cast<Eigen::Index>(tests.size());
+  RegretReference r;
+  r.planned = Vector::Constant(rows, kNaN);
+  r.searched = Vector::Constant(rows, kNaN);
+  r.best = Vector::Constant(rows, kNaN);
+  r.planned_status.assign(tests.size(), PlanStatus::kInfeasible);
+  r.searched_status.assign(tests.size(), PlanStatus::kInfeasible);
+  bool concurrent = true;
+  for (const auto& e : tests) concurrent = concurrent && e->concurrent_planning();
+  if (searched)
+    for (const auto& e : *searched) concurrent = concurrent && e->concurrent_planning();
+  Progress bar("planning the regret reference", static_cast<long>(tests.size()), execution.progress);
+  parallel_for(static_cast<int>(tests.size()), concurrent ? execution : execution.serial(), [&](int t) {
+    // Both plans judged by the test environment: θ*·φ plus its fixed reward.
+    const Environment& env = *tests[t];
+    auto judge = [&](const Plan& p) {
+      return p.feasible() && p.trajectory ? reward(truth, env.features(*p.trajectory)) + env.fixed_reward(*p.trajectory)
+                                          : kNaN;
+    };
+    const Plan own = env.plan(truth);
+    r.planned_status[t] = own.status;
+    r.planned[t] = own.feasible() ? reward(truth, own.features) + env.fixed_reward(*own.trajectory) : kNaN;
+    double best = r.planned[t];
+    if (searched) {
+      const Plan s = (*searched)[t]->plan(truth);
+      r.searched_status[t] = s.status;
+      r.searched[t] = judge(s);
+      if (std::isfinite(r.searched[t]) && !(r.searched[t] <= best)) best = r.searched[t];
+    }
+    r.best[t] = best;
+    bar.advance();
+  });
+  bar.finish();
+  return r;
+}
+
+RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth, const std::vector<Policy>& policies,
+                             const Execution& execution, const RegretReference* reference, PolicyPlanCache* cache) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  IRD_CHECK(!reference || static_cast<std::size_t>(reference->best.size()) == tests.size(),
+            "one reference per test environment");
   RegretReport report;
   for (const auto& p : policies) report.policies.push_back(p.name);
   const auto rows = static_cast<Eigen::Index>(tests.size()), cols = static_cast<Eigen::Index>(policies.size());
   report.planned.resize(rows);
   report.reference.resize(rows);
+  report.base.resize(rows);
   report.regret.resize(rows, cols);
   report.status.assign(tests.size(), std::vector<PlanStatus>(policies.size()));
   report.planned_status.assign(tests.size(), PlanStatus::kOptimal);
@@ -77,14 +177,30 @@ RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth, c
     };
     Vector achieved(cols);
     for (Eigen::Index p = 0; p < cols; ++p) {
-      Plan plan = policies[static_cast<std::size_t>(p)].plan(env);
+      const Policy& policy = policies[static_cast<std::size_t>(p)];
+      if (cache && policy.weights.size() > 0) {
+        // The same arithmetic as judge() on the plan itself.
+        const PolicyPlanCache::Entry e = cache->plan(env, policy.weights);
+        report.status[t][static_cast<std::size_t>(p)] = e.status;
+        achieved[p] =
+            e.status != PlanStatus::kInfeasible && e.has_trajectory ? reward(truth, e.features) + e.fixed_reward : kNaN;
+        continue;
+      }
+      Plan plan = policy.plan(env);
       report.status[t][static_cast<std::size_t>(p)] = plan.status;
       achieved[p] = judge(plan);
     }
-    Plan own = env.plan(truth);
-    report.planned_status[t] = own.status;
-    const double planned = judge(own);
-    double best = planned;
+    double planned = 0, best = 0;
+    if (reference) {
+      planned = reference->planned[t];
+      report.planned_status[t] = reference->planned_status[t];
+      best = reference->best[t];
+    } else {
+      Plan own = env.plan(truth);
+      report.planned_status[t] = own.status;
+      planned = best = judge(own);
+    }
+    report.base[t] = best;
     for (Eigen::Index p = 0; p < cols; ++p)
       if (std::isfinite(achieved[p]) && !(achieved[p] <= best)) best = achieved[p];  // also replaces a NaN best
     report.planned[t] = planned;

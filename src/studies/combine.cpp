@@ -14,10 +14,10 @@ std::vector<Policy> Combined::policies() const {
   std::vector<Policy> out;
   if (mode == DesignMode::kJoint) {
     const Vector proxy = proxies.at(0);
-    out.push_back({"nominal", [proxy](const Environment& e) { return e.plan(proxy); }});
-    out.push_back({"augmented", [this](const Environment& e) { return plan_mean(e); }});
+    out.push_back({"nominal", [proxy](const Environment& e) { return e.plan(proxy); }, proxy});
+    out.push_back({"augmented", [this](const Environment& e) { return plan_mean(e); }, mean});
   } else {
-    out.push_back({"nominal", [this](const Environment& e) { return plan_mean(e); }});
+    out.push_back({"nominal", [this](const Environment& e) { return plan_mean(e); }, mean});
   }
   out.push_back({"risk_averse", [this](const Environment& e) { return plan_risk_averse(e); }});
   return out;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace ird {
@@ -40,6 +41,35 @@ SliderDesigner::SliderDesigner(const Domain& domain, const EnvironmentSet& envs,
   for (const auto& e : envs) desired_.push_back(e->plan(truth));
 }
 
+SliderDesigner::RunView SliderDesigner::run(int e, const Vector& sliders) const {
+  std::string bytes(static_cast<std::size_t>(sliders.size()) * sizeof(double), '\0');
+  std::memcpy(bytes.data(), sliders.data(), bytes.size());
+  auto key = std::make_pair(e, std::move(bytes));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto it = runs_.find(key); it != runs_.end()) {
+      ++shared_;
+      return it->second;
+    }
+  }
+  // Planned outside the lock; two designers planning the same Run get the same plan.
+  const Plan p = envs_[e]->plan(sliders);
+  RunView v{p.features, envs_[e]->distance(*p.trajectory, *desired_[e].trajectory)};
+  std::lock_guard<std::mutex> lock(mutex_);
+  runs_.emplace(std::move(key), v);
+  return v;
+}
+
+long SliderDesigner::runs_planned() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<long>(runs_.size());
+}
+
+long SliderDesigner::runs_shared() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return shared_;
+}
+
 SliderSession SliderDesigner::design(DesignMode condition, Rng& rng, std::vector<StudyEvent>& log,
                                      std::int64_t& clock_ms) const {
   const SliderDesignerOptions& o = options_;
@@ -68,9 +98,9 @@ SliderSession SliderDesigner::design(DesignMode condition, Rng& rng, std::vector
   };
 
   // Perception of one environment's plan against its desired trajectory (Weber-noisy).
-  auto see = [&](int e, const Plan& p) {
+  auto see = [&](int e, const RunView& p) {
     Seen s;
-    const double d = envs_[e]->distance(*p.trajectory, *desired_[e].trajectory);
+    const double d = p.distance;
     s.matched = d <= domain_.feasible_epsilon();
     s.distance = std::max(0.0, d * (1 + o.perception_noise * normal(rng)));
     s.difference = Vector::Zero(k);
@@ -165,7 +195,7 @@ SliderSession SliderDesigner::design(DesignMode condition, Rng& rng, std::vector
         record(StudyEvent::Type::kRun, env, "", 0);
         ++session.runs;
         wait(o.response_seconds + o.mental_seconds);
-        const Seen seen = see(e, envs_[e]->plan(s.w));
+        const Seen seen = see(e, run(e, s.w));
         if (seen.matched) {
           best = s.w;
           matched = true;
@@ -202,7 +232,7 @@ SliderSession SliderDesigner::design(DesignMode condition, Rng& rng, std::vector
       int matched = 0, focus = -1;
       double total = 0;
       for (int e = 0; e < n; ++e) {
-        seen.push_back(see(e, envs_[e]->plan(s.w)));
+        seen.push_back(see(e, run(e, s.w)));
         matched += seen.back().matched ? 1 : 0;
         total += seen.back().distance;
         if (!seen.back().matched && (focus < 0 || seen.back().distance > seen[focus].distance)) focus = e;

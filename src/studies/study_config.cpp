@@ -87,6 +87,29 @@ SliderDesignerOptions parse_slider(const json& j, const std::string& where, Slid
   return o;
 }
 
+// The regret reference's domain: the training domain's settings with `patch` merged over them
+// (RFC 7396). It must plan the same problem: same kind, features, proxy space and ε.
+std::shared_ptr<const Domain> reference_domain(const json& patch, const std::string& where, const Domain& domain) {
+  if (!patch.is_object()) throw InputError(where + ": expected an object of domain settings");
+  if (patch.empty()) return nullptr;
+  if (patch.contains("kind"))
+    throw InputError(where + ".kind: the reference plans in the training set's domain (" + domain.kind() +
+                     "); leave it out");
+  json merged = domain.to_json();
+  merged.merge_patch(patch);
+  std::shared_ptr<const Domain> d = make_domain(merged, where);
+  auto same = [&](bool ok, const std::string& what) {
+    if (!ok)
+      throw InputError(where + ": changes the " + what +
+                       "; only settings of how plans are searched for (e.g. planner.restarts) may differ");
+  };
+  same(d->feature_names() == domain.feature_names(), "features");
+  same(d->proxy_space().lower == domain.proxy_space().lower && d->proxy_space().upper == domain.proxy_space().upper,
+       "proxy space");
+  same(d->feasible_epsilon() == domain.feasible_epsilon(), "feasible_epsilon");
+  return d;
+}
+
 bool domain_reports_presence(const Domain& d, std::uint64_t seed) {
   Rng rng(seed);
   return !d.random_environment(rng, "probe")->features_present().empty();
@@ -167,6 +190,9 @@ StudyConfig read_study_config(const std::string& path) {
     c.factorial_samples = static_cast<int>(fr.integer("samples", c.factorial_samples, 4, 100000));
     fr.finish();
   }
+  if (const json* rd = r.optional("reference_domain"))
+    c.reference = reference_domain(*rd, r.path("reference_domain"), domain);
+  if (c.reference) c.reference_domain = *r.optional("reference_domain");
   if (c.kind == StudyKind::kEnvironments && presence)
     for (int n : c.environments)
       if (n > n_main && n > distinct_feature_sets(k, 0, false))
@@ -194,6 +220,7 @@ json study_config_json(const StudyConfig& c, const std::string& training) {
             {"features_per_environment", c.features_per_environment},
             {"factorial", {{"samples", c.factorial_samples}}}};
   write_fields(j, c);
+  if (!c.reference_domain.empty()) j["reference_domain"] = c.reference_domain;
   // What each cell sets is not the file's to give (read_study_config refuses it).
   j["generator"].erase("count");
   if (c.kind == StudyKind::kFeatures)

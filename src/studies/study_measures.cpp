@@ -209,11 +209,15 @@ SubmissionScore score_submission(const ScoringSetup& setup, const Vector& truth,
   score.sampler_status = SamplerSummary::status_name(combined.posterior.summary.status);
 
   // 2. Regret of the condition's policies on the test environments.
-  RegretReport report = evaluate_regret(*setup.tests, truth, combined.policies(), setup.execution.quiet());
+  std::vector<Policy> policies = combined.policies();
+  if (!setup.risk_averse) policies.pop_back();  // risk_averse is the last
+  RegretReport report =
+      evaluate_regret(*setup.tests, truth, policies, setup.execution.quiet(), setup.reference, setup.plans);
   const Vector r = report.mean();
   score.nominal = r[0];
   score.augmented = condition == DesignMode::kJoint ? r[1] : kNaN;
-  score.risk_averse = r[r.size() - 1];
+  score.risk_averse = setup.risk_averse ? r[r.size() - 1] : kNaN;
+  score.reference_beaten = report.base_beaten();
   return score;
 }
 

@@ -147,6 +147,20 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
   for (const auto& e : main_set) concurrent = concurrent && e->concurrent_planning();
   // Designers and sampled sets run in parallel only where the planner gains from threads.
   const Execution parallel = concurrent ? execution : execution.serial();
+  // The regret reference of every test environment, planned once (when the first cell needs it)
+  // and shared by every designer and cell; plans with the same weights in a test environment
+  // (e.g. a joint proxy scored under both normalisers) are planned once too.
+  std::unique_ptr<RegretReference> reference;
+  PolicyPlanCache test_plans;
+  auto ensure_reference = [&] {
+    if (reference) return;
+    EnvironmentSet searched;
+    if (c.reference)
+      for (const auto& t : tests)
+        searched.push_back(c.reference->parse_environment(t->to_json(), "study: reference for " + t->name()));
+    reference = std::make_unique<RegretReference>(
+        regret_reference(tests, c.truth, c.reference ? &searched : nullptr, execution));
+  };
 
   // The factorial study's sampled sets, split at the medians (drawn only if a cell needs them).
   std::vector<int> quadrant_pick(4, -1);
@@ -290,6 +304,7 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
     }
     std::vector<std::string> env_names;
     for (const auto& e : envs) env_names.push_back(e->name());
+    ensure_reference();
     const auto tables = build_tables(envs, proxy_sample, execution);
     training = set_summary(envs, tables, c.truth, domain.feasible_epsilon(), training);
 
@@ -337,12 +352,19 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
         write_text_file((dir / "cells" / (id + "-" + joint_normaliser_name(c.joint_normalisers[ni]) + ".csv")).string(),
                         export_csv(rows, env_names, features));
       }
+      // Scorings (designer × condition × normaliser) in which a plan beat the shared reference.
+      int beaten = 0;
+      for (const ParticipantResult& pr : results[ci]) {
+        beaten += pr.independent.reference_beaten > 0;
+        for (const SubmissionScore& j : pr.joint) beaten += j.reference_beaten > 0;
+      }
       // The cell's record last: its presence marks the cell finished.
       write_json_file((dir / "cells" / (id + ".json")).string(), {{"format", "ird.study_cell"},
                                                                   {"id", id},
                                                                   {"model", designer_model_name(m)},
                                                                   {"factors", v.factors},
                                                                   {"training", training},
+                                                                  {"scorings_beating_reference", beaten},
                                                                   {"training_set", world_json(domain, envs)}});
     };
 
@@ -387,6 +409,9 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
       setup.prior = c.prior;
       setup.sampler = c.sampler;
       setup.risk = c.risk;
+      setup.risk_averse = c.risk_averse_regret;
+      setup.reference = reference.get();
+      setup.plans = &test_plans;
       setup.execution = {1, false};
       setup.sampler.seed = derive_seed(seed_i, "posterior.independent");
       pr.independent = score_submission(setup, c.truth, DesignMode::kIndependent, pr.proxies[0]);
@@ -476,7 +501,54 @@ StudySummary run_study(const StudyConfig& c, const std::string& out_dir, const E
                      {"resumed", cell.resumed}});
   json files = json::array();
   for (const auto& f : summary.csv_files) files.push_back(fs::path(f).filename().string());
-  const json record = {{"format", "ird.study_result"}, {"config", settings}, {"cells", cells}, {"csv", files}};
+  // The shared regret reference: how far the planner's own plan under θ* fell short of it.
+  ensure_reference();
+  long beaten = 0;
+  for (const StudyCell& cell : summary.cells)
+    beaten += read_json_file((dir / "cells" / (cell.id + ".json")).string()).value("scorings_beating_reference", 0);
+  json per_test = json::array();
+  PlanCounts planned_counts, searched_counts;
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+    per_test.push_back({{"environment", tests[t]->name()},
+                        {"planned", num(reference->planned[static_cast<Eigen::Index>(t)])},
+                        {"planned_status", plan_status_name(reference->planned_status[t])},
+                        {"searched", num(reference->searched[static_cast<Eigen::Index>(t)])},
+                        {"best", num(reference->best[static_cast<Eigen::Index>(t)])}});
+    planned_counts.add(reference->planned_status[t]);
+    if (c.reference) searched_counts.add(reference->searched_status[t]);
+  }
+  const double gap = reference->planner_gap();
+  const json reference_record = {{"searched", c.reference ? json(c.reference_domain) : json(nullptr)},
+                                 {"planner_gap", std::isfinite(gap) ? json(gap) : json(nullptr)},
+                                 {"improved", reference->improved()},
+                                 {"planned", planned_counts.to_json()},
+                                 {"searched_plans", searched_counts.to_json()},
+                                 {"scorings_beating_reference", beaten},
+                                 {"tests", per_test}};
+  {
+    std::ostringstream g;
+    g.setf(std::ios::fixed);
+    g.precision(3);
+    g << gap;
+    report << "\nRegret reference: "
+           << (c.reference
+                   ? "the better of the planner's plan under the truth and the searched plan (reference_domain " +
+                         c.reference_domain.dump() + ")"
+                   : std::string("the planner's plan under the truth"))
+           << ", or a better plan that a scoring compared with it. The planner's own plan under the truth falls short "
+              "of it by "
+           << (std::isfinite(gap) ? g.str() : "–") << " on average (in " << reference->improved() << " of "
+           << tests.size()
+           << " test environments): the regret of planning with the truth itself. Scorings in which a plan beat the "
+              "reference: "
+           << beaten << ".\n";
+  }
+  const json record = {{"format", "ird.study_result"},
+                       {"config", settings},
+                       {"cells", cells},
+                       {"reference", reference_record},
+                       {"csv", files}};
   outputs.add((dir / "study.json").string(), record.dump(1) + "\n", "--out-dir");
   summary.report_file = (dir / "report.md").string();
   outputs.add(summary.report_file, report.str(), "--out-dir");

@@ -86,6 +86,26 @@ TEST(Analysis, MeasuresAreTheStudiosColumns) {
   EXPECT_EQ(tested, 4);
 }
 
+TEST(Analysis, RiskAverseRegretMayBeAbsentFromTheWholeStudy) {
+  // A study that did not plan risk-averse (the arm study file): every other measure as with it.
+  auto rows = random_study(8, 1, 4);
+  auto without = rows;
+  for (auto& r : without) r.risk_averse = "";
+  const StudyAnalysis a = analyze_study(parse_study_csv(csv(rows), "with.csv"));
+  const StudyAnalysis b = analyze_study(parse_study_csv(csv(without), "without.csv"));
+  EXPECT_EQ(b.participants.size(), 8u);
+  EXPECT_TRUE(b.excluded.empty());
+  for (const char* m : {"total_seconds", "regret_nominal", "regret_augmented"}) {  // runs: all alike here
+    EXPECT_EQ(effect(measure(a, m), "condition").F, effect(measure(b, m), "condition").F) << m;
+    EXPECT_TRUE(effect(measure(b, m), "condition").ok) << m;
+  }
+  ASSERT_TRUE(effect(measure(a, "regret_risk_averse"), "condition").ok);
+  const Effect& none = effect(measure(b, "regret_risk_averse"), "condition");
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.why.find("no risk-averse regret in this export"), std::string::npos) << none.why;
+  EXPECT_EQ(measure(b, "regret_risk_averse").overall.condition[0].n, 0);
+}
+
 TEST(Analysis, IncompleteParticipantsAreListedNotDropped) {
   auto rows = random_study(4, 1, 1);
   // Answers that differ between participants (the fixture's are all alike, so ease of use

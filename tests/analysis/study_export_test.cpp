@@ -147,6 +147,14 @@ TEST(StudyExport, BadInputNamesRowAndColumn) {
   r2[1].augmented = "";
   EXPECT_NE(error_of(csv(r2)).find("row 3, column regret_augmented: empty although regret_state is done"),
             std::string::npos);
+  // Risk-averse regret is all or nothing: empty in one done row while another has it.
+  r2 = rows;
+  r2[1].risk_averse = "";
+  EXPECT_NE(error_of(csv(r2)).find("row 3, column regret_risk_averse: empty although regret_state is done (row 2 has"),
+            std::string::npos)
+      << error_of(csv(r2));
+  r2[0].risk_averse = "";
+  EXPECT_EQ(error_of(csv(r2)), "");
   EXPECT_NE(error_of(good + "s1,p9\r\n").find("row 4: 2 fields, expected"), std::string::npos);
   r2 = rows;
   r2[0].regret_state = "finished";

@@ -90,6 +90,65 @@ TEST(Regret, MeasuredAgainstTheBestPlanKnownWhenThePlannerIsNotExact) {
   EXPECT_GT(r.reference_improved(), 0);  // the biased planner lost somewhere (else the test shows nothing)
 }
 
+TEST(Regret, SharedReferenceIsTheBestOfPlannerAndSearchAndAtLeastEveryPlanCompared) {
+  World w = bundled();
+  Rng rng(13);
+  const int n = 30;
+  EnvironmentSet tests, searched;
+  Vector bias(5);
+  bias << -0.95, -0.05, -0.05, -0.05, -0.05;
+  for (int i = 0; i < n; ++i) {
+    auto env = w.domain->random_environment(rng, "t" + std::to_string(i));
+    searched.push_back(w.domain->parse_environment(env->to_json(), "copy"));  // the exact planner: the "search"
+    tests.push_back(std::make_unique<PoorPlanner>(std::move(env), bias));
+  }
+  const Vector other = w.domain->proxy_space().sample(rng);
+  auto exact_other = [other](const Environment& e) { return static_cast<const PoorPlanner&>(e).exact(other); };
+  std::vector<Policy> policies{{"truth", [](const Environment& e) { return e.plan(truth()); }, truth()},
+                               {"other", [other](const Environment& e) { return e.plan(other); }, other},
+                               {"exact other", exact_other}};
+  // 1. The reference: the better of the (poor) planner's plan and the search's, the same for
+  //    any thread count.
+  const RegretReference ref = regret_reference(tests, truth(), &searched, {2, false});
+  const RegretReference ref1 = regret_reference(tests, truth(), &searched, {1, false});
+  EXPECT_EQ(ref.best, ref1.best);
+  for (int t = 0; t < n; ++t) {
+    EXPECT_EQ(ref.planned[t], reward(truth(), tests[t]->plan(truth()).features));
+    EXPECT_EQ(ref.searched[t], reward(truth(), searched[t]->plan(truth()).features));
+    EXPECT_EQ(ref.best[t], std::max(ref.planned[t], ref.searched[t]));
+  }
+  EXPECT_GT(ref.improved(), 0);  // the search beat the poor planner somewhere (else nothing is shown)
+  EXPECT_GT(ref.planner_gap(), 0.0);
+  // 2. Against it no plan has negative regret, and an exact search is never beaten.
+  PolicyPlanCache cache;
+  const RegretReport r = evaluate_regret(tests, truth(), policies, {2, false}, &ref, &cache);
+  EXPECT_GE(r.regret.minCoeff(), 0.0);
+  EXPECT_EQ(r.base, ref.best);
+  EXPECT_EQ(r.reference, ref.best);
+  EXPECT_EQ(r.base_beaten(), 0);
+  for (int t = 0; t < n; ++t)
+    for (int p = 0; p < 3; ++p)
+      EXPECT_EQ(r.regret(t, p), ref.best[t] - reward(truth(), policies[p].plan(*tests[t]).features)) << t << " " << p;
+  // 3. Without a search the shared reference is the planner's own plan: the same report as
+  //    planning it in every evaluation; a policy's better plan then becomes the reference.
+  const RegretReference own = regret_reference(tests, truth(), nullptr, {2, false});
+  const RegretReport plain = evaluate_regret(tests, truth(), policies, {2, false});
+  PolicyPlanCache cache2;
+  const RegretReport shared = evaluate_regret(tests, truth(), policies, {2, false}, &own, &cache2);
+  EXPECT_EQ(shared.regret, plain.regret);
+  EXPECT_EQ(shared.reference, plain.reference);
+  EXPECT_EQ(shared.planned, plain.planned);
+  EXPECT_GE(shared.regret.minCoeff(), 0.0);
+  EXPECT_GT(shared.base_beaten(), 0);  // "exact other" beat the poor plan under the truth somewhere
+  EXPECT_EQ(shared.base_beaten(), plain.reference_improved());
+  // 4. The cache: every plan of the policies with weights planned once, then shared.
+  EXPECT_EQ(cache2.misses(), 2L * n);
+  EXPECT_EQ(cache2.hits(), 0L);
+  const RegretReport again = evaluate_regret(tests, truth(), policies, {1, false}, &own, &cache2);
+  EXPECT_EQ(again.regret, plain.regret);
+  EXPECT_EQ(cache2.hits(), 2L * n);
+}
+
 // A grid environment whose plans count as infeasible when `infeasible(θ)` holds (a stand-in
 // for a local planner that violates a constraint), keeping their trajectory and features.
 class Unreliable final : public Environment {

@@ -170,5 +170,32 @@ TEST(SliderDesigner, BadOptionsNameTheField) {
   EXPECT_EQ(message({}), "");
 }
 
+TEST(SliderDesigner, SharedRunsChangeNothing) {
+  // Designer 4 of a designer object that already served designers 1-3 (and shares their Runs)
+  // does exactly what it does on a fresh object that planned nothing before.
+  World w = read_world(std::string(IRD_DATA_DIR) + "/examples/grid/train5.json");
+  SliderDesigner used(*w.domain, w.environments, kTruth, {});
+  SliderDesigner fresh(*w.domain, w.environments, kTruth, {});
+  const long n = static_cast<long>(w.environments.size());
+  long views = 0;  // environments looked at after a Run: one per independent Run, all per joint Run
+  auto both = [&](const SliderDesigner& d, int seed) {
+    Rng rng(seed);
+    std::vector<StudyEvent> log;
+    std::int64_t clock = 0;
+    SliderSession ind = d.design(DesignMode::kIndependent, rng, log, clock);
+    SliderSession joint = d.design(DesignMode::kJoint, rng, log, clock);
+    if (&d == &fresh) views += ind.runs + n * joint.runs;
+    return std::make_tuple(ind.proxies, joint.proxies, log.size(), clock, ind.runs + joint.runs);
+  };
+  for (int seed = 1; seed <= 3; ++seed) (void)both(used, seed);
+  const long before = used.runs_shared();
+  EXPECT_GT(before, 0);  // every designer's first Runs (the initial sliders) are the same
+  EXPECT_EQ(both(used, 4), both(fresh, 4));
+  EXPECT_GT(used.runs_shared(), before);
+  // On one thread every view was planned once or shared.
+  EXPECT_EQ(fresh.runs_planned() + fresh.runs_shared(), views);
+  EXPECT_GT(fresh.runs_shared(), 0);  // joint's first Run repeats independent's first Runs
+}
+
 }  // namespace
 }  // namespace ird

@@ -14,6 +14,7 @@
 #include "ird/io/json_reader.hpp"
 #include "ird/io/world_file.hpp"
 #include "ird/studies/training_set.hpp"
+#include "support/sanitized.hpp"
 
 namespace fs = std::filesystem;
 
@@ -215,6 +216,77 @@ TEST_F(Study, CellWithoutATrainingSetIsNamedAndFinishedCellsStay) {
   EXPECT_TRUE(fs::exists(dir_ / "out" / "cells" / "environments-3-boltzmann.json"));
 }
 
+TEST_F(Study, ArmStudyIsTheSameForAnyThreadCountAndNoRegretIsNegative) {
+  // A small arm study: the bundled scenes, few proxies, candidates and Runs; the reference the
+  // best of 4 starts; no risk-averse planning (as the arm study file).
+  const int tests = test::full_or_sanitized(3, 1);
+  StudyConfig c =
+      read_study_config(config({{"training", std::string(IRD_DATA_DIR) + "/examples/arm/train3.json"},
+                                {"truth", {{"head", -0.8}, {"torso", -0.4}, {"vase", -0.6}, {"table", -0.2}}},
+                                {"designers", 2},
+                                {"order", "counterbalanced"},
+                                {"proxies", 12},
+                                {"test_count", tests},
+                                {"sampler", {{"chains", 2}, {"warmup", 100}, {"samples", 100}, {"thin", 1}}},
+                                {"boltzmann", {{"candidates", 8}}},
+                                {"slider", {{"max_runs_per_environment", 2}, {"patience", 1}}},
+                                {"risk_averse_regret", false},
+                                {"reference_domain", {{"planner", {{"restarts", 3}}}}}}));
+  StudySummary one = run_study(c, (dir_ / "one").string(), Execution{1, false});
+  StudySummary two = run_study(c, (dir_ / "two").string(), Execution{2, false});
+  ASSERT_EQ(one.csv_files.size(), 2u);  // slider, boltzmann × product
+  int regrets = 0;
+  for (std::size_t f = 0; f < one.csv_files.size(); ++f) {
+    const std::string a = slurp(one.csv_files[f]);
+    EXPECT_EQ(a, slurp(two.csv_files[f])) << one.csv_files[f] << " differs between 1 and 2 threads";
+    const auto rows = parse_csv(a, one.csv_files[f]);
+    ASSERT_EQ(rows.size(), 1u + 2 * c.designers);
+    std::map<std::string, std::size_t> col;
+    for (std::size_t i = 0; i < rows[0].size(); ++i) col[rows[0][i]] = i;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      EXPECT_EQ(rows[r][col.at("regret_risk_averse")], "");  // not planned
+      for (const char* m : {"regret_nominal", "regret_augmented"}) {
+        const std::string& v = rows[r][col.at(m)];
+        if (v.empty()) continue;  // augmented: joint rows only
+        EXPECT_GE(std::stod(v), 0.0) << m;
+        ++regrets;
+      }
+    }
+  }
+  EXPECT_EQ(regrets, 2 * 3 * c.designers);  // per designer: nominal twice, augmented once, per model
+  EXPECT_EQ(slurp(dir_ / "one" / "study.json"), slurp(dir_ / "two" / "study.json"));
+  // The reference of every test scene: the better of the planner's plan under the truth and the
+  // best of 4 starts, judged in the test scene itself.
+  const json ref = read_json_file((dir_ / "one" / "study.json").string()).at("reference");
+  ASSERT_EQ(ref.at("tests").size(), static_cast<std::size_t>(tests));
+  int improved = 0;
+  for (const json& t : ref.at("tests")) {
+    ASSERT_TRUE(t.at("best").is_number()) << t;
+    EXPECT_GE(t.at("best").get<double>(), t.at("planned").get<double>());
+    EXPECT_GE(t.at("best").get<double>(), t.at("searched").get<double>());
+    improved += t.at("best").get<double>() > t.at("planned").get<double>();
+  }
+  EXPECT_EQ(ref.at("improved").get<int>(), improved);
+  EXPECT_GE(ref.at("planner_gap").get<double>(), 0.0);
+  EXPECT_NE(slurp(dir_ / "one" / "report.md").find("Regret reference: the better of"), std::string::npos);
+}
+
+TEST_F(Study, WithoutRiskAverseRegretTheOtherRegretsAreUnchanged) {
+  StudyConfig with = read_study_config(config({{"models", {"boltzmann"}}}));
+  StudyConfig without = read_study_config(config({{"models", {"boltzmann"}}, {"risk_averse_regret", false}}));
+  const auto a = parse_csv(slurp(run_study(with, (dir_ / "a").string(), kQuiet).csv_files[0]), "a");
+  const auto b = parse_csv(slurp(run_study(without, (dir_ / "b").string(), kQuiet).csv_files[0]), "b");
+  ASSERT_EQ(a.size(), b.size());
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < a[0].size(); ++i) col[a[0][i]] = i;
+  for (std::size_t r = 1; r < a.size(); ++r) {
+    for (const char* m : {"regret_nominal", "regret_augmented", "proxies", "sampler_status"})
+      EXPECT_EQ(a[r][col.at(m)], b[r][col.at(m)]) << m << " row " << r;
+    EXPECT_FALSE(a[r][col.at("regret_risk_averse")].empty());
+    EXPECT_TRUE(b[r][col.at("regret_risk_averse")].empty());
+  }
+}
+
 TEST_F(Study, BadSettingsAreNamed) {
   EXPECT_NE(error_of({{"kind", "sweep"}}).find(".json: kind: expected one of main"), std::string::npos);
   EXPECT_NE(error_of({{"kind", "features"}, {"features_per_environment", {2, 6}}}).find("features_per_environment[1]"),
@@ -230,6 +302,19 @@ TEST_F(Study, BadSettingsAreNamed) {
   EXPECT_NE(error_of({{"boltzmann", {{"beta", 0}}}}).find("boltzmann.beta"), std::string::npos);
   EXPECT_NE(error_of({{"generator", {{"min_feasible", 2}}}}).find("generator.min_feasible"), std::string::npos);
   EXPECT_NE(error_of({{"order", "random"}}).find("order: expected"), std::string::npos);
+  EXPECT_NE(error_of({{"risk_averse_regret", "no"}}).find("risk_averse_regret"), std::string::npos);
+  // The reference's domain: the training domain's settings with others merged over them.
+  EXPECT_NE(error_of({{"reference_domain", 3}}).find("reference_domain: expected an object"), std::string::npos);
+  EXPECT_NE(error_of({{"reference_domain", {{"kind", "arm"}}}}).find("reference_domain.kind: the reference plans in"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"reference_domain", {{"colour", "red"}}}}).find("reference_domain.colour"), std::string::npos)
+      << error_of({{"reference_domain", {{"colour", "red"}}}});
+  EXPECT_NE(error_of({{"reference_domain", {{"random", {{"rows", 0}}}}}}).find("reference_domain.random.rows"),
+            std::string::npos)
+      << error_of({{"reference_domain", {{"random", {{"rows", 0}}}}}});
+  EXPECT_NE(error_of({{"reference_domain", {{"weight_min", -2}}}}).find("reference_domain: changes the proxy space"),
+            std::string::npos)
+      << error_of({{"reference_domain", {{"weight_min", -2}}}});
   // What each cell sets is refused, not silently overridden.
   EXPECT_NE(error_of({{"generator", {{"count", 4}}}}).find("generator.count: set per cell"), std::string::npos);
   EXPECT_NE(error_of({{"kind", "features"}, {"generator", {{"features_present", 3}}}})

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ird/core/domain.hpp"
@@ -14,7 +17,56 @@ namespace ird {
 struct Policy {
   std::string name;
   std::function<Plan(const Environment&)> plan;
+  /// Size k when the policy is plain planning with these fixed weights (its plans may then be
+  /// shared through a PolicyPlanCache); empty otherwise (e.g. risk-averse planning).
+  Vector weights = {};
 };
+
+/// What regret needs of a plan, kept per (test environment, weights) so that evaluations of a
+/// study that plan with the same weights in the same environment plan once. Thread-safe. A
+/// planner is deterministic for the same input, so a hit returns what planning would.
+class PolicyPlanCache {
+ public:
+  struct Entry {
+    PlanStatus status = PlanStatus::kOptimal;
+    Vector features;          ///< φ of the plan
+    double fixed_reward = 0;  ///< Environment::fixed_reward of its trajectory (0 without one)
+    bool has_trajectory = false;
+  };
+  /// The entry of `env` planned with `weights`: from the cache, or planned now and kept.
+  Entry plan(const Environment& env, const Vector& weights);
+  long hits() const;
+  long misses() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::pair<const Environment*, std::string>, Entry> entries_;
+  long hits_ = 0, misses_ = 0;
+};
+
+/// The regret reference of each test environment under θ*, planned once and shared by every
+/// evaluation (a study's designers and cells). `best` is the better of the planner's own plan
+/// under θ* and, when given, a plan by a planner that searches harder (more starts), judged in
+/// the test environment itself.
+struct RegretReference {
+  Vector planned;                           ///< R(ξ; θ*) of the planner's own plan under θ* (NaN if infeasible)
+  std::vector<PlanStatus> planned_status;   ///< of those plans
+  Vector searched;                          ///< R of the harder search's plan (NaN: none, or infeasible)
+  std::vector<PlanStatus> searched_status;  ///< of those plans (kInfeasible where none was given)
+  Vector best;                              ///< max of planned and searched (NaN if neither is feasible)
+  /// Mean over the test environments of best − planned where both are finite: the regret of
+  /// planning with θ* itself, the floor the planner's local optima set under every policy.
+  double planner_gap() const;
+  /// Test environments where the harder search beat the planner's own plan by more than 1e-9.
+  int improved() const;
+};
+
+/// Plans the reference: θ* in every test environment, and, if `searched` is not null, in its
+/// environments too (the same environments, in the same order, e.g. read back in a domain whose
+/// planner tries more starts); each searched plan's trajectory is judged by the test
+/// environment's features and fixed reward. In parallel, identical for any thread count.
+RegretReference regret_reference(const EnvironmentSet& tests, const Vector& truth, const EnvironmentSet* searched,
+                                 const Execution& execution = {});
 
 /// Rewards under θ* and regrets of policies on test environments. A trajectory's reward is
 /// θ*·φ + Environment::fixed_reward (the arm's smoothness cost), what the planner maximises.
@@ -31,6 +83,9 @@ struct RegretReport {
   std::vector<std::string> policies;
   Vector planned;    ///< per test environment: R(ξ*_θ*; θ*) of the planner's plan under θ* (NaN if infeasible)
   Vector reference;  ///< per test environment: max over the feasible plans (NaN if none is feasible)
+  /// Per test environment: the reference before this evaluation's policies were compared with
+  /// it (the planner's plan under θ*, or a given RegretReference's best).
+  Vector base;
   Matrix regret;  ///< test environments × policies: reference − R(ξ_plan; θ*), ≥ 0; NaN for an infeasible plan
   std::vector<std::vector<PlanStatus>> status;  ///< [test environment][policy]: how each plan went
   std::vector<PlanStatus> planned_status;       ///< per test environment: the planner's plan under θ*
@@ -43,15 +98,22 @@ struct RegretReport {
   PlanCounts planned_counts() const;
   /// Test environments where some policy beat the planner's own plan under θ* (by > 1e-9).
   int reference_improved() const;
+  /// Test environments where some policy's plan beat `base` (by > 1e-9): with a shared
+  /// RegretReference, how often it was not the best plan known.
+  int base_beaten() const;
 };
 
 /// Mean of the finite entries of v (NaN when there are none).
 double mean_of_finite(const Eigen::Ref<const Vector>& v);
 
 /// Regret of each policy on each test environment against the true weights (in parallel,
-/// identical for any thread count).
+/// identical for any thread count). `reference`: planned once by regret_reference for these
+/// tests and θ* (nullptr: the planner's plan under θ* is planned here); the reference of each
+/// environment is then the larger of it and every feasible plan compared, so regret ≥ 0.
+/// `cache`: policies with weights plan through it (nullptr: every plan is planned).
 RegretReport evaluate_regret(const EnvironmentSet& tests, const Vector& truth, const std::vector<Policy>& policies,
-                             const Execution& execution = {});
+                             const Execution& execution = {}, const RegretReference* reference = nullptr,
+                             PolicyPlanCache* cache = nullptr);
 
 /// {"policies": [{"policy", "optimal", "locally_optimal", "not_converged", "infeasible"}...],
 ///  "planned": counts of the plans under θ*, "plans": [{"environment", "policy", "status"}] for

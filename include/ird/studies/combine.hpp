@@ -45,7 +45,8 @@ struct Combined {
   Plan plan_risk_averse(const Environment& env) const;
   /// The policies a design is judged by, in this order: independent {"nominal" (the mean's
   /// plan), "risk_averse"}; joint {"nominal" (the proxy itself), "augmented" (the mean's
-  /// plan), "risk_averse"}. They refer to this object, which must outlive them.
+  /// plan), "risk_averse"}. They refer to this object, which must outlive them. All but
+  /// risk_averse carry the weights they plan with (Policy::weights).
   std::vector<Policy> policies() const;
 };
 

@@ -9,7 +9,10 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ird/core/domain.hpp"
@@ -116,13 +119,30 @@ class SliderDesigner {
   /// The studio's initial sliders: the middle of the proxy space.
   const Vector& initial() const { return initial_; }
 
+  /// What a Run showed of one environment: the plan's features and its distance to the desired
+  /// trajectory. Runs with the same sliders in the same environment (every designer's first Run,
+  /// the joint condition's first Run after the independent one) are planned once and shared:
+  /// the planner is deterministic, so this changes no result.
+  struct RunView {
+    Vector features;
+    double distance = 0;
+  };
+  /// Runs planned, and Runs answered from the shared ones (for tests and benchmarks).
+  long runs_planned() const;
+  long runs_shared() const;
+
  private:
+  RunView run(int environment, const Vector& sliders) const;
+
   const Domain& domain_;
   const EnvironmentSet& envs_;
   SliderDesignerOptions options_;
   Vector initial_;
   Vector resolution_;          ///< the studio's slider step per feature
   std::vector<Plan> desired_;  ///< ξ*_θ* per environment
+  mutable std::mutex mutex_;   ///< guards the shared Runs
+  mutable std::map<std::pair<int, std::string>, RunView> runs_;
+  mutable long shared_ = 0;
 };
 
 }  // namespace ird

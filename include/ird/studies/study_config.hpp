@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,11 +55,17 @@ struct StudyConfig {
   std::vector<int> features_per_environment{2, 3, 4, 5};  ///< kind features
   int factorial_samples = 40;                             ///< kind factorial: training sets sampled before the split
   std::uint64_t seed = 1;                                 ///< master seed; every stream is derived from it by name
+  bool risk_averse_regret = true;                         ///< plan risk-averse on the test environments and score it
+  /// Domain settings merged (RFC 7396) over the training domain's for planning the regret
+  /// reference under θ* in every test environment, e.g. {"planner": {"restarts": 49}} for the
+  /// best of 50 starts; {}: the reference is the domain's own plan (and any better plan compared).
+  json reference_domain = json::object();
+  std::shared_ptr<const Domain> reference;  ///< the merged domain; null when reference_domain is {}
 
   static constexpr const char* kSettingsName = "StudyConfig";
   /// The field list: every field of an ird.study file but its format, kind, training, truth,
-  /// prior, models, joint_normalisers, slider, environments, features_per_environment and
-  /// factorial (read by hand: lists, or checked against the training domain).
+  /// prior, models, joint_normalisers, slider, environments, features_per_environment,
+  /// factorial and reference_domain (read by hand: lists, or checked against the training domain).
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(field("designers", designers)
@@ -87,6 +94,10 @@ struct StudyConfig {
     a->Visit(nested("boltzmann", boltzmann, "the Boltzmann designer"));
     a->Visit(nested("generator", generator, "the generator of the sweeps' training sets (its count is set per cell)"));
     a->Visit(field("seed", seed).doc("master seed; every stream is derived from it by name").why("reproducible"));
+    a->Visit(field("risk_averse_regret", risk_averse_regret)
+                 .doc("plan risk-averse with each posterior on the test environments and report its regret")
+                 .why("the grid study reports it; the paper's arm study did not, and it costs S + 1 plans per "
+                      "environment"));
   }
 };
 

@@ -106,6 +106,9 @@ struct SubmissionScore {
   double risk_averse = 0;
   Vector posterior_mean;       ///< of the independent or augmented posterior, size k
   std::string sampler_status;  ///< the sampler summary's status name ("ok", ...)
+  /// Test environments where one of the submission's plans beat the given reference
+  /// (ScoringSetup::reference): there the reference is that plan (regret stays ≥ 0).
+  int reference_beaten = 0;
 };
 
 /// What scoring needs of a study's project; the pointers outlive the call.
@@ -119,7 +122,13 @@ struct ScoringSetup {
   Prior prior;                                                   ///< support of dimension 0: uniform on the proxy space
   SamplerOptions sampler;                                        ///< progress is switched off
   RiskAverseOptions risk;
-  Execution execution{1, false};  ///< for sampling and regret
+  /// False: no risk-averse policy is planned and SubmissionScore::risk_averse is NaN (the
+  /// paper's arm study measured no risk-averse regret; it costs S + 1 plans per environment).
+  bool risk_averse = true;
+  /// Planned once for `tests` and the truth (regret_reference); nullptr: planned per call.
+  const RegretReference* reference = nullptr;
+  PolicyPlanCache* plans = nullptr;  ///< shares plans with the same weights across calls; nullptr: none
+  Execution execution{1, false};     ///< for sampling and regret
 };
 
 /// Scores a submission against the hidden truth: `proxies` has one proxy per training
