@@ -37,8 +37,9 @@ Plan plan_risk_averse(const Environment& env, const FeatureMatrix& draws, const 
     Plan p = env.plan(scenarios.row(i).transpose(), workspace.get());
     if (p.trajectory && seen.insert(p.trajectory->key()).second) candidates.push_back(std::move(p));
   }
-  // Score = lower quantile of reward over the scenarios; a feasible candidate beats every
-  // infeasible one (those compete only when no candidate is feasible).
+  // Score = lower quantile of reward θ_s·φ + f over the scenarios, f the environment's fixed
+  // reward (the arm's smoothness, the same in every scenario, so it shifts the quantile); a
+  // feasible candidate beats every infeasible one (those compete only when none is feasible).
   std::size_t best = 0;
   std::pair<bool, double> best_key{false, -INFINITY};
   for (std::size_t c = 0; c < candidates.size(); ++c) {
@@ -46,7 +47,8 @@ Plan plan_risk_averse(const Environment& env, const FeatureMatrix& draws, const 
     Vector rewards = scenarios * candidates[c].features;
     std::pair<bool, double> key{
         candidates[c].feasible(),
-        lower_quantile(std::vector<double>(rewards.data(), rewards.data() + rewards.size()), options.quantile)};
+        lower_quantile(std::vector<double>(rewards.data(), rewards.data() + rewards.size()), options.quantile) +
+            env.fixed_reward(*candidates[c].trajectory)};
     if (key > best_key) best_key = key, best = c;
   }
   return std::move(candidates[best]);

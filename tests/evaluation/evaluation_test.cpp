@@ -284,6 +284,51 @@ TEST(RiskAverse, PicksTheBestLowerQuantileAmongCandidates) {
   }
 }
 
+// A grid environment whose trajectory `banned` carries a large fixed reward cost (a stand-in
+// for the arm's smoothness term, which the candidates' θ·φ does not show).
+class Banned final : public Environment {
+ public:
+  Banned(const Environment& inner, std::string banned) : inner_(inner), banned_(std::move(banned)) {}
+  const std::string& name() const override { return inner_.name(); }
+  Plan plan(const Vector& theta, PlannerWorkspace* ws = nullptr) const override { return inner_.plan(theta, ws); }
+  Vector features(const Trajectory& t) const override { return inner_.features(t); }
+  double fixed_reward(const Trajectory& t) const override { return t.key() == banned_ ? -100.0 : 0.0; }
+  double distance(const Trajectory& a, const Trajectory& b) const override { return inner_.distance(a, b); }
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& where) const override {
+    return inner_.parse_trajectory(j, where);
+  }
+  json to_json() const override { return inner_.to_json(); }
+
+ private:
+  const Environment& inner_;
+  std::string banned_;
+};
+
+TEST(RiskAverse, ScoresCandidatesWithTheFixedReward) {
+  World w = bundled();
+  Rng rng(9);
+  FeatureMatrix draws(64, 5);
+  for (int i = 0; i < 64; ++i) draws.row(i) = w.domain->proxy_space().sample(rng).transpose();
+  const Vector mean = draws.colwise().mean().transpose();
+  const RiskAverseOptions o{16, 0.1};
+  int moved = 0;
+  for (const auto& env : w.environments) {
+    // The candidates: the mean's plan and each scenario's, as plan_risk_averse makes them.
+    std::set<std::string> keys{env->plan(mean).trajectory->key()};
+    for (int i = 0; i < 16; ++i) keys.insert(env->plan(draws.row(i * 64 / 16).transpose()).trajectory->key());
+    const Plan plain = plan_risk_averse(*env, draws, mean, o);
+    const Banned banned(*env, plain.trajectory->key());
+    const Plan other = plan_risk_averse(banned, draws, mean, o);
+    if (keys.size() > 1) {  // another candidate exists: the banned one's fixed reward loses it
+      EXPECT_NE(other.trajectory->key(), plain.trajectory->key()) << env->name();
+      ++moved;
+    } else {
+      EXPECT_EQ(other.trajectory->key(), plain.trajectory->key());
+    }
+  }
+  EXPECT_GT(moved, 0);
+}
+
 TEST(RiskAverse, LowerQuantile) {
   EXPECT_DOUBLE_EQ(lower_quantile({3, 1, 2}, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(lower_quantile({3, 1, 2}, 0.5), 2.0);

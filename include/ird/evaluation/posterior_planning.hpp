@@ -31,7 +31,8 @@ Plan plan_with_mean(const Environment& env, const Vector& posterior_mean);
 
 /// Risk-averse plan: candidates are the optimal trajectories under S draws (evenly spaced in
 /// `draws`) and under `posterior_mean`; each candidate is scored by the `quantile` of its
-/// reward θ_s·φ over the S draws; the best score wins (ties: the mean's plan, then draw order),
+/// reward θ_s·φ + Environment::fixed_reward over the S draws (what the planner maximises, and
+/// what regret judges); the best score wins (ties: the mean's plan, then draw order),
 /// feasible candidates before infeasible ones. Works for any domain: only features are compared.
 Plan plan_risk_averse(const Environment& env, const FeatureMatrix& draws, const Vector& posterior_mean,
                       const RiskAverseOptions& options = {});
