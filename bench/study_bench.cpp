@@ -1,6 +1,8 @@
 // The simulated studies (`ird study`): the main grid study's target (30 designers × 2
 // conditions × 100 test environments ≤ 60 s on 2 cores) per designer model and normaliser,
-// and each sensitivity study once. Cells are written to a fresh temporary folder each time.
+// and each sensitivity study once; the arm study (examples/studies/arm.json: 30 designers per
+// model, 100 test scenes, both normalisers, the reference the best of 52 starts; target ≤ 15
+// min on 2 cores). Cells are written to a fresh temporary folder each time.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -47,6 +49,10 @@ void BM_MainStudyBundled(benchmark::State& s) {
 void BM_SensitivityStudy(benchmark::State& s, const char* kind) {
   run(s, kind, {DesignerModel::kSlider, DesignerModel::kBoltzmann}, {JointNormaliser::kProduct});
 }
+void BM_ArmStudy(benchmark::State& s) {
+  run(s, "arm", {DesignerModel::kSlider, DesignerModel::kBoltzmann},
+      {JointNormaliser::kProduct, JointNormaliser::kJoint});
+}
 BENCHMARK(BM_MainStudySliderProduct)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_MainStudyBoltzmannProduct)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_MainStudySliderJoint)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
@@ -57,6 +63,7 @@ BENCHMARK_CAPTURE(BM_SensitivityStudy, environments, "environments")
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_SensitivityStudy, features, "features")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(BM_SensitivityStudy, factorial, "factorial")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_ArmStudy)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace ird::bench

@@ -19,7 +19,8 @@ lists = json.loads(subprocess.check_output([cli, "defaults"]))
 TARGETS = {
     "ExperimentConfig": [("experiment", "", {"format", "training", "truth", "prior"})],
     "StudyConfig": [("study", "", {"format", "kind", "training", "truth", "prior", "models", "joint_normalisers",
-                                   "slider", "environments", "features_per_environment", "factorial"}, {"generator.count"})],
+                                   "slider", "environments", "features_per_environment", "factorial",
+                                   "reference_domain"}, {"generator.count"})],
     "DesignerOptions": [("experiment", "/properties/designer", set()),
                         ("study", "/properties/boltzmann", set())],
     "TrainingSetOptions": [("study", "/properties/generator", set(), {"count"})],
