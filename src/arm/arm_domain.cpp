@@ -59,11 +59,22 @@ ArmEnvironment::ArmEnvironment(std::shared_ptr<const JacoKinematics> kin, std::s
                                Scene scene)
     : kin_(std::move(kin)), spec_(std::move(spec)), scene_(std::move(scene)) {}
 
-Plan ArmEnvironment::plan(const Vector& theta, PlannerWorkspace*) const {
+Plan ArmEnvironment::plan(const Vector& theta, PlannerWorkspace* workspace) const {
+  return plan_warm(theta, {}, workspace);
+}
+
+Plan ArmEnvironment::plan_warm(const Vector& theta, const std::vector<const Trajectory*>& warm,
+                               PlannerWorkspace*) const {
   check_in_box(
       theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
       "arm plan: weights");
-  ArmPlan p = plan_trajectory(*kin_, scene_, theta, spec_->planner);
+  std::vector<std::vector<Config>> starts;
+  for (std::size_t i = 0; i < warm.size(); ++i) {
+    const auto* t = dynamic_cast<const ArmTrajectory*>(warm[i]);
+    if (!t) throw InputError("arm plan: warm start " + std::to_string(i) + ": expected an arm trajectory");
+    starts.push_back(t->waypoints());
+  }
+  ArmPlan p = plan_trajectory(*kin_, scene_, theta, spec_->planner, starts);
   Plan out{nullptr, Vector(p.features), PlanStatus::kLocallyOptimal, {}};
   switch (p.summary.status) {
     case PlannerSummary::Status::kConverged:

@@ -34,7 +34,8 @@ FeatureVec point_features(const Scene& scene, const FeatureParams& params, const
   phi[1] = rbf(ee, nearest, params.sigma_torso, g);
   distance_to_segment(ee, scene.vase.a, scene.vase.b, &nearest);
   phi[2] = rbf(ee, nearest, params.sigma_vase, g);
-  phi[3] = distance(ee, scene.table, &nearest);
+  distance(ee, scene.table, &nearest);
+  phi[3] = 1.0 - rbf(ee, nearest, params.sigma_table, g);
   return phi;
 }
 
@@ -57,11 +58,11 @@ void waypoint_features(const JacoKinematics& kin, const Scene& scene, const Feat
   phi[2] = rbf(ee, nearest, params.sigma_vase, g);
   gradients.col(2) = g;
 
-  // Table: distance to the box; its gradient is the unit vector from the nearest point
-  // (zero on or inside the box, where the distance is 0).
-  const double d = distance(ee, scene.table, &nearest);
-  phi[3] = d;
-  gradients.col(3) = d > 0.0 ? Vec3((ee - nearest) / d) : Vec3::Zero();
+  // Table: one minus the RBF of the distance to the box (its nearest point is ee itself on or
+  // inside the box, where value and gradient are 0); smooth, since d² is.
+  distance(ee, scene.table, &nearest);
+  phi[3] = 1.0 - rbf(ee, nearest, params.sigma_table, g);
+  gradients.col(3) = -g;
 
   // Chain rule: dφ/dq = (dφ/d ee)ᵀ · d ee/dq.
   if (jacobian) {

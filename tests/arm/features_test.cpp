@@ -95,12 +95,13 @@ TEST(FeatureValues, AtHandPlacedObjects) {
   EXPECT_NEAR(phi[0], std::exp(-0.09 / (2 * p.sigma_head * p.sigma_head)), 1e-12);
   EXPECT_NEAR(phi[1], std::exp(-0.04 / (2 * p.sigma_torso * p.sigma_torso)), 1e-12);
   EXPECT_NEAR(phi[2], std::exp(-0.01 / (2 * p.sigma_vase * p.sigma_vase)), 1e-12);
-  EXPECT_NEAR(phi[3], 0.25, 1e-12);
+  EXPECT_NEAR(phi[3], 1.0 - std::exp(-0.0625 / (2 * p.sigma_table * p.sigma_table)), 1e-12);
   // Beyond the end of the vase's axis, the distance is to its top point.
   s.vase = Capsule{ee + Vec3(0, 0, -0.5), ee + Vec3(0, 0, -0.2), 0.05};
   waypoint_features(kin, s, p, data, phi, nullptr);
   EXPECT_NEAR(phi[2], std::exp(-0.04 / (2 * p.sigma_vase * p.sigma_vase)), 1e-12);
-  // On the torso's axis the RBF is 1; inside the table the distance is 0, with a zero gradient.
+  // On the torso's axis the RBF is 1; inside the table the distance and the feature are 0, with a
+  // zero gradient.
   s.torso = Capsule{ee - Vec3(0, 0, 0.3), ee + Vec3(0, 0, 0.3), 0.15};
   s.table = AlignedBox{ee, Vec3(0.5, 0.5, 0.5)};
   FeatureJacobian jac;
@@ -127,6 +128,7 @@ TEST(FeatureJacobian, MatchesCentralFiniteDifferences) {
     waypoint_features(kin, s, p, data, phi_only, nullptr);
     EXPECT_EQ(phi, phi_only);  // the Jacobian does not change the values
     if (phi[3] == 0.0) ++inside_table;
+    EXPECT_TRUE(phi[3] >= 0.0 && phi[3] < 1.0);
     for (int j = 0; j < kDof; ++j) {
       Config up = q, down = q;
       up[j] += kStep;
@@ -157,7 +159,7 @@ TEST(FeatureJacobian, OnRandomScenesAlongAStraightLine) {
       FeatureJacobian jac;
       waypoint_features(kin, s, p, data, phi, &jac);
       EXPECT_TRUE((phi.head<3>().array() > 0.0).all() && (phi.head<3>().array() <= 1.0).all());
-      EXPECT_GE(phi[3], 0.0);
+      EXPECT_TRUE(phi[3] >= 0.0 && phi[3] < 1.0);
       for (int j = 0; j < kDof; ++j) {
         Config up = q, down = q;
         up[j] += kStep;

@@ -1,7 +1,8 @@
 // The paper's four arm features, per waypoint (a trajectory's φ sums them over waypoints):
 //   head, torso, vase: RBF proximity of the end effector, exp(−d²/2σ²), d the distance from
 //                      the end effector to the head's centre / the torso's axis / the vase's axis;
-//   table:             the end effector's distance to the table box (0 on or in it).
+//   table:             how far the end effector is from the table box, 1 − exp(−d²/2σ²) of
+//                      its distance d to the box (0 on or in it, rising to 1 away from it).
 #pragma once
 
 #include "ird/arm/scene.hpp"
@@ -13,9 +14,12 @@ using FeatureVec = Eigen::Matrix<double, kNumFeatures, 1>;
 using FeatureJacobian = Eigen::Matrix<double, kNumFeatures, kDof>;
 
 struct FeatureParams {
-  double sigma_head = 0.3;   ///< m: the head is felt from about an arm's reach away
+  // Widths chosen so that each feature's range over a scene's plans under θ in [−1, 1]⁴ is
+  // comparable (docs/arm.md, "Features": medians 11–21 summed over 25 waypoints).
+  double sigma_head = 0.5;   ///< m: the head is felt from an arm's reach away (wider berth than the torso)
   double sigma_torso = 0.3;  ///< m
   double sigma_vase = 0.15;  ///< m: the vase matters only when the hand passes close
+  double sigma_table = 0.3;  ///< m: the table feature is half its maximum 0.35 m above the table
 };
 
 /// Feature names in order: "head", "torso", "vase", "table".

@@ -181,15 +181,20 @@ struct PlannerOptions {
     a->Visit(field("sigma_head", features.sigma_head)
                  .above(0)
                  .doc("m: length scale of the head feature")
-                 .why("the head is felt from about an arm's reach away"));
+                 .why("felt from an arm's reach away; with 0.3 its range over a scene's plans was a tenth of the "
+                      "others' (arm.md, Features)"));
     a->Visit(field("sigma_torso", features.sigma_torso)
                  .above(0)
                  .doc("m: length scale of the torso feature")
-                 .why("as the head"));
+                 .why("felt within about a forearm's length; the head, more sensitive, from farther (not tuned)"));
     a->Visit(field("sigma_vase", features.sigma_vase)
                  .above(0)
                  .doc("m: length scale of the vase feature")
                  .why("the vase matters only when the hand passes close"));
+    a->Visit(field("sigma_table", features.sigma_table)
+                 .above(0)
+                 .doc("m: length scale of the table feature, 1 − exp(−d²/2σ²) of the distance d to the table")
+                 .why("bounded like the RBFs, its range over plans comparable to theirs (arm.md, Features)"));
   }
 
   /// False (with a message naming the field) on invalid settings.
