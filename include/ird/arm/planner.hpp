@@ -167,7 +167,7 @@ struct PlannerOptions {
     a->Visit(field("via_starts", via_starts)
                  .range(0, 10)
                  .doc("SCO: extra starts through the best end-effector points by the per-waypoint reward, solved by IK")
-                 .why("off: 2 of them reach the best of 20 starts in 22 of 50 survey problems instead of 13, at 2.5x "
+                 .why("off: 2 of them reach the best of 20 starts in 24 of 50 survey problems instead of 12, at 2.6x "
                       "the time per plan (arm.md, Starts)"));
     a->Visit(field("start_threads", start_threads)
                  .range(1, 64)
