@@ -167,6 +167,35 @@ TEST_F(Study, FeaturesStudyShowsExactlyFFeaturesInEveryEnvironment) {
   EXPECT_NE(csv.substr(0, csv.find('\r')).find(",features_per_environment"), std::string::npos);
 }
 
+TEST_F(Study, TestEnvironmentsComeFromTheMainSetsDomainWhateverTheCellsTrainOn) {
+  // Issue 11: one test distribution for every cell, not the training spec's. A features study
+  // (cells train on generated sets of 2 and 5 features per environment) and a main study with
+  // the same seed score on the same test environments: the shared reference's plans under θ*
+  // match test environments drawn here from the main set's domain with the study's seed.
+  StudyConfig features = read_study_config(config(
+      {{"kind", "features"}, {"features_per_environment", {2, 5}}, {"models", {"boltzmann"}}, {"designers", 2}}));
+  StudyConfig main = read_study_config(config({{"models", {"boltzmann"}}, {"designers", 2}}));
+  run_study(features, (dir_ / "features").string(), kQuiet);
+  run_study(main, (dir_ / "main").string(), kQuiet);
+  const json a = read_json_file((dir_ / "features" / "study.json").string()).at("reference").at("tests");
+  const json b = read_json_file((dir_ / "main" / "study.json").string()).at("reference").at("tests");
+  EXPECT_EQ(a, b);
+  Rng rng(derive_seed(main.seed, "tests"));
+  const Domain& domain = *main.training.domain;
+  ASSERT_EQ(a.size(), static_cast<std::size_t>(main.test_count));
+  int compared = 0;
+  for (int t = 0; t < main.test_count; ++t) {
+    const auto env = domain.random_environment(rng, "test-" + std::to_string(t + 1));
+    const Plan p = env->plan(main.truth);
+    ASSERT_TRUE(p.feasible());
+    EXPECT_EQ(a[t].at("environment"), env->name());
+    EXPECT_DOUBLE_EQ(a[t].at("planned").get<double>(),
+                     reward(main.truth, p.features) + env->fixed_reward(*p.trajectory));
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
+}
+
 TEST_F(Study, FactorialCellsSitOnTheirSideOfTheMedians) {
   StudyConfig c = read_study_config(config({{"kind", "factorial"},
                                             {"factorial", {{"samples", 12}}},
