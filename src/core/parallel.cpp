@@ -109,7 +109,15 @@ void parallel_for(int n, const Execution& execution, const std::function<void(in
     loop->work();
     for (auto& t : own) t.join();
   }
-  if (loop->error) std::rethrow_exception(loop->error);
+  // Take the error out of the loop: a pool worker may drop the last reference to the loop after
+  // this returns, and must not be the one to free the exception the caller is handling (its
+  // reference count lives in uninstrumented libstdc++, so ThreadSanitizer sees a race there).
+  std::exception_ptr error;
+  {
+    std::lock_guard<std::mutex> lock(loop->mutex);
+    std::swap(error, loop->error);
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace ird
