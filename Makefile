@@ -39,7 +39,11 @@ test: FUZZ_SECONDS = 10
 test: test-full sanitize tsan
 	scripts/compare_builds.sh $(BUILD)/apps/ird $(SANITIZE)/apps/ird
 
+# The benchmarks are compiled here too (not run: that is `make bench`), so that they cannot rot
+# unseen (studio_load_bench once did not compile for several sessions); `make run` skips them.
 test-full: build
+	cmake -S . -B $(BUILD) -DIRD_BUILD_BENCHMARKS=ON
+	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # What a C++-only contributor builds: without Ipopt, without MPI, without the web front end (no

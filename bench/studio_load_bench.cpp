@@ -9,11 +9,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <thread>
 
 #include "ird/studio/server.hpp"
 #include "ird/studio/study.hpp"
 #include "studio_load.hpp"
+
+// After Eigen (through the ird headers): httplib includes glibc's <resolv.h>, whose macro `_res`
+// is a parameter name in Eigen's product kernels.
+#include <httplib.h>
 
 namespace ird::studio {
 namespace {
@@ -41,12 +46,12 @@ void BM_StudioLoad(benchmark::State& state, const std::string& project_id, int p
     o.build_tables_at_start = false;
     // Server-side durations of participant Runs, from the request log.
     auto server_runs = std::make_shared<std::pair<std::mutex, std::vector<double>>>();
-    o.request_log = [server_runs](const std::string& method, const std::string& path, int status, double seconds) {
+    o.request_log = [server_runs](const std::string& method, const std::string& path, int status, double took) {
       if (method != "POST" || status != 200 || path.rfind("/api/study/", 0) != 0 || path.size() < 4 ||
           path.compare(path.size() - 4, 4, "/run") != 0)
         return;
       std::lock_guard<std::mutex> lock(server_runs->first);
-      server_runs->second.push_back(seconds);
+      server_runs->second.push_back(took);
     };
     auto studio = std::make_unique<Studio>(o);
     const Project& p = studio->project(project_id);
