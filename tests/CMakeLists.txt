@@ -29,7 +29,7 @@ ird_add_test(test_core core/parallel_test.cpp tables/proxy_table_test.cpp tables
 ird_add_test(test_io io/json_reader_test.cpp io/formats_test.cpp io/settings_test.cpp io/domain_kinds_test.cpp)
 ird_add_test(test_arm arm/kinematics_test.cpp arm/scene_test.cpp arm/scene_io_test.cpp arm/features_test.cpp arm/planner_test.cpp
              arm/block_qp_test.cpp arm/collision_test.cpp arm/planner_starts_test.cpp
-             arm/feature_scales_test.cpp)
+             arm/feature_scales_test.cpp arm/shared_plans_test.cpp)
 ird_add_test(test_cli cli/cli_test.cpp cli/cli_bad_input_test.cpp cli/cli_outputs_test.cpp cli/study_cli_test.cpp cli/data_dir_test.cpp cli/fault_injection_test.cpp)
 add_dependencies(test_cli ird_cli)
 

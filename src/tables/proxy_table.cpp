@@ -1,7 +1,9 @@
 #include "ird/tables/proxy_table.hpp"
 #include "ird/tables/table_chunks.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <unordered_map>
@@ -82,8 +84,8 @@ struct TableBuilder {
 
 }  // namespace
 
-std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
-                                     const Execution& execution) {
+std::vector<ProxyTable> plan_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
+                                    const Execution& execution) {
   const int n_env = static_cast<int>(envs.size()), m = proxies.size();
   const Eigen::Index k = proxies.weights.cols();
   std::vector<TableBuilder> builders(n_env);
@@ -128,6 +130,97 @@ std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamp
   std::vector<ProxyTable> tables;
   tables.reserve(n_env);
   for (auto& b : builders) tables.push_back(b.finish(k));
+  return tables;
+}
+
+namespace {
+
+// A local planner's plan for θ_p can be beaten, under θ_p's own objective, by a trajectory the
+// table already holds for another proxy (another basin of the same environment). Gains below
+// this are within what the optimiser's stopping rule leaves (its tolerance is 1e-4 of merit),
+// far below the regret differences studied (0.02 and more).
+constexpr double kShareGain = 1e-3;
+constexpr int kShareRounds = 3;  // each round can only raise objectives; 3 bound the cost
+
+// One round of share_plans on one table: re-plans (warm, from the best other trajectory) the
+// proxies that table beats by kShareGain, skipping a (proxy, trajectory) pair already tried.
+// Returns how many proxies were re-planned.
+int share_round(const Environment& env, const ProxySamples& proxies, ProxyTable& t,
+                std::vector<std::vector<std::string>>& tried, const Execution& execution) {
+  const int m = proxies.size();
+  std::vector<int> warm_from(m, -1);  // per proxy: the trajectory to start from, or -1
+  parallel_for(m, execution.quiet(), [&](int p) {
+    const Vector theta = proxies.weights.row(p).transpose();
+    const Vector score = t.features * theta;
+    const int own = t.assignment[p];
+    const double own_objective = t.status[own] == PlanStatus::kInfeasible ? -std::numeric_limits<double>::infinity()
+                                                                          : score[own] + t.fixed_reward[own];
+    int best = -1;
+    double best_objective = own_objective + kShareGain;
+    for (int i = 0; i < t.num_distinct(); ++i) {
+      if (t.status[i] == PlanStatus::kInfeasible || score[i] + t.fixed_reward[i] <= best_objective) continue;
+      best = i;
+      best_objective = score[i] + t.fixed_reward[i];
+    }
+    if (best >= 0 && std::find(tried[p].begin(), tried[p].end(), t.trajectories[best]->key()) == tried[p].end())
+      warm_from[p] = best;
+  });
+  std::vector<int> todo;
+  for (int p = 0; p < m; ++p)
+    if (warm_from[p] >= 0) todo.push_back(p);
+  if (todo.empty()) return 0;
+  std::vector<std::optional<Plan>> replanned(m);
+  Progress progress("sharing plans in " + env.name(), static_cast<long>(todo.size()), execution.progress);
+  parallel_for(static_cast<int>(todo.size()), env.concurrent_planning() ? execution : execution.serial(), [&](int i) {
+    const int p = todo[i];
+    replanned[p] = env.plan_warm(proxies.weights.row(p).transpose(), {t.trajectories[warm_from[p]].get()});
+    progress.advance();
+  });
+  progress.finish();
+  // The table again, in proxy order, with the new plans: the same first-seen order and
+  // multiplicities as if every proxy had planned this way at once.
+  RunTable run;
+  for (int p = 0; p < m; ++p) {
+    if (replanned[p]) {
+      tried[p].push_back(t.trajectories[warm_from[p]]->key());
+      run.add(std::move(*replanned[p]), env);
+    } else {
+      const int a = t.assignment[p];
+      run.add(Plan{t.trajectories[a], t.features.row(a).transpose(), t.status[a], {}}, env);
+    }
+  }
+  TableBuilder builder;
+  builder.table.environment = t.environment;
+  builder.table.fingerprint = t.fingerprint;
+  builder.append(run);
+  t = builder.finish(t.features.cols());
+  return static_cast<int>(todo.size());
+}
+
+}  // namespace
+
+int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<ProxyTable>& tables,
+                const Execution& execution) {
+  IRD_CHECK(tables.size() == envs.size(), "share_plans: one table per environment");
+  int replanned = 0;
+  for (std::size_t e = 0; e < envs.size(); ++e) {
+    ProxyTable& t = tables[e];
+    // Global optima (the grid's Dijkstra) cannot be beaten: nothing to share.
+    if (std::all_of(t.status.begin(), t.status.end(), [](PlanStatus s) { return s == PlanStatus::kOptimal; })) continue;
+    std::vector<std::vector<std::string>> tried(proxies.size());
+    for (int round = 0; round < kShareRounds; ++round) {
+      const int n = share_round(*envs[e], proxies, t, tried, execution);
+      replanned += n;
+      if (n == 0) break;
+    }
+  }
+  return replanned;
+}
+
+std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
+                                     const Execution& execution) {
+  std::vector<ProxyTable> tables = plan_tables(envs, proxies, execution);
+  share_plans(envs, proxies, tables, execution);
   return tables;
 }
 

@@ -19,6 +19,10 @@ void fnv(std::uint64_t& h, const void* data, std::size_t n) {
 
 std::string table_cache_key(const Domain& domain, const EnvironmentSet& envs, const ProxySamples& proxies) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
+  // How tables are built, part of the key: bump it when build_tables or a planner changes what
+  // it returns for the same inputs, so a cache never serves the old tables as the new.
+  const std::string build = "tables 2: shared plans";
+  fnv(h, build.data(), build.size());
   const std::string spec = domain.to_json().dump();
   fnv(h, spec.data(), spec.size());
   for (const auto& e : envs) {

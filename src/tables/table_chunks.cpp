@@ -71,7 +71,7 @@ std::vector<ProxyTable> build_tables_in_chunks(const EnvironmentSet& envs, const
     if (!path.empty()) tables = finished_chunk(path, domain, envs, part);
     const bool planned = !tables;
     reused += !planned;
-    if (planned) tables = build_tables(envs, part, execution);
+    if (planned) tables = plan_tables(envs, part, execution);              // shared below, once joined
     if (!path.empty() && planned) write_tables_file(path, part, *tables);  // atomic: whole chunks only
     if (ranks.root()) {
       parts[c] = std::move(*tables);
@@ -102,7 +102,10 @@ std::vector<ProxyTable> build_tables_in_chunks(const EnvironmentSet& envs, const
     }
   }
   for (int c = 0; c < n_chunks; ++c) IRD_CHECK(have[c], "proxy tables: a chunk was never gathered");
-  return join_tables(std::move(parts));
+  std::vector<ProxyTable> tables = join_tables(std::move(parts));
+  // As build_tables does, over the whole tables (a chunk's own sharing would depend on the chunking).
+  share_plans(envs, proxies, tables, execution);
+  return tables;
 }
 
 }  // namespace ird

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <random>
 #include <unordered_map>
 
 #include <unistd.h>
@@ -375,6 +376,115 @@ class TwoRanksInTurn final : public Ranks {
   int rank_;
   std::string* sent_;
 };
+
+// A stand-in local planner: S routes with seeded random features and fixed rewards; plan(θ)
+// returns the best route of θ's basin only (the routes s ≡ b mod B, b from θ₀'s bucket), and
+// plan_warm the best of that and its warm routes, as Environment::plan_warm promises.
+class BasinEnvironment final : public Environment {
+ public:
+  BasinEnvironment(int routes, int basins, int k, const Box& box, std::uint64_t seed)
+      : basins_(basins), box_(box), features_(routes, k), fixed_(routes) {
+    Rng rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int s = 0; s < routes; ++s) {
+      for (int j = 0; j < k; ++j) features_(s, j) = u(rng);
+      fixed_[s] = 0.5 * u(rng);
+    }
+  }
+  const std::string& name() const override { return name_; }
+  double objective(const Vector& theta, int s) const { return features_.row(s).dot(theta) + fixed_[s]; }
+  int own_route(const Vector& theta) const {
+    const double x = (theta[0] - box_.lower[0]) / (box_.upper[0] - box_.lower[0]);
+    const int b = std::min(basins_ - 1, static_cast<int>(x * basins_));
+    int best = b;
+    for (int s = b; s < features_.rows(); s += basins_)
+      if (objective(theta, s) > objective(theta, best)) best = s;
+    return best;
+  }
+  Plan route_plan(int s) const {
+    auto t = std::make_shared<CountedTrajectory>("route-" + std::to_string(s));
+    return {t, features_.row(s).transpose(), PlanStatus::kLocallyOptimal, {}};
+  }
+  Plan plan(const Vector& theta, PlannerWorkspace* = nullptr) const override { return route_plan(own_route(theta)); }
+  Plan plan_warm(const Vector& theta, const std::vector<const Trajectory*>& warm,
+                 PlannerWorkspace* = nullptr) const override {
+    ++warm_calls;
+    int best = own_route(theta);
+    for (const Trajectory* t : warm)
+      if (const int s = route(*t); objective(theta, s) > objective(theta, best)) best = s;
+    return route_plan(best);
+  }
+  static int route(const Trajectory& t) { return std::stoi(t.key().substr(6)); }
+  Vector features(const Trajectory& t) const override { return features_.row(route(t)).transpose(); }
+  double fixed_reward(const Trajectory& t) const override { return fixed_[route(t)]; }
+  double distance(const Trajectory& a, const Trajectory& b) const override { return a.key() == b.key() ? 0 : 1; }
+  std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string&) const override {
+    return std::make_shared<CountedTrajectory>(j.at("key").get<std::string>());
+  }
+  json to_json() const override { return {{"name", name_}, {"routes", features_.rows()}}; }
+  mutable std::atomic<int> warm_calls{0};
+
+ private:
+  std::string name_ = "basins";
+  int basins_;
+  Box box_;
+  FeatureMatrix features_;
+  std::vector<double> fixed_;
+};
+
+TEST(SharedPlans, EachProxyEndsWithTheBestTrajectoryOfItsTableByItsOwnObjective) {
+  const Box box{Vector::Constant(4, -1), Vector::Constant(4, 1)};
+  EnvironmentSet envs;
+  envs.push_back(std::make_unique<BasinEnvironment>(60, 6, 4, box, 11));
+  const auto& env = dynamic_cast<const BasinEnvironment&>(*envs[0]);
+  const ProxySamples proxies = sample_proxies(box, 500, 12);
+  const std::vector<ProxyTable> own = plan_tables(envs, proxies, {2, false});
+  EXPECT_EQ(env.warm_calls, 0);
+  // The exact answer, computed independently: the best route among those the proxies' own
+  // plans found, by each proxy's objective, when it beats the proxy's own by more than 10⁻³.
+  std::vector<int> expected(proxies.size());
+  int improved = 0;
+  for (int p = 0; p < proxies.size(); ++p) {
+    const Vector theta = proxies.weights.row(p).transpose();
+    const int mine = BasinEnvironment::route(*own[0].trajectories[own[0].assignment[p]]);
+    int best = mine;
+    for (const auto& t : own[0].trajectories)
+      if (const int s = BasinEnvironment::route(*t); env.objective(theta, s) > env.objective(theta, best)) best = s;
+    expected[p] = env.objective(theta, best) > env.objective(theta, mine) + 1e-3 ? best : mine;
+    improved += expected[p] != mine;
+  }
+  ASSERT_GT(improved, 50);  // the stand-in must give sharing something to do
+  for (int threads : {1, 2}) {
+    env.warm_calls = 0;
+    const std::vector<ProxyTable> shared = build_tables(envs, proxies, {threads, false});
+    EXPECT_EQ(env.warm_calls, improved) << "one re-plan per improved proxy; a second round finds nothing";
+    for (int p = 0; p < proxies.size(); ++p)
+      ASSERT_EQ(BasinEnvironment::route(*shared[0].trajectories[shared[0].assignment[p]]), expected[p]) << p;
+    // The rebuilt table is a table: counts, statuses and features agree with its assignment.
+    std::vector<int> recount(shared[0].num_distinct(), 0);
+    for (int a : shared[0].assignment) ++recount[a];
+    EXPECT_EQ(recount, shared[0].counts);
+    EXPECT_EQ(shared[0].plan_counts.locally_optimal, proxies.size());
+    for (int i = 0; i < shared[0].num_distinct(); ++i)
+      EXPECT_EQ(Vector(shared[0].features.row(i).transpose()), env.features(*shared[0].trajectories[i]));
+  }
+  // A chunked build shares once the chunks are joined: the same tables for any chunk size.
+  const json whole = tables_json(proxies, build_tables(envs, proxies, {2, false}));
+  for (int chunk : {500, 64, 7})
+    EXPECT_EQ(tables_json(proxies, build_tables_in_chunks(envs, *bundled().domain, proxies, {2, false},
+                                                          single_process(), {"", chunk})),
+              whole)
+        << "chunks of " << chunk;
+}
+
+TEST(SharedPlans, GlobalOptimaAreLeftAsPlanned) {
+  World w = bundled();
+  const ProxySamples proxies = sample_proxies(w.domain->proxy_space(), 2000, 13);
+  EXPECT_EQ(tables_json(proxies, build_tables(w.environments, proxies, {2, false})),
+            tables_json(proxies, plan_tables(w.environments, proxies, {2, false})));
+  std::vector<ProxyTable> tables = plan_tables(w.environments, proxies, {2, false});
+  EXPECT_EQ(share_plans(w.environments, proxies, tables, {2, false}), 0);
+}
 
 TEST(TableChunks, JoinedChunksAreTheTablesOfOnePassForAnyChunkSizeAndRanks) {
   World w = bundled();

@@ -50,9 +50,23 @@ struct ProxyTable {
 /// it goes: besides the assignments, only distinct trajectories are kept, so memory grows with
 /// the distinct trajectories, not with environments × M. Plans that did not converge or are
 /// infeasible are kept with their status (ProxyTable::status, plan_counts). Throws InputError
-/// for a plan without any trajectory (a walled-off grid goal).
+/// for a plan without any trajectory (a walled-off grid goal). Then share_plans.
 std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
                                      const Execution& execution = {});
+
+/// build_tables without its share_plans: each proxy's own plan. A chunked build plans its
+/// chunks with this and shares once they are joined, so that it equals build_tables.
+std::vector<ProxyTable> plan_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
+                                    const Execution& execution = {});
+
+/// A table's proxies share their plans (docs/algorithms.md, "Shared plans"): a proxy whose plan
+/// another trajectory of its table beats by more than 10⁻³ under the proxy's own objective
+/// (θ·φ + fixed reward; infeasible trajectories excluded) is re-planned warm from the best
+/// such trajectory (Environment::plan_warm, never worse than its own plan), in up to 3 rounds.
+/// Tables of global optima only (every status kOptimal: the grid) are left as they are.
+/// Deterministic and independent of the thread count. Returns the number of re-plans.
+int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<ProxyTable>& tables,
+                const Execution& execution = {});
 
 /// One line per table with plans that did not converge or are infeasible ("env-3: 12 of 10000
 /// plans: 12 infeasible (left out of the normaliser)\n"); empty when every plan converged.
