@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <utility>
 
 namespace ird {
 
@@ -21,9 +22,18 @@ void Progress::advance(long n) {
   if (ns - last > 100'000'000 && last_draw_ns_.compare_exchange_strong(last, ns)) draw(done);
 }
 
+void Progress::set(long done, std::string note) {
+  if (!active_) return;
+  done_ = done;
+  note_ = std::move(note);
+  advance(0);
+}
+
 void Progress::draw(long done) {
   double pct = total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 0;
-  std::fprintf(stderr, "\r%s: %ld/%ld (%.0f%%)", label_.c_str(), done, total_, pct);
+  // \033[K: a shorter line must not leave the end of a longer one.
+  std::fprintf(stderr, "\r%s: %ld/%ld (%.0f%%)%s%s\033[K", label_.c_str(), done, total_, pct, note_.empty() ? "" : " ",
+               note_.c_str());
   std::fflush(stderr);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "ird/core/progress.hpp"
 #include "ird/evaluation/evaluation.hpp"
 
 namespace ird {
@@ -53,7 +54,15 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
   Rng rng(derive_seed(o.seed, "environments"));
   TrainingSetSummary summary;
   EnvironmentSet envs;
+  long drawn = 0;  // environments planned, over every attempt
   for (summary.attempts = 1; summary.attempts <= o.max_attempts; ++summary.attempts) {
+    // Rejection can take many minutes on the arm (every draw plans all proxies).
+    Progress progress("training set, attempt " + std::to_string(summary.attempts) + " of " +
+                          std::to_string(o.max_attempts) + ": environments accepted",
+                      o.count, execution.progress);
+    auto show = [&] {
+      progress.set(static_cast<long>(envs.size()), "(" + std::to_string(drawn) + " environments planned)");
+    };
     // Draw environments one at a time, rejecting single ones early (cheap) ...
     envs.clear();
     std::set<std::vector<bool>> shown;
@@ -102,6 +111,8 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
       EnvironmentSet one;
       one.push_back(std::move(env));
       auto table = build_tables(one, proxies, execution.quiet());
+      ++drawn;
+      show();
       const FeasibleSets one_fs = feasible_sets(one, table, truth, domain.feasible_epsilon());
       const double f = one_fs.fraction[0];
       if (f < o.min_feasible || f > o.max_feasible) continue;
@@ -114,9 +125,11 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
       }
       shown.insert(present);
       envs.push_back(std::move(one[0]));
+      show();
     }
     if (static_cast<int>(envs.size()) < o.count) continue;
     // ... then the set as a whole, on its intersection.
+    progress.finish();  // the whole set's build shows its own line
     auto tables = build_tables(envs, proxies, execution);
     FeasibleSets fs = feasible_sets(envs, tables, truth, domain.feasible_epsilon());
     summary.feasible = fs.fraction;

@@ -117,4 +117,20 @@ TEST_F(Cli, DuplicateKeysAreRejected) {
   expect_input_error("plan -w world.json --weights wd.json", {"wd.json: weights.road", "duplicate key"});
 }
 
+TEST_F(Cli, TrainingSetProgressOnATerminalOnly) {
+  // Rejection sampling can plan for minutes (the arm): under a pseudo-terminal (util-linux
+  // `script`) stderr is a terminal and the accepted environments are shown; into a file not.
+  const std::string args = "generate --training --truth weights.json -n 2 --proxies 200 --threads 1";
+  const std::string cmd = "cd '" + dir_.string() + "' && timeout -k 10 300 script -qec \"'" + std::string(IRD_CLI) +
+                          "' " + args + " -o a.json\" /dev/null > terminal.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string shown = slurp(dir_ / "terminal.txt");
+  EXPECT_NE(shown.find("training set, attempt 1 of 200: environments accepted: "), std::string::npos) << shown;
+  EXPECT_NE(shown.find(" environments planned)"), std::string::npos) << shown;
+  Result to_file = run(args + " -o b.json");
+  ASSERT_EQ(to_file.code, 0) << to_file.err;
+  EXPECT_EQ(to_file.err.find("training set, attempt"), std::string::npos) << to_file.err;
+  EXPECT_EQ(slurp(dir_ / "a.json"), slurp(dir_ / "b.json"));  // the progress changes nothing
+}
+
 }  // namespace

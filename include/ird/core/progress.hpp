@@ -15,11 +15,14 @@ class Progress {
   ~Progress();
   /// Records that `n` more items are done.
   void advance(long n = 1);
+  /// Sets the count done and a note shown after it ("3/5 (60%) attempt 2, 41 drawn"), for
+  /// work whose total is not the whole story (rejection sampling). One thread only.
+  void set(long done, std::string note);
   /// Clears the line.
   void finish();
 
  private:
-  std::string label_;
+  std::string label_, note_;
   long total_;
   bool active_;
   std::atomic<long> done_{0};
