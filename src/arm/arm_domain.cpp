@@ -173,6 +173,20 @@ json ArmDomain::to_json() const {
   return j;
 }
 
+json ArmDomain::problem_json() const {
+  json j = to_json();
+  // How the optimiser searches, not what it optimises or which plans are valid: feasibility is
+  // the final dense check at kDenseSubsteps (collision_substeps only guides the search).
+  // A planner field not listed here counts as part of the problem (a reference is refused).
+  for (const char* search : {"method",         "qp_solver",      "collision_substeps",     "initial_penalty",
+                             "penalty_growth", "check_distance", "max_penalty_iterations", "max_convexify_iterations",
+                             "initial_trust",  "min_trust",      "improve_ratio",          "solver_tolerance",
+                             "tolerance",      "restarts",       "exploration_starts",     "infeasible_restarts",
+                             "via_starts",     "start_threads",  "restart_noise",          "seed"})
+    j["planner"].erase(search);
+  return j;
+}
+
 ArmSpec ArmDomain::parse_spec(const json& j, const std::string& where) {
   ArmSpec s;
   ObjectReader r(j, where);

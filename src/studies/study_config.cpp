@@ -107,6 +107,17 @@ std::shared_ptr<const Domain> reference_domain(const json& patch, const std::str
   same(d->proxy_space().lower == domain.proxy_space().lower && d->proxy_space().upper == domain.proxy_space().upper,
        "proxy space");
   same(d->feasible_epsilon() == domain.feasible_epsilon(), "feasible_epsilon");
+  // The rest of what defines the problem (the arm's margin, smoothness weight, waypoints,
+  // feature scales): a reference for another problem would score plans it cannot compare.
+  const json problem = d->problem_json(), training = domain.problem_json();
+  if (problem != training) {
+    const json diff = json::diff(training, problem);
+    std::string path = diff.empty() ? std::string() : diff[0].value("path", "");  // "/planner/margin"
+    std::replace(path.begin(), path.end(), '/', '.');
+    throw InputError(where + path +
+                     ": changes a setting of the planning problem; only settings of how plans are searched for (e.g. "
+                     "planner.restarts) may differ");
+  }
   return d;
 }
 

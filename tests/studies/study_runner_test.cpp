@@ -344,6 +344,31 @@ TEST_F(Study, BadSettingsAreNamed) {
   EXPECT_NE(error_of({{"reference_domain", {{"weight_min", -2}}}}).find("reference_domain: changes the proxy space"),
             std::string::npos)
       << error_of({{"reference_domain", {{"weight_min", -2}}}});
+  // On the arm, what defines the problem (margin, smoothness, waypoints, feature scales) must
+  // not differ either, only how plans are searched for.
+  const json arm = {{"training", std::string(IRD_DATA_DIR) + "/examples/arm/train3.json"},
+                    {"truth", {{"head", -0.8}, {"torso", -0.4}, {"vase", -0.6}, {"table", -0.2}}}};
+  auto arm_reference = [&](const json& planner) {
+    json extra = arm;
+    extra["reference_domain"] = {{"planner", planner}};
+    try {
+      (void)read_study_config(config(extra));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  int refused = 0;
+  for (const char* problem : {"margin", "smoothness_weight", "waypoints", "sigma_table", "constraint_tolerance"}) {
+    const std::string e = arm_reference({{problem, problem == std::string("waypoints") ? json(30) : json(0.07)}});
+    EXPECT_NE(
+        e.find("reference_domain.planner." + std::string(problem) + ": changes a setting of the planning problem"),
+        std::string::npos)
+        << problem << ": " << e;
+    refused += !e.empty();
+  }
+  EXPECT_EQ(refused, 5);
+  EXPECT_EQ(arm_reference({{"restarts", 9}, {"via_starts", 2}, {"seed", 4}, {"max_convexify_iterations", 200}}), "");
   // What each cell sets is refused, not silently overridden.
   EXPECT_NE(error_of({{"generator", {{"count", 4}}}}).find("generator.count: set per cell"), std::string::npos);
   EXPECT_NE(error_of({{"kind", "features"}, {"generator", {{"features_present", 3}}}})

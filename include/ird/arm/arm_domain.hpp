@@ -92,6 +92,7 @@ class ArmDomain final : public Domain {
   std::unique_ptr<Environment> random_environment(Rng& rng, const std::string& name) const override;
   std::unique_ptr<Environment> parse_environment(const json& j, const std::string& where) const override;
   json to_json() const override;
+  json problem_json() const override;
   /// Reads {"kind": "arm", "weight_min", "weight_max", "feasible_epsilon", "planner": {...}}.
   static ArmSpec parse_spec(const json& j, const std::string& where);
   const JacoKinematics& kinematics() const { return *kin_; }

@@ -136,6 +136,11 @@ class Domain {
   virtual std::unique_ptr<Environment> parse_environment(const json& j, const std::string& where) const = 0;
   /// The domain's own settings as JSON (round-trips through make_domain).
   virtual json to_json() const = 0;
+  /// to_json without the settings that only say how plans are searched for (starts, iteration
+  /// limits, trust regions): what defines the problem (features, constraints, objective, proxy
+  /// space, ε). A study's regret reference may plan with another domain only if this is equal.
+  /// Default: every setting (an exact planner has nothing to search harder with).
+  virtual json problem_json() const { return to_json(); }
 };
 
 using EnvironmentSet = std::vector<std::unique_ptr<Environment>>;
