@@ -107,12 +107,13 @@ void GridSpec::validate(const std::string& where) const {
 
 // ---------------------------------------------------------------------------------------------
 GridPath::GridPath(std::vector<Cell> cells) : cells_(std::move(cells)) {
-  key_.reserve(cells_.size() * 4);
+  key_.resize(cells_.size() * 4);  // written in place: every plan of a table builds one
+  char* k = key_.data();
   for (Cell c : cells_) {
-    key_.push_back(static_cast<char>(c.row & 0xff));
-    key_.push_back(static_cast<char>(c.row >> 8));
-    key_.push_back(static_cast<char>(c.col & 0xff));
-    key_.push_back(static_cast<char>(c.col >> 8));
+    *k++ = static_cast<char>(c.row & 0xff);
+    *k++ = static_cast<char>(c.row >> 8);
+    *k++ = static_cast<char>(c.col & 0xff);
+    *k++ = static_cast<char>(c.col >> 8);
   }
 }
 
@@ -205,12 +206,18 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
     dearest = std::max(dearest, ws.step_cost[2 * t + 1]);
   }
 
-  // The priority queue: Dial's buckets, popped in exactly the order of one min-heap on
-  // (cost, cell index), since a cost's bucket never decreases with the cost and ties share a
-  // bucket. A bucket is sorted when the queue reaches it (most hold one or two cells); a push
+  // The priority queue: Dial's buckets, popped in order of cost, since a cost's bucket never
+  // decreases with the cost. Cells of exactly equal cost leave in any order, which gives the
+  // same costs as one min-heap on (cost, cell index): settling one of them cannot improve
+  // another (a step costs more than 0), and their offers to a common neighbour are equal or
+  // differ by a whole step's difference (√2 − 1 times a step, far above the tie tolerance), so
+  // the cheaper offer wins in either order. Comparing costs only saves the mispredicted
+  // branches of ordering those ties by index (4 % of a plan; tested against the heap bit for
+  // bit). A bucket is sorted when the queue reaches it (most hold one or two cells); a push
   // goes to the end of a later bucket, or into its sorted place in the current one (only a
   // step cheaper than a bucket's width lands there). A bit per bucket says which are waiting,
   // so the next one is found without testing the empty ones (branches a CPU cannot predict).
+  auto before = [](const std::pair<double, int>& a, const std::pair<double, int>& b) { return a.first < b.first; };
   const double per_bucket = std::min(GridWorkspace::kBucketsPerStep / dearest, 1e300);
   constexpr int kSlotMask = GridWorkspace::kBuckets - 1;
   std::uint64_t waiting_buckets = 0;  // bit s: bucket s holds cells
@@ -222,7 +229,7 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
     b.push_back({c, cell});
     waiting_buckets |= std::uint64_t{1} << (at & kSlotMask);
     if (at == current && current_sorted)  // descending, so the least waits at the back
-      for (std::size_t i = b.size() - 1; i > 0 && b[i - 1] < b[i]; --i) std::swap(b[i - 1], b[i]);
+      for (std::size_t i = b.size() - 1; i > 0 && before(b[i - 1], b[i]); --i) std::swap(b[i - 1], b[i]);
   };
 
   // Dijkstra from the start until the goal is settled; only clear improvements relax a cell.
@@ -244,7 +251,7 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
       // Insertion sort, descending: a bucket holds a handful of cells, and std::sort's set-up
       // cost more than the sorting (measured: BENCHMARK BM_GridShortestPath).
       for (std::size_t i = 1; i < bucket.size(); ++i)
-        for (std::size_t j = i; j > 0 && bucket[j - 1] < bucket[j]; --j) std::swap(bucket[j - 1], bucket[j]);
+        for (std::size_t j = i; j > 0 && before(bucket[j - 1], bucket[j]); --j) std::swap(bucket[j - 1], bucket[j]);
       current_sorted = true;
     }
     const auto [d, u] = bucket.back();
@@ -308,7 +315,10 @@ Plan GridEnvironment::plan(const Vector& theta, PlannerWorkspace* workspace) con
   if (path.empty())
     return {nullptr, Vector::Zero(static_cast<Eigen::Index>(spec_->terrains.size())), PlanStatus::kInfeasible,
             "the goal is unreachable from the start (walls block every path)"};
-  Vector phi = path_features(path);
+  // path_features without its legality checks (the planner's steps are legal moves), in the
+  // same order, so the same sums to the last bit.
+  Vector phi = Vector::Zero(static_cast<Eigen::Index>(spec_->terrains.size()));
+  for (std::size_t i = 1; i < path.size(); ++i) phi[terrain(path[i])] += step_length(path[i - 1], path[i]);
   return {std::make_shared<GridPath>(path), std::move(phi), PlanStatus::kOptimal, {}};  // the one copy of the cells
 }
 

@@ -178,7 +178,9 @@ struct GridWorkspace final : PlannerWorkspace {
 /// Exact optimal planner: Dijkstra over the 8-connected grid with costs −θ·(step into cell).
 /// Ties between equal-cost paths are broken by a rule that depends on the costs only, never on
 /// rounding: costs within a relative 1e-12 (of max(1, |cost|)) count as equal, cells are
-/// settled in order of (cost, cell index), and the path is traced back from the goal, each
+/// settled in order of cost (the costs come out as with (cost, cell index), the textbook heap's
+/// order: cells of exactly equal cost cannot change each other's offers), and the path is
+/// traced back from the goal, each
 /// cell taking as predecessor the first neighbour, in the order N, NE, E, SE, S, SW, W, NW
 /// (seen from the cell), that reaches it at its cost. So θ and any positive multiple of θ give
 /// the same path.
