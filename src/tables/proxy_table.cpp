@@ -112,9 +112,11 @@ std::vector<ProxyTable> plan_tables(const EnvironmentSet& envs, const ProxySampl
     const int e = c / per_env, lo = (c % per_env) * chunk, hi = std::min(lo + chunk, m);
     const Environment& env = *envs[e];
     std::unique_ptr<PlannerWorkspace> workspace = env.make_workspace();  // reused by the chunk's plans
+    Vector theta(k);  // likewise: a row passed as a Vector would be a temporary allocated per plan
     RunTable run;
     for (int p = lo; p < hi; ++p) {
-      run.add(env.plan(proxies.weights.row(p).transpose(), workspace.get()), env);
+      theta = proxies.weights.row(p).transpose();
+      run.add(env.plan(theta, workspace.get()), env);
       progress.advance();
     }
     std::lock_guard<std::mutex> lock(merge_mutex);
