@@ -73,6 +73,44 @@ void BM_MetropolisSteps(benchmark::State& state) {
 }
 BENCHMARK(BM_MetropolisSteps)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+// Chains advanced together: 4 chains × 5,000 steps on one thread (200 draws kept, thin 100), the
+// chains advanced in groups of 1 (one chain at a time: the per-chain path), 2 or 4 (the
+// argument). The draws are identical for every group (tests/inference/metropolis_test.cpp);
+// time per step = time / 20,000.
+void BM_MetropolisStepsGrouped(benchmark::State& state) {
+  const LogLikelihood& ll = loglik();
+  const Prior prior = Prior::uniform(train5().domain->proxy_space());
+  SamplerOptions o;
+  o.chains = 4;
+  o.warmup = 0;
+  o.samples = 50;
+  o.thin = 100;
+  o.seed = 7;
+  const Execution one{1, false};
+  const int group = static_cast<int>(state.range(0));
+  long evaluations = 0;
+  for (auto _ : state) {
+    SamplerResult r = detail::sample_posterior_grouped(ll, prior, o, one, group);
+    evaluations = r.summary.evaluations;
+    benchmark::DoNotOptimize(r);
+  }
+  const long steps = static_cast<long>(o.chains) * o.samples * o.thin;
+  // The fraction of steps whose proposal lay in the box (the others evaluate no likelihood).
+  state.counters["evaluated"] = static_cast<double>(evaluations) / static_cast<double>(steps);
+  state.SetItemsProcessed(state.iterations() * steps);
+  state.counters["ns_per_step"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(LogLikelihood::kernel_name());
+}
+BENCHMARK(BM_MetropolisStepsGrouped)
+    ->ArgName("group")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
 void BM_SamplerDiagnostics(benchmark::State& state) {
   const Prior prior = Prior::uniform(train5().domain->proxy_space());
   const SamplerOptions o = measured_options();

@@ -181,8 +181,10 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables, const std::v
   // The kernel's padded structure of arrays.
   const int n_tables = static_cast<int>(offsets_.size()) - 1;
   begin_soa_.push_back(0);
-  for (int t = 0; t < n_tables; ++t)
+  for (int t = 0; t < n_tables; ++t) {
+    end_soa_.push_back(begin_soa_.back() + (offsets_[t + 1] - offsets_[t]));
     begin_soa_.push_back(begin_soa_.back() + (offsets_[t + 1] - offsets_[t] + 3) / 4 * 4);
+  }
   stride_ = begin_soa_.back();
   atoms_soa_.assign(static_cast<std::size_t>(k * stride_), 0.0);
   log_w_soa_.assign(static_cast<std::size_t>(stride_), -std::numeric_limits<double>::infinity());
@@ -196,20 +198,43 @@ LogLikelihood::LogLikelihood(const std::vector<ProxyTable>& tables, const std::v
 
 namespace {
 detail::LseProblem problem(const std::vector<double>& atoms, const std::vector<double>& log_w,
-                           const std::vector<int>& begin, const std::vector<double>& uses, int k, int stride) {
-  return {atoms.data(), log_w.data(), begin.data(), uses.data(), static_cast<int>(uses.size()), k, stride};
+                           const std::vector<int>& begin, const std::vector<double>& uses, const std::vector<int>& end,
+                           int k, int stride) {
+  return {atoms.data(), log_w.data(), begin.data(), uses.data(), end.data(), static_cast<int>(uses.size()), k, stride};
 }
 }  // namespace
+
+void LogLikelihood::group(bool scalar, const Vector* const* thetas, int count, double* values, Workspace& ws) const {
+  static const detail::LseGroupKernel kernel = detail::lse_group_kernel();
+  IRD_CHECK(count >= 1 && count <= kGroup, "evaluate_group: 1 to kGroup points");
+  static_assert(kGroup == detail::kGroup);
+  const double* th[kGroup];
+  for (int c = 0; c < count; ++c) th[c] = thetas[c]->data();
+  double lse[kGroup];
+  (scalar ? &detail::lse_group_scalar : kernel)(
+      problem(atoms_soa_, log_w_soa_, begin_soa_, uses_, end_soa_, dim(), stride_), th, count, ws.scores.data(), lse);
+  // As operator() does, point by point.
+  for (int c = 0; c < count; ++c) values[c] = constant_ + linear_.dot(*thetas[c]) - lse[c];
+}
+
+void LogLikelihood::evaluate_group(const Vector* const* thetas, int count, double* values, Workspace& ws) const {
+  group(false, thetas, count, values, ws);
+}
+
+void LogLikelihood::evaluate_group_scalar(const Vector* const* thetas, int count, double* values, Workspace& ws) const {
+  group(true, thetas, count, values, ws);
+}
 
 double LogLikelihood::operator()(const Vector& theta, Workspace& ws) const {
   static const detail::LseKernel kernel = detail::lse_kernel();
   return constant_ + linear_.dot(theta) -
-         kernel(problem(atoms_soa_, log_w_soa_, begin_soa_, uses_, dim(), stride_), theta.data(), ws.scores.data());
+         kernel(problem(atoms_soa_, log_w_soa_, begin_soa_, uses_, end_soa_, dim(), stride_), theta.data(),
+                ws.scores.data());
 }
 
 double LogLikelihood::evaluate_scalar(const Vector& theta, Workspace& ws) const {
   return constant_ + linear_.dot(theta) -
-         detail::lse_scalar(problem(atoms_soa_, log_w_soa_, begin_soa_, uses_, dim(), stride_), theta.data(),
+         detail::lse_scalar(problem(atoms_soa_, log_w_soa_, begin_soa_, uses_, end_soa_, dim(), stride_), theta.data(),
                             ws.scores.data());
 }
 

@@ -57,6 +57,10 @@ double lse_scalar(const LseProblem& p, const double* theta, double* scores) {
   return total;
 }
 
+void lse_group_scalar(const LseProblem& p, const double* const* thetas, int count, double* scratch, double* out) {
+  for (int c = 0; c < count; ++c) out[c] = lse_scalar(p, thetas[c], scratch);
+}
+
 LseKernel lse_kernel() {
   static const LseKernel chosen = []() -> LseKernel {
     // IRD_SIMD=scalar forces the portable kernel (the two give the same bits; for comparisons).
@@ -69,6 +73,13 @@ LseKernel lse_kernel() {
     return &lse_scalar;
   }();
   return chosen;
+}
+
+LseGroupKernel lse_group_kernel() {
+#if defined(__x86_64__)
+  if (lse_kernel() == &lse_avx2) return &lse_group_avx2;
+#endif
+  return &lse_group_scalar;
 }
 
 const char* lse_kernel_name() { return lse_kernel() == &lse_scalar ? "scalar" : "avx2"; }

@@ -17,6 +17,7 @@ struct LseProblem {
   const double* log_w = nullptr;  ///< stride
   const int* begin = nullptr;     ///< tables + 1 offsets, multiples of 4
   const double* uses = nullptr;   ///< per table: weight of its log Ẑ (0: skipped)
+  const int* end = nullptr;       ///< per table: one past its last real atom (the rest is padding)
   int tables = 0, k = 0, stride = 0;
 };
 
@@ -28,8 +29,24 @@ double lse_scalar(const LseProblem& p, const double* theta, double* scores);
 double lse_avx2(const LseProblem& p, const double* theta, double* scores);
 #endif
 
+/// Chains advanced together (docs/algorithms.md, "Chains advanced together"): the kernel's value
+/// at `count` θ at once (1 ≤ count ≤ kGroup; thetas[c] has k entries, all finite), out[c] the
+/// bits lse_kernel() gives at thetas[c]. `scratch` has room for kGroup · (k + stride) doubles.
+inline constexpr int kGroup = 4;
+using LseGroupKernel = void (*)(const LseProblem& p, const double* const* thetas, int count, double* scratch,
+                                double* out);
+
+/// The portable one: lse_scalar at each θ in turn.
+void lse_group_scalar(const LseProblem& p, const double* const* thetas, int count, double* scratch, double* out);
+#if defined(__x86_64__)
+/// One pass over the atoms for all θ: a lane per θ, each atom's features loaded once.
+void lse_group_avx2(const LseProblem& p, const double* const* thetas, int count, double* scratch, double* out);
+#endif
+
 /// The kernel for this CPU: AVX2 when it has it (and IRD_SIMD is not "scalar"), else scalar.
 LseKernel lse_kernel();
+/// The grouped kernel of the same choice.
+LseGroupKernel lse_group_kernel();
 /// "avx2" or "scalar": which kernel lse_kernel() returns.
 const char* lse_kernel_name();
 

@@ -89,5 +89,115 @@ TEST(LikelihoodKernel, DispatchTargetsGiveTheSameBitsAndMatchTheReference) {
   EXPECT_EQ(compared_with_avx2, avx2 ? evaluations : 0);
 }
 
+// The grouped kernel (chains advanced together): at 1 to 4 points in one pass, each value is the
+// bits of one evaluation at that point, by the dispatched kernel (AVX2 here) and by the scalar
+// one. Tables of train5 at several M and of the two-feature world (1 to many atoms per table, so
+// 0 to 3 padding atoms skipped), product and joint normalisers, points over the whole box and
+// on its corners (where the scores are most spread).
+TEST(LikelihoodKernel, GroupedEvaluationGivesEachPointTheBitsOfOneEvaluation) {
+  const World w = read_world(std::string(IRD_DATA_DIR) + "/examples/grid/train5.json");
+  const World two = test::two_feature_world();
+  Rng rng(17);
+  int compared = 0, lanes_short = 0;
+  for (const World* world : {&w, &two})
+    for (int m : {3, 40, 3000}) {
+      const auto& box = world->domain->proxy_space();
+      const auto tables = build_tables(world->environments, sample_proxies(box, m, 5), {1, false});
+      const Vector designed = (box.lower + box.upper) / 2;
+      const int envs = static_cast<int>(world->environments.size());
+      for (double beta : {0.5, 20.0, 400.0})
+        for (JointNormaliser n : {JointNormaliser::kProduct, JointNormaliser::kJoint}) {
+          const bool joint = n == JointNormaliser::kJoint;
+          const auto o = observe_proxies(*world->domain, world->environments,
+                                         joint ? std::vector<Vector>{designed} : std::vector<Vector>(envs, designed),
+                                         joint ? DesignMode::kJoint : DesignMode::kIndependent);
+          LogLikelihood lik(tables, o, beta, n);
+          auto ws = lik.workspace();
+          for (int i = 0; i < 40; ++i) {
+            const int count = 1 + i % LogLikelihood::kGroup;
+            std::vector<Vector> points;
+            for (int c = 0; c < count; ++c) {
+              Vector theta = box.sample(rng);
+              if ((i + c) % 5 == 0)  // a corner of the box
+                for (Eigen::Index d = 0; d < theta.size(); ++d) theta[d] = (i + d) % 2 ? box.upper[d] : box.lower[d];
+              points.push_back(theta);
+            }
+            const Vector* ptrs[LogLikelihood::kGroup];
+            for (int c = 0; c < count; ++c) ptrs[c] = &points[static_cast<std::size_t>(c)];
+            double grouped[LogLikelihood::kGroup], grouped_scalar[LogLikelihood::kGroup];
+            lik.evaluate_group(ptrs, count, grouped, ws);
+            lik.evaluate_group_scalar(ptrs, count, grouped_scalar, ws);
+            for (int c = 0; c < count; ++c) {
+              const double one = lik(points[static_cast<std::size_t>(c)], ws);
+              const double one_scalar = lik.evaluate_scalar(points[static_cast<std::size_t>(c)], ws);
+              ASSERT_TRUE(std::isfinite(one));
+              ASSERT_EQ(std::bit_cast<std::uint64_t>(grouped[c]), std::bit_cast<std::uint64_t>(one))
+                  << m << " " << beta << " " << i << " " << c;
+              ASSERT_EQ(std::bit_cast<std::uint64_t>(grouped_scalar[c]), std::bit_cast<std::uint64_t>(one_scalar));
+              ASSERT_EQ(std::bit_cast<std::uint64_t>(grouped[c]), std::bit_cast<std::uint64_t>(one_scalar));
+              ++compared;
+            }
+            lanes_short += count < LogLikelihood::kGroup;
+          }
+        }
+    }
+  EXPECT_EQ(compared, 2 * 3 * 3 * 2 * 10 * (1 + 2 + 3 + 4));
+  EXPECT_EQ(lanes_short, 2 * 3 * 3 * 2 * 30);
+}
+
+// Synthetic tables of 1 to 9 features (the AVX2 kernels specialise 2 to 6 features and take any
+// other count at run time) and 1 to 13 atoms per table, with fixed rewards: every kernel and the
+// grouped ones give the same bits at every point.
+TEST(LikelihoodKernel, AnyFeatureCountAndTableSizeGivesTheSameBitsGroupedOrNot) {
+  Rng rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0;
+  for (int k : {1, 2, 3, 5, 6, 7, 9}) {
+    std::vector<ProxyTable> tables;
+    std::vector<Observation> obs;
+    for (int t = 0; t < 4; ++t) {
+      ProxyTable table;
+      table.environment = "synthetic " + std::to_string(t);
+      const int rows = 1 + (3 * t + k) % 13;
+      table.features.resize(rows, k);
+      for (int r = 0; r < rows; ++r) {
+        for (int d = 0; d < k; ++d) table.features(r, d) = u(rng);
+        table.counts.push_back(1 + r % 3);
+        table.fixed_reward.push_back(u(rng));
+        for (int c = 0; c < table.counts.back(); ++c) table.assignment.push_back(r);
+      }
+      obs.push_back({t, table.features.row(0).transpose(), table.fixed_reward[0]});
+      tables.push_back(std::move(table));
+    }
+    for (double beta : {1.0, 50.0}) {
+      LogLikelihood lik(tables, obs, beta);
+      auto ws = lik.workspace();
+      for (int i = 0; i < 50; ++i) {
+        const int count = 1 + i % LogLikelihood::kGroup;
+        std::vector<Vector> points(static_cast<std::size_t>(count), Vector(k));
+        for (Vector& p : points)
+          for (int d = 0; d < k; ++d) p[d] = 2 * u(rng);
+        const Vector* ptrs[LogLikelihood::kGroup];
+        for (int c = 0; c < count; ++c) ptrs[c] = &points[static_cast<std::size_t>(c)];
+        double grouped[LogLikelihood::kGroup], grouped_scalar[LogLikelihood::kGroup];
+        lik.evaluate_group(ptrs, count, grouped, ws);
+        lik.evaluate_group_scalar(ptrs, count, grouped_scalar, ws);
+        for (int c = 0; c < count; ++c) {
+          const Vector& theta = points[static_cast<std::size_t>(c)];
+          const double one = lik(theta, ws), one_scalar = lik.evaluate_scalar(theta, ws);
+          ASSERT_TRUE(std::isfinite(one));
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(one), std::bit_cast<std::uint64_t>(one_scalar)) << k << " " << i;
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(grouped[c]), std::bit_cast<std::uint64_t>(one)) << k << " " << i;
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(grouped_scalar[c]), std::bit_cast<std::uint64_t>(one));
+          // The reference loop: equal to the rounding of scores up to β·(2k + 1) in 4 tables.
+          EXPECT_NEAR(one, lik.evaluate_reference(theta, ws), 1e-13 * beta * (2 * k + 1) * 4);
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 7 * 2 * (12 * (1 + 2 + 3 + 4) + 1 + 2));
+}
+
 }  // namespace
 }  // namespace ird

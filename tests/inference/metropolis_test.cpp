@@ -107,6 +107,100 @@ TEST(Metropolis, IdenticalForAnyThreadCount) {
   EXPECT_FALSE(sample_posterior(t.loglik, t.prior, o).posterior.draws == one.posterior.draws);
 }
 
+// The sampler one chain at a time, written out as it was before chains were advanced together
+// (before issue 14): the draws of chain c, the reference the grouped sampler is compared with.
+FeatureMatrix reference_chain(const LogLikelihood& loglik, const Prior& prior, const SamplerOptions& o, int chain) {
+  const int k = prior.support.dim();
+  Rng rng(derive_seed(o.seed, "chain", static_cast<std::uint64_t>(chain)));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto ws = loglik.workspace();
+  auto log_post = [&](const Vector& th) {
+    double lp = prior.log_density(th);
+    return std::isfinite(lp) ? lp + loglik(th, ws) : lp;
+  };
+  Vector theta = prior.sample(rng), proposal(k);
+  double lp = log_post(theta);
+  for (int tries = 0; !std::isfinite(lp) && tries < 1000; ++tries) lp = log_post(theta = prior.sample(rng));
+  Vector shape = prior.support.upper - prior.support.lower;
+  double log_scale = std::log(o.initial_scale);
+  Vector warm_sum = Vector::Zero(k), warm_sq = Vector::Zero(k);
+  long warm_n = 0;
+  FeatureMatrix draws(o.samples, k);
+  const long total = o.warmup + static_cast<long>(o.samples) * o.thin;
+  for (long t = 0; t < total; ++t) {
+    double scale = std::exp(log_scale);
+    for (int d = 0; d < k; ++d) proposal[d] = theta[d] + scale * shape[d] * normal(rng);
+    double lp_new = log_post(proposal);
+    double alpha = std::isfinite(lp_new) ? std::min(1.0, std::exp(lp_new - lp)) : 0.0;
+    if (unit(rng) < alpha) {
+      theta.swap(proposal);
+      lp = lp_new;
+    }
+    if (t < o.warmup) {
+      log_scale += (alpha - o.target_acceptance) / std::pow(1.0 + static_cast<double>(t), 0.6);
+      if (t >= o.warmup / 4 && t < o.warmup / 2) {
+        warm_sum += theta;
+        warm_sq += theta.cwiseProduct(theta);
+        ++warm_n;
+      }
+      if (t == o.warmup / 2 && warm_n > 10) {
+        Vector var = warm_sq / warm_n - (warm_sum / warm_n).cwiseProduct(warm_sum / warm_n);
+        if ((var.array() > 0).all()) {
+          shape = var.cwiseSqrt();
+          log_scale = std::log(2.38 / std::sqrt(static_cast<double>(k)));
+        }
+      }
+    } else if ((t - o.warmup + 1) % o.thin == 0) {
+      draws.row((t - o.warmup) / o.thin) = theta.transpose();
+    }
+  }
+  return draws;
+}
+
+// Chains advanced together (docs/algorithms.md, "Chains advanced together"): for every group
+// size and thread count, each chain's draws are bit for bit the one-chain-at-a-time reference's.
+// Five chains, so groups of 2, 3 and 4 leave a shorter last group; warm-up adapts the scale and
+// the shape; the wide proposals of a second run leave the box often, so a step evaluates the
+// likelihood at 0 to 4 of a group's proposals.
+TEST(Metropolis, ChainsAdvancedTogetherDrawWhatOneChainAtATimeDraws) {
+  TinyPosterior t;
+  SamplerOptions o = test_options();
+  o.chains = 5;
+  o.warmup = 400;
+  o.samples = 600;
+  int compared = 0;
+  for (double initial_scale : {0.1, 3.0}) {
+    o.initial_scale = initial_scale;
+    o.warmup = initial_scale > 1 ? 0 : 400;  // without warm-up the wide scale stays
+    std::vector<FeatureMatrix> reference;
+    for (int c = 0; c < o.chains; ++c) reference.push_back(reference_chain(t.loglik, t.prior, o, c));
+    for (int group = 0; group <= LogLikelihood::kGroup; ++group)
+      for (int threads : {1, 2, 3}) {
+        const SamplerResult r = detail::sample_posterior_grouped(t.loglik, t.prior, o, {threads, false}, group);
+        for (int c = 0; c < o.chains; ++c)
+          ASSERT_TRUE(r.posterior.draws.middleRows(static_cast<Eigen::Index>(c) * o.samples, o.samples) ==
+                      reference[static_cast<std::size_t>(c)])
+              << "scale " << initial_scale << " group " << group << " threads " << threads << " chain " << c;
+        ++compared;
+      }
+    // The wide run rejected many proposals at the box's edge: the test saw steps whose groups
+    // had fewer proposals to evaluate than chains.
+    if (initial_scale > 1) {
+      const SamplerResult r = sample_posterior(t.loglik, t.prior, o);
+      EXPECT_LT(r.summary.mean_acceptance(), 0.5);
+    }
+  }
+  EXPECT_EQ(compared, 2 * 5 * 3);
+  EXPECT_EQ(detail::automatic_chain_group(5, {1, false}), 4);
+  EXPECT_EQ(detail::automatic_chain_group(4, {1, false}), 4);
+  EXPECT_EQ(detail::automatic_chain_group(4, {2, false}), 1);  // 2 per thread: no grouped pass
+  EXPECT_EQ(detail::automatic_chain_group(8, {2, false}), 4);
+  EXPECT_EQ(detail::automatic_chain_group(5, {2, false}), 3);
+  EXPECT_EQ(detail::automatic_chain_group(1, {2, false}), 1);
+  EXPECT_THROW((void)detail::sample_posterior_grouped(t.loglik, t.prior, o, {1, false}, 5), InputError);
+}
+
 TEST(Metropolis, SummaryReportsPoorRunsAsStatus) {
   TinyPosterior t;
   SamplerOptions o = test_options();

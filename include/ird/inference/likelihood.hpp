@@ -65,7 +65,16 @@ class LogLikelihood {
   /// The same value by a plain loop over std::exp and Eigen (the reference the kernels are
   /// tested against: equal to a few ulps, not bit for bit).
   double evaluate_reference(const Vector& theta, Workspace& ws) const;
-  Workspace workspace() const { return {Vector(static_cast<Eigen::Index>(std::max<long>(stride_, atoms_.rows())))}; }
+  /// Points evaluate_group takes at once.
+  static constexpr int kGroup = 4;
+  /// values[c] = operator()(*thetas[c], ws) for c < count (1 ≤ count ≤ kGroup, every θ finite), bit for bit,
+  /// in one pass over the atoms (docs/algorithms.md, "Chains advanced together").
+  void evaluate_group(const Vector* const* thetas, int count, double* values, Workspace& ws) const;
+  /// The same values by the portable scalar kernel, one point after the other.
+  void evaluate_group_scalar(const Vector* const* thetas, int count, double* values, Workspace& ws) const;
+  Workspace workspace() const {
+    return {Vector(static_cast<Eigen::Index>(std::max<long>(kGroup * (stride_ + atoms_.cols()), atoms_.rows())))};
+  }
   /// "avx2" or "scalar": the kernel operator() uses on this CPU.
   static const char* kernel_name();
 
@@ -88,8 +97,9 @@ class LogLikelihood {
   // The kernel's layout (structure of arrays): row j of atoms_soa_ is feature j of every atom,
   // each table's block padded to a multiple of 4 with zero features and log-weight −∞.
   std::vector<double> atoms_soa_, log_w_soa_;
-  std::vector<int> begin_soa_;
+  std::vector<int> begin_soa_, end_soa_;  ///< end_soa_[t]: one past table t's last real atom
   int stride_ = 0;
+  void group(bool scalar, const Vector* const* thetas, int count, double* values, Workspace& ws) const;
 };
 
 }  // namespace ird

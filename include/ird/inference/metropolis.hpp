@@ -79,6 +79,9 @@ struct SamplerSummary {
   Vector ess;                       ///< effective sample size per dimension
   double wall_seconds = 0;
   long steps = 0;  ///< total Metropolis steps over all chains
+  /// Likelihood evaluations over all chains: the steps whose proposal lay inside the prior's
+  /// support (the others are rejected without one). Not written to posterior files.
+  long evaluations = 0;
 
   double mean_acceptance() const;
   std::string BriefReport() const;
@@ -103,5 +106,17 @@ struct SamplerResult {
 /// allows; the draws are identical for any thread count. Throws InputError on invalid options.
 [[nodiscard]] SamplerResult sample_posterior(const LogLikelihood& loglik, const Prior& prior,
                                              const SamplerOptions& options, const Execution& execution = {});
+
+namespace detail {
+/// sample_posterior with the chains of each task advanced together in groups of `group` (1 to
+/// LogLikelihood::kGroup; 0: automatic_chain_group). The draws are identical for every group
+/// (docs/algorithms.md, "Chains advanced together"); for tests and benchmarks.
+[[nodiscard]] SamplerResult sample_posterior_grouped(const LogLikelihood& loglik, const Prior& prior,
+                                                     const SamplerOptions& options, const Execution& execution,
+                                                     int group);
+/// The group sample_posterior uses: the chains per thread, at most LogLikelihood::kGroup; 1 when
+/// that is below 3 (a grouped pass is made only for 3 or more proposals).
+int automatic_chain_group(int chains, const Execution& execution);
+}  // namespace detail
 
 }  // namespace ird
