@@ -247,13 +247,13 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
     current_sorted = current_sorted && ahead == 0;  // (no branch: its outcome is a coin toss)
     current += ahead;
     auto& bucket = ws.buckets[(slot + ahead) & kSlotMask];
-    if (!current_sorted) {
+    if (!current_sorted && bucket.size() > 1) {  // (half the buckets entered hold one cell)
       // Insertion sort, descending: a bucket holds a handful of cells, and std::sort's set-up
       // cost more than the sorting (measured: BENCHMARK BM_GridShortestPath).
       for (std::size_t i = 1; i < bucket.size(); ++i)
         for (std::size_t j = i; j > 0 && before(bucket[j - 1], bucket[j]); --j) std::swap(bucket[j - 1], bucket[j]);
-      current_sorted = true;
     }
+    current_sorted = true;
     const auto [d, u] = bucket.back();
     bucket.pop_back();
     waiting_buckets &= ~(std::uint64_t{bucket.empty()} << ((slot + ahead) & kSlotMask));
