@@ -97,10 +97,13 @@ void BM_ArmPlanSurvey(benchmark::State& state) {
 BENCHMARK(BM_ArmPlanSurvey)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
 
 // The starts survey (issue 12, item 2; docs/arm.md, "Starts"): 50 random scenes (seed 5) × θ
-// uniform in [−1, 1]⁴, planned with the default options plus range(0) via starts; reference:
-// the best of that plan and of 20 starts (the line and 19 noisy restarts). Counters: the
-// fraction within 0.02 of the reference (target ≥ 0.9), converged (≥ 0.98), the median CPU
-// time per plan on this thread (≤ 20 ms), and the gap's median and 90th percentile.
+// uniform in [−1, 1]⁴, planned with range(0) = 0: the default options (5 starts screened on a
+// coarse trajectory, the best optimised in full); 1: the straight line alone (no via starts,
+// no screening); 2: the default with its 5 starts each optimised in full (no screening).
+// Reference: the best of that plan and of 20 starts each optimised in full (the line and 19
+// noisy restarts, subproblems solved to 1e-9). Counters: the fraction within 0.02 of the
+// reference (target ≥ 0.9), converged (≥ 0.98), the median CPU time per plan on this thread
+// (≤ 20 ms), and the gap's median and 90th percentile. range(1): the scenes' seed.
 double thread_cpu_seconds() {
   timespec t;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -110,10 +113,16 @@ double thread_cpu_seconds() {
 void BM_ArmStartsSurvey(benchmark::State& state) {
   const arm::JacoKinematics kin;
   arm::PlannerOptions o, reference;
-  o.via_starts = static_cast<int>(state.range(0));
+  if (state.range(0) == 1) o.via_starts = 0, o.screen_iterations = 0;
+  if (state.range(0) == 2) o.screen_iterations = 0, o.restarts = o.screen_restarts;
   reference.restarts = 19;
+  reference.via_starts = 0;
+  reference.screen_iterations = 0;
+  reference.qp_tolerance = 1e-9;
+  const char* labels[] = {"default (screened)", "line alone", "default starts in full"};
+  state.SetLabel(labels[state.range(0)]);
   for (auto _ : state) {
-    Rng rng(5);
+    Rng rng(static_cast<std::uint64_t>(state.range(1)));
     std::uniform_real_distribution<double> u(-1, 1);
     const int n = 50;
     int within = 0, converged = 0;
@@ -140,7 +149,13 @@ void BM_ArmStartsSurvey(benchmark::State& state) {
     state.counters["gap_p90"] = gaps[n * 9 / 10];
   }
 }
-BENCHMARK(BM_ArmStartsSurvey)->Arg(0)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ArmStartsSurvey)
+    ->Args({0, 5})
+    ->Args({1, 5})
+    ->Args({2, 5})
+    ->Args({0, 6})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 // A QP shaped like the planner's: 23 blocks, smoothness Hessian plus a random PSD block per
 // waypoint, 150 hinge rows, a trust-region box. Seeded, the same problem for both solvers.

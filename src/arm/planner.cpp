@@ -65,22 +65,27 @@ using Eigen::VectorXd;
 
 // Sequential convex optimisation (TrajOpt) with a second-order convex model and continuous
 // collision constraints. The arm moves between waypoints by linear interpolation in joint
-// space; a constraint row is a (segment, check) pair whose value is the smallest clearance of
-// that check over the segment's sub-steps s = j/K (collision.hpp's checks: objects, base, self).
-// Its gradient is the clearance's at the minimising sub-step q(s*) = (1 − s*) q_t + s* q_{t+1},
-// shared (1 − s*) : s* between the two waypoints (the derivative of the minimum where the
-// minimiser is unique). Only rows closer than margin + check_distance enter a subproblem
-// (TrajOpt's d_check); the merit counts every row.
+// space; a (segment, check) pair is a constraint row (collision.hpp's checks: objects, base,
+// self), violated when the smallest clearance of that check over the segment's sub-steps
+// s = j/K falls below its target. Merit and model penalise every sub-step j = 0..K−1 of a
+// segment on its own (the segment's end waypoint is the next segment's sub-step 0): the
+// clearance at q(s) = (1 − s) q_t + s q_{t+1} is linearised there, its gradient shared
+// (1 − s) : s between the two waypoints. Linearising only the minimising sub-step (a kink
+// wherever two sub-steps are nearly as close) made the model's promise fail at every trust-region
+// size: on the 50-problem starts survey the trust region collapsed to ~1e-4 rad and the plans
+// stalled in poor basins (docs/arm.md, "Starts"). Only pairs closer than margin + check_distance
+// enter a subproblem (TrajOpt's d_check).
 struct PairEvaluation {
-  double smooth = 0;                   // Σ |q_{t+1} − q_t|²
-  FeatureVec phi;                      // Σ_t φ(q_t)
-  double reward = 0;                   // θ·φ
-  VectorXd reward_grad;                // d(θ·φ)/dx
-  std::vector<Block> reward_curv;      // per interior waypoint: PSD part of the Lagrangian's curvature
-  std::vector<double> clearance;       // per row (segment · checks + check): smallest over the sub-steps
-  std::vector<int> where;              // per row: the minimising sub-step j (0..K)
-  std::vector<Config> clearance_grad;  // per row within the check distance: ∇_q clearance at q(s*)
-  double violation_sum = 0;            // Σ over rows of max(0, target − clearance)
+  double smooth = 0;               // Σ |q_{t+1} − q_t|²
+  FeatureVec phi;                  // Σ_t φ(q_t)
+  double reward = 0;               // θ·φ
+  VectorXd reward_grad;            // d(θ·φ)/dx
+  std::vector<Block> reward_curv;  // per interior waypoint: PSD part of the Lagrangian's curvature
+  std::vector<double> clearance;   // per row (segment · checks + check): smallest over the sub-steps
+  std::vector<double>
+      sample;  // per (sub-step u = t·K + j, check c) at u·C + c: clearance (beyond the check distance, a lower bound)
+  std::vector<Config> sample_grad;  // per (u, c) within the check distance (with `model`): ∇_q clearance there
+  double violation_sum = 0;         // Σ over rows and their sub-steps j < K of max(0, target − clearance)
   double max_violation = 0;
   int worst_row = -1;  // the row of max_violation
 };
@@ -162,33 +167,34 @@ class ScoModel {
     }
     const std::size_t R = static_cast<std::size_t>(S) * C_;
     e.clearance.resize(R);
-    e.where.resize(R);
-    if (model) e.clearance_grad.resize(R);
+    e.sample = sample_clear_;
+    if (model) e.sample_grad.resize(sample_clear_.size());
     e.violation_sum = e.max_violation = 0;
     e.worst_row = -1;
     for (int t = 0; t < S; ++t)
       for (int c = 0; c < C_; ++c) {
         const int j0 = t == 0 ? 1 : 0, j1 = t == S - 1 ? K_ - 1 : K_;
         double best = std::numeric_limits<double>::infinity();
-        int best_j = j0;
-        for (int j = j0; j <= j1; ++j) {
-          const double d = sample_clear_[static_cast<std::size_t>(t * K_ + j) * C_ + c];
-          if (d < best) best = d, best_j = j;
-        }
+        for (int j = j0; j <= j1; ++j)
+          best = std::min(best, sample_clear_[static_cast<std::size_t>(t * K_ + j) * C_ + c]);
         const std::size_t k = static_cast<std::size_t>(t) * C_ + c;
         e.clearance[k] = best;
-        e.where[k] = best_j;
         const double v = std::max(0.0, target(k) - best);
-        e.violation_sum += v;
         if (v > e.max_violation) e.max_violation = v, e.worst_row = static_cast<int>(k);
-        if (model && best < o_.margin + o_.check_distance)
-          check_clearance(kin_, samples_[t * K_ + best_j], scene_, checks_[c], &e.clearance_grad[k], jac_);
+        if (best >= o_.margin + o_.check_distance) continue;
+        for (int j = j0; j < K_; ++j) {
+          const std::size_t u = static_cast<std::size_t>(t * K_ + j) * C_ + c;
+          const double dj = sample_clear_[u];
+          e.violation_sum += std::max(0.0, target(k) - dj);
+          if (model && dj < o_.margin + o_.check_distance)
+            check_clearance(kin_, samples_[t * K_ + j], scene_, checks_[c], &e.sample_grad[u], jac_);
+        }
       }
     if (!model) return;
-    // Curvature of the Lagrangian −θ·φ_t − Σ λ_k clearance_k at each interior waypoint (λ the
-    // last subproblem's multipliers of the rows whose minimum lies on that waypoint) by forward
+    // Curvature of the Lagrangian −θ·φ_t − Σ λ_c clearance_c at each interior waypoint (λ the
+    // last subproblem's multipliers of the sub-step rows on that waypoint) by forward
     // differences of the analytic gradients, symmetrised and projected on the positive
-    // semidefinite cone. Rows whose minimum lies between waypoints add no curvature.
+    // semidefinite cone. Sub-steps between waypoints add no curvature.
     for (int t = 1; t < T - 1; ++t) {
       const int a = t - 1;
       const Config q = p_.waypoint(x, t);
@@ -196,13 +202,7 @@ class ScoModel {
       active_.clear();
       if (multipliers)
         for (int c = 0; c < C_; ++c) {
-          double lambda = 0;
-          const std::size_t before = static_cast<std::size_t>(t - 1) * C_ + c,
-                            after = static_cast<std::size_t>(t) * C_ + c;
-          if (e.where[before] == K_ && e.clearance[before] < o_.margin + o_.check_distance)
-            lambda += (*multipliers)[before];
-          if (e.where[after] == 0 && e.clearance[after] < o_.margin + o_.check_distance)
-            lambda += (*multipliers)[after];
+          const double lambda = (*multipliers)[static_cast<std::size_t>(t * K_) * C_ + c];
           if (lambda > 0) active_.emplace_back(c, lambda);
         }
       Config lagrangian_grad = -grad;
@@ -259,35 +259,39 @@ class ScoModel {
       qp.upper[i] = std::min(kin_.limits().upper[i % kDof] - x[i], trust);
     }
     qp.rows.clear();
-    rows_pair_.clear();
-    for (std::size_t k = 0; k < e.clearance.size(); ++k)
-      if (e.clearance[k] < o_.margin + o_.check_distance) {
-        const int t = static_cast<int>(k) / C_;
-        const double s = double(e.where[k]) / K_;
-        const Config& g = e.clearance_grad[k];
+    rows_sample_.clear();
+    for (std::size_t k = 0; k < e.clearance.size(); ++k) {
+      if (e.clearance[k] >= o_.margin + o_.check_distance) continue;
+      const int t = static_cast<int>(k) / C_, c = static_cast<int>(k) % C_;
+      for (int j = t == 0 ? 1 : 0; j < K_; ++j) {
+        const std::size_t u = static_cast<std::size_t>(t * K_ + j) * C_ + c;
+        if (e.sample[u] >= o_.margin + o_.check_distance) continue;
+        const double s = double(j) / K_;
+        const Config& g = e.sample_grad[u];
         BlockQp::Row r;
         if (t == 0) {  // waypoint 0 is fixed
           r.block = 0, r.a = s * g;
-        } else if (t + 1 == T - 1) {  // the last waypoint is fixed
+        } else if (t + 1 == T - 1 || j == 0) {  // the last waypoint is fixed, or the sub-step is waypoint t
           r.block = t - 1, r.a = (1 - s) * g;
         } else {
           r.block = t - 1, r.a = (1 - s) * g, r.next = s * g, r.spans_next = true;
         }
-        r.b = target(k) - e.clearance[k];
+        r.b = target(k) - e.sample[u];
         r.penalty = mu;
         qp.rows.push_back(r);
-        rows_pair_.push_back(k);
+        rows_sample_.push_back(u);
       }
+    }
   }
 
-  std::size_t row_pair(std::size_t r) const { return rows_pair_[r]; }
+  std::size_t row_sample(std::size_t r) const { return rows_sample_[r]; }
 
   // The rows' multipliers of the subproblem last built, spread over all rows (0 elsewhere).
   void multipliers(const BlockQp& qp, const VectorXd& row_y, const PairEvaluation& e,
                    std::vector<double>& pair_y) const {
-    pair_y.assign(e.clearance.size(), 0.0);
+    pair_y.assign(e.sample.size(), 0.0);
     for (std::size_t r = 0; r < qp.rows.size() && static_cast<Eigen::Index>(r) < row_y.size(); ++r)
-      pair_y[rows_pair_[r]] = row_y[static_cast<Eigen::Index>(r)];
+      pair_y[rows_sample_[r]] = row_y[static_cast<Eigen::Index>(r)];
   }
 
  private:
@@ -307,7 +311,7 @@ class ScoModel {
   PointJacobian jac_;
   Eigen::SelfAdjointEigenSolver<Block> eig_;
   std::vector<std::pair<int, double>> active_;
-  mutable std::vector<std::size_t> rows_pair_;  // row of each QP row of the last build
+  mutable std::vector<std::size_t> rows_sample_;  // (sub-step, check) of each QP row of the last build
 };
 
 #if !IRD_HAVE_IPOPT
@@ -355,8 +359,8 @@ Attempt optimise_sco(Problem& p, ScoModel& model, VectorXd x, BlockQpSolver& sol
             const BlockQp first = qp;
             const VectorXd first_y = row_y;
             for (std::size_t r = 0; r < qp.rows.size(); ++r) {
-              const std::size_t k = model.row_pair(r);
-              qp.rows[r].b -= trial.clearance[k] - e.clearance[k] - qp.rows[r].dot(d);
+              const std::size_t u = model.row_sample(r);
+              qp.rows[r].b -= trial.sample[u] - e.sample[u] - qp.rows[r].dot(d);
             }
             VectorXd d2 = d;
             const BlockQpSummary s2 = o.qp_solver == PlannerOptions::QpSolver::kInteriorPoint
@@ -509,8 +513,8 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   auto clamp_to_limits = [&](VectorXd& x) {
     for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], kin.limits().lower[i % kDof], kin.limits().upper[i % kDof]);
   };
-  // The starts, in order: the straight line, the noisy restarts, the exploration and via
-  // starts (SCO only), the caller's warm starts.
+  // The starts, in order: the straight line, the noisy restarts, the exploration, via and
+  // screen restarts (SCO only), the caller's warm starts.
   std::vector<VectorXd> starts{line};
   for (int r = 0; r < options.restarts; ++r) {
     VectorXd x0 = line;
@@ -545,7 +549,18 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   }
   const std::vector<VectorXd> vias = sco ? via_starts(kin, scene, theta, options) : std::vector<VectorXd>{};
   starts.insert(starts.end(), vias.begin(), vias.end());
+  // Screen restarts (SCO with screening): noisy lines from their own seeded stream.
+  const bool may_screen = sco && options.screen_iterations > 0;
+  const int screen_restarts = may_screen ? options.screen_restarts : 0;
+  Rng screen_rng(options.seed ^ 0x5bd1e9955bd1e995ULL);
+  for (int r = 0; r < screen_restarts; ++r) {
+    VectorXd x0 = line;
+    for (int i = 0; i < n; ++i) x0[i] += noise(screen_rng);
+    clamp_to_limits(x0);
+    starts.push_back(std::move(x0));
+  }
   const int own_starts = static_cast<int>(starts.size());
+
   for (const auto& w : warm_starts) {
     VectorXd x0(n);
     for (int t = 1; t < T - 1; ++t) x0.segment<kDof>((t - 1) * kDof) = w[t];
@@ -556,24 +571,105 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   // One start, with its own workspace (so starts may run in parallel): optimise, then judge by
   // the swept constraints (the nlp method optimises waypoints only) and, where those hold, by
   // the dense check.
-  auto run = [&](const VectorXd& x0) {
-    Problem p(kin, scene, theta, options);
+  auto run_with = [&](const VectorXd& x0, const PlannerOptions& ro, bool screen) {
+    Problem p(kin, scene, theta, ro);
     ScoModel m(p, kin, scene, theta);
-    BlockQpSolver solver;
-    Attempt a =
-        options.method == PlannerOptions::Method::kNlp ? optimise_nlp(p, kin, x0) : optimise_sco(p, m, x0, solver);
+    BlockQpOptions qpo;
+    qpo.tolerance = options.qp_tolerance;
+    BlockQpSolver solver(qpo);
+    Attempt a = ro.method == PlannerOptions::Method::kNlp ? optimise_nlp(p, kin, x0) : optimise_sco(p, m, x0, solver);
     PairEvaluation swept;
     m.evaluate(a.x, false, nullptr, swept);
     a.max_violation = swept.max_violation;
     a.worst_row = swept.worst_row;
-    if (a.max_violation <= options.constraint_tolerance) {
+    a.merit = m.merit(swept, ro.initial_penalty);
+    if (screen) return a;
+    auto dense_check = [&](Attempt& t) {
+      if (t.max_violation > options.constraint_tolerance) return;
       std::vector<Config> w;
-      for (int t = 0; t < T; ++t) w.push_back(p.waypoint(a.x, t));
-      a.dense = min_swept_clearance(kin, scene, w, kDenseSubsteps);
-      a.clearance = a.dense.clearance;
+      for (int i = 0; i < T; ++i) w.push_back(p.waypoint(t.x, i));
+      t.dense = min_swept_clearance(kin, scene, w, kDenseSubsteps);
+      t.clearance = t.dense.clearance;
+    };
+    dense_check(a);
+    // Repair (SCO): the swept constraints hold at the sub-steps but a link passes through
+    // something between them. Optimise on from there with 2× then 4× the sub-steps (their
+    // sub-steps include the plan's own, so its rows still hold); keep the first that passes.
+    for (int factor = 2; ro.method == PlannerOptions::Method::kSco && a.clearance < 0 &&
+                         a.max_violation <= options.constraint_tolerance && factor <= 4;
+         factor *= 2) {
+      PlannerOptions fine = ro;
+      fine.collision_substeps = std::min(100, ro.collision_substeps * factor);
+      Problem pf(kin, scene, theta, fine);
+      ScoModel mf(pf, kin, scene, theta);
+      Attempt b = optimise_sco(pf, mf, a.x, solver);
+      b.iterations += a.iterations;
+      m.evaluate(b.x, false, nullptr, swept);
+      b.max_violation = swept.max_violation;
+      b.worst_row = swept.worst_row;
+      b.merit = m.merit(swept, ro.initial_penalty);
+      dense_check(b);
+      a.iterations = b.iterations;
+      if (b.max_violation <= options.constraint_tolerance && b.clearance >= 0) a = std::move(b);
     }
     return a;
   };
+  auto run = [&](const VectorXd& x0) { return run_with(x0, options, false); };
+  // Screening (SCO only, with screen_iterations > 0 and more own starts than screen_keep):
+  // every own start gets screen_iterations convex subproblems at the first penalty on a
+  // coarse trajectory of screen_waypoints waypoints (docs/arm.md, "Starts"); the screen_keep
+  // best by merit, interpolated back to the full count, go on to a full optimisation. With
+  // m = (T − 1)/(T_c − 1) full segments per coarse one, the coarse problem's smoothness weight is
+  // c_s/m² and its features count once per coarse waypoint: its objective approximates the
+  // full one's divided by m (a trajectory interpolated linearly has m times the waypoints and
+  // 1/m of the squared steps).
+  const bool screening = may_screen && own_starts > options.screen_keep;
+  std::vector<int> screen_order;  // own start of each kept one
+  if (screening) {
+    const int tc = std::min(options.screen_waypoints, T);
+    const double m = double(T - 1) / (tc - 1);
+    PlannerOptions so = options;
+    so.waypoints = tc;
+    so.smoothness_weight = options.smoothness_weight / (m * m);
+    so.max_penalty_iterations = 1;
+    so.max_convexify_iterations = options.screen_iterations;
+    // Trajectories as functions of the waypoint position, interpolated linearly.
+    auto resample = [&](const VectorXd& x, int from, int to) {
+      auto w = [&](int t) -> Config {
+        if (t == 0) return scene.start;
+        if (t == from - 1) return scene.goal;
+        return x.segment<kDof>((t - 1) * kDof);
+      };
+      VectorXd y(static_cast<Eigen::Index>(to - 2) * kDof);
+      for (int t = 1; t < to - 1; ++t) {
+        const double pos = double(t) * (from - 1) / (to - 1);
+        const int k = std::min(static_cast<int>(pos), from - 2);
+        const double f = pos - k;
+        y.segment<kDof>((t - 1) * kDof) = (1 - f) * w(k) + f * w(k + 1);
+      }
+      return y;
+    };
+    std::vector<Attempt> screened(static_cast<std::size_t>(own_starts));
+    parallel_for(own_starts, Execution{options.start_threads, false}, [&](int i) {
+      const VectorXd& x0 = starts[static_cast<std::size_t>(i)];
+      Attempt a = run_with(tc == T ? x0 : resample(x0, T, tc), so, true);
+      if (tc != T) a.x = resample(a.x, tc, T);
+      screened[static_cast<std::size_t>(i)] = std::move(a);
+    });
+    std::vector<int> order(static_cast<std::size_t>(own_starts));
+    for (int i = 0; i < own_starts; ++i) order[static_cast<std::size_t>(i)] = i;
+    std::stable_sort(order.begin(), order.end(), [&](int u, int v) {
+      return screened[static_cast<std::size_t>(u)].merit < screened[static_cast<std::size_t>(v)].merit;
+    });
+    std::vector<VectorXd> kept;
+    for (int k = 0; k < options.screen_keep; ++k) {
+      screen_order.push_back(order[static_cast<std::size_t>(k)]);
+      kept.push_back(std::move(screened[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])].x));
+    }
+    for (const Attempt& t : screened) out.summary.screen_iterations += t.iterations;
+    starts.erase(starts.begin(), starts.begin() + own_starts);
+    starts.insert(starts.begin(), kept.begin(), kept.end());
+  }
   std::vector<Attempt> attempts(starts.size());
   parallel_for(static_cast<int>(starts.size()), Execution{options.start_threads, false},
                [&](int i) { attempts[static_cast<std::size_t>(i)] = run(starts[static_cast<std::size_t>(i)]); });
@@ -583,15 +679,20 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   };
   Attempt best;
   bool have = false;
+  out.summary.iterations += out.summary.screen_iterations;
+  // Which start gave the plan, in the order of all starts (own, then warm).
+  const int kept = static_cast<int>(screen_order.size());
+  auto start_index = [&](int i) { return !screening ? i : i < kept ? screen_order[i] : own_starts + i - kept; };
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     out.summary.iterations += attempts[i].iterations;
     if (!have || key(attempts[i]) < key(best))
-      best = std::move(attempts[i]), have = true, out.summary.best_start = int(i);
+      best = std::move(attempts[i]), have = true, out.summary.best_start = start_index(static_cast<int>(i));
   }
   // What ran, not what was asked.
   out.summary.restarts_run = options.restarts;
   out.summary.exploration_starts_run = explore;
   out.summary.via_starts_run = static_cast<int>(vias.size());
+  out.summary.screen_restarts_run = screen_restarts;
   // Rescue starts: while the best plan is infeasible, up to infeasible_restarts more noisy
   // straight lines, from their own seeded stream (so they leave the restarts' noise as it was).
   Rng rescue_rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -602,7 +703,8 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
     Attempt a = run(x0);
     out.summary.iterations += a.iterations;
     ++out.summary.restarts_run;
-    if (key(a) < key(best)) best = std::move(a), out.summary.best_start = static_cast<int>(starts.size()) + rescues;
+    if (key(a) < key(best))
+      best = std::move(a), out.summary.best_start = own_starts + static_cast<int>(warm_starts.size()) + rescues;
   }
   (void)own_starts;
   for (int t = 0; t < T; ++t) out.waypoints.push_back(problem.waypoint(best.x, t));

@@ -120,6 +120,7 @@ struct Attempt {
   double clearance = -std::numeric_limits<double>::infinity();
   int iterations = 0;
   bool converged = false;
+  double merit = 0;  // SCO: objective + initial penalty x swept violations (the screening's ranking)
 };
 
 /// Ipopt on the whole problem from one initial trajectory (`method: nlp`). Built without

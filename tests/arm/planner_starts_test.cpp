@@ -32,7 +32,10 @@ std::vector<SurveyProblem> problems(int n, std::uint64_t seed, const JacoKinemat
 
 TEST(ArmStarts, ViaStartsAreNeverWorseAndSometimesMuchBetter) {
   const JacoKinematics kin;
-  PlannerOptions line, via;
+  PlannerOptions line;  // the line alone, every start optimised in full
+  line.via_starts = 0;
+  line.screen_iterations = 0;
+  PlannerOptions via = line;
   via.via_starts = 2;
   int better = 0, ran = 0, compared = 0;
   for (const auto& p : problems(8, 5, kin)) {
@@ -80,6 +83,41 @@ TEST(ArmStarts, SamePlanForAnyNumberOfStartThreads) {
   }
 }
 
+TEST(ArmStarts, ScreenedStartsFindAboutWhatTheSameStartsInFullFind) {
+  // The default screens its 5 starts (line, 2 via, 2 noisy) on a coarse trajectory and
+  // optimises the best one in full; the same 5 starts each optimised in full are the
+  // comparison. Screening may pick a worse basin, but rarely; and it beats the line alone.
+  const JacoKinematics kin;
+  PlannerOptions screened, full, line;
+  full.screen_iterations = 0;
+  full.restarts = 2;  // the screen restarts' count, as full restarts (another noise stream)
+  line.screen_iterations = 0;
+  line.via_starts = 0;
+  int close = 0, worse = 0, beats_line = 0, fewer = 0, n = 0;
+  for (const auto& p : problems(8, 7, kin)) {
+    const ArmPlan a = plan_trajectory(kin, p.scene, p.theta, screened),
+                  b = plan_trajectory(kin, p.scene, p.theta, full), c = plan_trajectory(kin, p.scene, p.theta, line);
+    ++n;
+    EXPECT_EQ(a.summary.screen_restarts_run, 2);
+    EXPECT_EQ(b.summary.screen_restarts_run, 0);
+    EXPECT_GT(a.summary.screen_iterations, 0);
+    EXPECT_EQ(b.summary.screen_iterations, 0);
+    EXPECT_NE(a.summary.status, PlannerSummary::Status::kInfeasible);
+    close += a.summary.objective <= b.summary.objective + 0.02;
+    worse += a.summary.objective > b.summary.objective + 0.5;
+    beats_line += a.summary.objective < c.summary.objective - 0.1;
+    // Fewer full-size subproblems: one start optimised in full instead of five.
+    fewer += a.summary.iterations - a.summary.screen_iterations < b.summary.iterations;
+  }
+  std::printf(
+      "screened vs 5 starts in full: %d of %d within 0.02, %d worse by > 0.5; %d better than the line by > 0.1\n",
+      close, n, worse, beats_line);
+  EXPECT_GE(close, 6);
+  EXPECT_LE(worse, 1);
+  EXPECT_GE(beats_line, 1);
+  EXPECT_GE(fewer, 7);
+}
+
 TEST(ArmStarts, BadStartSettingsNameTheField) {
   PlannerOptions o;
   std::string error;
@@ -90,6 +128,14 @@ TEST(ArmStarts, BadStartSettingsNameTheField) {
   o.start_threads = 0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("start_threads"), std::string::npos) << error;
+  for (auto set : {+[](PlannerOptions& p) { p.screen_waypoints = 2; }, +[](PlannerOptions& p) { p.screen_keep = 0; },
+                   +[](PlannerOptions& p) { p.screen_iterations = -1; }, +[](PlannerOptions& p) { p.qp_tolerance = 0; },
+                   +[](PlannerOptions& p) { p.screen_restarts = -2; }}) {
+    o = {};
+    set(o);
+    EXPECT_FALSE(o.IsValid(&error));
+    EXPECT_TRUE(error.find("screen_") != std::string::npos || error.find("qp_tolerance") != std::string::npos) << error;
+  }
 }
 
 }  // namespace

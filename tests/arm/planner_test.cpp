@@ -167,7 +167,9 @@ TEST(ArmPlanner, ExplorationStartsNeverMakeThePlanWorse) {
   // line alone was infeasible and its plan came from a rescue start, which b need not run).
   JacoKinematics kin;
   World w = bundled();
-  PlannerOptions one, two;
+  PlannerOptions one;
+  one.screen_iterations = 0;  // every start in full: screening may pick another basin for another set of starts
+  PlannerOptions two = one;
   two.exploration_starts = 1;
   Vector theta(4);
   theta << 0.8, -0.2, 0.5, 0.9;
@@ -189,7 +191,9 @@ TEST(ArmPlanner, IpoptAndOwnQpSolverGiveTheSamePlanObjective) {
   JacoKinematics kin;
   World w = bundled();
   const Scene& s = dynamic_cast<const ArmEnvironment&>(*w.environments[0]).scene();
-  PlannerOptions own, ipopt;
+  PlannerOptions own;
+  own.qp_tolerance = 1e-9;  // Ipopt solves every QP to 1e-9
+  PlannerOptions ipopt = own;
   ipopt.qp_solver = PlannerOptions::QpSolver::kIpopt;
   Vector theta(4);
   theta << -0.5, -0.3, -0.6, -0.2;
@@ -353,10 +357,12 @@ TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
 
 TEST(ArmDomain, WarmStartsThroughTheSeamAreKeptWhenBetter) {
   // Environment::plan_warm hands the planner opaque trajectories of the same environment. From
-  // a better plan (the best of 10 starts, planned by a domain with 9 restarts) the default
-  // planner must end at least as well as from its own start and as that plan.
-  const auto one = make_domain({{"kind", "arm"}}, "one"),
-             ten = make_domain({{"kind", "arm"}, {"planner", {{"restarts", 9}}}}, "ten");
+  // a better plan (the best of 10 starts each optimised in full, planned by a domain with 9
+  // restarts and no screening) a planner of the straight line alone (no via starts, no
+  // screening: the default's screened starts already find most of those basins, docs/arm.md,
+  // "Starts") must end at least as well as from its own start and as that plan.
+  const auto one = make_domain({{"kind", "arm"}, {"planner", {{"via_starts", 0}, {"screen_iterations", 0}}}}, "one"),
+             ten = make_domain({{"kind", "arm"}, {"planner", {{"restarts", 9}, {"screen_iterations", 0}}}}, "ten");
   Rng rng(21);
   std::uniform_real_distribution<double> u(-1, 1);
   const int n = test::full_or_sanitized(6, 1);

@@ -2,12 +2,14 @@
 //   minimise  c_s Σ_t |q_{t+1} − q_t|² − θ·φ(ξ)
 //   subject to joint limits, fixed endpoints, and clearance(link, object) ≥ margin.
 // Sequential convex optimisation (the default): each step convexifies (smoothness exact,
-// −θ·φ to second order with the constraints' curvature, projected to be convex; the clearances
-// of near (waypoint, capsule, object) pairs linearised), adds ℓ1 penalties
+// −θ·φ to second order with the constraints' curvature, projected to be convex; the clearance
+// of every near check at every collision sub-step linearised), adds ℓ1 penalties
 // μ·max(0, margin − clearance), and solves the convex QP inside a trust region with our
 // block-tridiagonal interior point (block_qp.hpp); a second-order correction counters the ℓ1
 // merit's Maratos effect; the trust region grows or shrinks with the ratio of true to predicted
-// improvement; μ grows while constraints are violated. Thread-safe with the default QP solver.
+// improvement; μ grows while constraints are violated. By default five starts (the straight
+// line, two via starts, two noisy lines) are screened on a coarse trajectory and the best is
+// optimised in full. Thread-safe with the default QP solver.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +43,8 @@ struct PlannerOptions {
   /// builds with Ipopt, as kNlp).
   enum class QpSolver { kInteriorPoint, kIpopt };
   QpSolver qp_solver = QpSolver::kInteriorPoint;
+  /// The interior point's relative tolerance on SCO's subproblems (BlockQpOptions::tolerance).
+  double qp_tolerance = 1e-4;
   /// m: SCO linearises a (waypoint, capsule, object) pair only while its clearance is below
   /// margin + check_distance (TrajOpt's d_check); the merit still counts every pair.
   double check_distance = 0.1;
@@ -65,7 +69,17 @@ struct PlannerOptions {
   /// SCO only: extra starts through "via" configurations, the k best end-effector points of a
   /// 10 cm workspace grid by the per-waypoint reward θ·φ(p) less a travel term, each solved by
   /// position IK: the start goes there, dwells and goes on to the goal (docs/arm.md, "Starts").
-  int via_starts = 0;
+  int via_starts = 2;
+  /// SCO only: with more own starts (the line, restarts, screen restarts, exploration and via
+  /// starts) than screen_keep, each first gets screen_iterations convex subproblems on a coarse
+  /// trajectory of screen_waypoints waypoints, and only the screen_keep best by merit are
+  /// optimised in full (docs/arm.md, "Starts"). 0: every start is optimised in full.
+  int screen_iterations = 10;
+  int screen_waypoints = 7;
+  int screen_keep = 1;
+  /// SCO with screening only: extra starts from perturbed straight lines (restart_noise, their
+  /// own seeded stream) that enter the screening with the others.
+  int screen_restarts = 2;
   /// Threads planning the starts (1: the calling thread). The plan is the same for any count:
   /// each start has its own workspace and the best is chosen by (feasible, objective, order).
   int start_threads = 1;
@@ -115,6 +129,12 @@ struct PlannerOptions {
             .choices({{"interior_point", QpSolver::kInteriorPoint}, {"ipopt", QpSolver::kIpopt}})
             .doc("solver of SCO's convex subproblems")
             .why("our block-tridiagonal interior point: 140× faster than Ipopt on identical QPs, equal objectives"));
+    a->Visit(field("qp_tolerance", qp_tolerance)
+                 .above(0)
+                 .below(1)
+                 .doc("relative tolerance of the interior point on SCO's subproblems")
+                 .why("1e-4: on the 50-problem starts survey the same plans as at 1e-9 within 0.02 in every problem "
+                      "but faster (arm.md, Starts)"));
     a->Visit(field("check_distance", check_distance)
                  .at_least(0)
                  .doc("m: SCO linearises a (waypoint, capsule, object) pair while its clearance is below margin + this")
@@ -167,8 +187,27 @@ struct PlannerOptions {
     a->Visit(field("via_starts", via_starts)
                  .range(0, 10)
                  .doc("SCO: extra starts through the best end-effector points by the per-waypoint reward, solved by IK")
-                 .why("off: 2 of them reach the best of 20 starts in 24 of 50 survey problems instead of 12, at 2.6x "
-                      "the time per plan (arm.md, Starts)"));
+                 .why("2, screened with the line and 2 screen restarts: 44 of 50 survey problems within 0.02 of the "
+                      "best of 20 starts instead of 36 with the line alone (arm.md, Starts)"));
+    a->Visit(field("screen_iterations", screen_iterations)
+                 .range(0, 1000)
+                 .doc("SCO: convex subproblems per start on a coarse trajectory before only the best go on (0: off)")
+                 .why("10: as good as 15 on the survey, and 5 starts screened cost about one full plan (arm.md, "
+                      "Starts)"));
+    a->Visit(field("screen_waypoints", screen_waypoints)
+                 .range(3, 1000)
+                 .doc("waypoints of the screening's coarse trajectory (at most waypoints)")
+                 .why("7: four full segments per coarse one; as good as 9 or 13 on the survey, and cheaper (arm.md, "
+                      "Starts)"));
+    a->Visit(field("screen_keep", screen_keep)
+                 .range(1, 100)
+                 .doc("starts the screening passes on to a full optimisation")
+                 .why("1: keeping 2 gained 1 of 50 survey problems at 1.6x the time (arm.md, Starts)"));
+    a->Visit(field("screen_restarts", screen_restarts)
+                 .range(0, 1000)
+                 .doc("SCO with screening: extra starts from perturbed straight lines, screened with the others")
+                 .why("2: with the via starts they found the best basin in 44 of 50 survey problems, with 4 in 45 at "
+                      "1.2x the time (arm.md, Starts)"));
     a->Visit(field("start_threads", start_threads)
                  .range(1, 64)
                  .doc("threads planning one plan's starts; the plan is the same for any count")
@@ -217,6 +256,8 @@ struct PlannerSummary {
   int exploration_starts_run = 0;  ///< exploration starts that ran (SCO only: 0 for kNlp whatever was asked)
   int via_starts_run = 0;          ///< via starts that ran (SCO only; fewer than asked where IK found fewer points)
   int best_start = 0;              ///< which start gave the plan: 0 the straight line, then in order of the others
+  int screen_iterations = 0;       ///< convex subproblems of the screening (also counted in iterations)
+  int screen_restarts_run = 0;     ///< screen restarts that ran (0 without screening)
   std::string message;
   static const char* status_name(Status s);
 };
