@@ -369,6 +369,12 @@ TEST_F(Study, BadSettingsAreNamed) {
   }
   EXPECT_EQ(refused, 5);
   EXPECT_EQ(arm_reference({{"restarts", 9}, {"via_starts", 2}, {"seed", 4}, {"max_convexify_iterations", 200}}), "");
+  EXPECT_EQ(arm_reference({{"screen_iterations", 0},
+                           {"screen_waypoints", 9},
+                           {"screen_keep", 2},
+                           {"screen_restarts", 3},
+                           {"qp_tolerance", 1e-6}}),
+            "");  // the screening and the QP's tolerance are how plans are searched for
   // What each cell sets is refused, not silently overridden.
   EXPECT_NE(error_of({{"generator", {{"count", 4}}}}).find("generator.count: set per cell"), std::string::npos);
   EXPECT_NE(error_of({{"kind", "features"}, {"generator", {{"features_present", 3}}}})
