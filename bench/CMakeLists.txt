@@ -24,6 +24,18 @@ add_executable(ird_bench
 target_link_libraries(ird_bench PRIVATE ird::ird benchmark::benchmark ird_warnings)
 target_compile_definitions(ird_bench PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
+# 1 vs 2 MPI ranks (whole `ird tables` processes under mpirun): its own binary, since it runs
+# `ird` and mpirun, not the library. ./mpi_bench (docs/benchmarks.md, "MPI: 1 vs 2 ranks").
+find_program(IRD_BENCH_MPIRUN mpirun)
+if(IRD_HAVE_MPI AND IRD_BENCH_MPIRUN)
+  add_executable(mpi_bench mpi_bench.cpp)
+  target_link_libraries(mpi_bench PRIVATE benchmark::benchmark ird_warnings)
+  target_compile_features(mpi_bench PRIVATE cxx_std_20)
+  target_compile_definitions(mpi_bench PRIVATE IRD_DATA_DIR="${PROJECT_SOURCE_DIR}" IRD_CLI="$<TARGET_FILE:ird_cli>"
+                                               IRD_MPIRUN="${IRD_BENCH_MPIRUN}")
+  add_dependencies(mpi_bench ird_cli)
+endif()
+
 # Study mode's load test (50 simulated participants on loopback): its own binary, since it runs
 # a server for tens of seconds per project. ./studio_load_bench (IRD_STUDIO_LOAD_SECONDS).
 add_executable(studio_load_bench main.cpp studio_load_bench.cpp studio_load.cpp)
