@@ -145,7 +145,10 @@ Command add_tables(CLI::App& app) {
     if (!r.root()) return;  // rank 0 writes
     for (const auto& t : tables)
       std::cerr << t.environment << ": " << t.num_distinct() << " distinct trajectories from " << t.num_proxies()
-                << " proxies" << (r.size() > 1 ? " (" + std::to_string(r.size()) + " ranks)" : std::string()) << "\n";
+                << " proxies" << (r.size() > 1 ? " (" + std::to_string(r.size()) + " ranks)" : std::string())
+                << (t.shared > 0 ? "; " + std::to_string(t.shared) + " re-plans from other proxies' trajectories"
+                                 : std::string())
+                << "\n";
     std::cerr << tables_status_note(tables);
     // -o FILE.npz: binary tables; else JSON.
     out.add(out_path(*s), tables_file_bytes(out_path(*s), proxies, tables), "--out");

@@ -148,7 +148,7 @@ constexpr int kShareRounds = 3;  // each round can only raise objectives; 3 boun
 // proxies that table beats by kShareGain, skipping a (proxy, trajectory) pair already tried.
 // Returns how many proxies were re-planned.
 int share_round(const Environment& env, const ProxySamples& proxies, ProxyTable& t,
-                std::vector<std::vector<std::string>>& tried, const Execution& execution) {
+                std::vector<std::vector<std::string>>& tried, const Execution& execution, const Replan& replan) {
   const int m = proxies.size();
   std::vector<int> warm_from(m, -1);  // per proxy: the trajectory to start from, or -1
   parallel_for(m, execution.quiet(), [&](int p) {
@@ -167,18 +167,15 @@ int share_round(const Environment& env, const ProxySamples& proxies, ProxyTable&
     if (best >= 0 && std::find(tried[p].begin(), tried[p].end(), t.trajectories[best]->key()) == tried[p].end())
       warm_from[p] = best;
   });
-  std::vector<int> todo;
+  std::vector<Replan::Item> todo;
   for (int p = 0; p < m; ++p)
-    if (warm_from[p] >= 0) todo.push_back(p);
+    if (warm_from[p] >= 0) todo.push_back({p, warm_from[p]});
   if (todo.empty()) return 0;
+  std::vector<Plan> plans =
+      replan.plans ? replan.plans(env, proxies, t, todo) : Replan::here(env, proxies, t, todo, execution);
+  IRD_CHECK(plans.size() == todo.size(), "share_plans: one plan per re-planned proxy");
   std::vector<std::optional<Plan>> replanned(m);
-  Progress progress("sharing plans in " + env.name(), static_cast<long>(todo.size()), execution.progress);
-  parallel_for(static_cast<int>(todo.size()), env.concurrent_planning() ? execution : execution.serial(), [&](int i) {
-    const int p = todo[i];
-    replanned[p] = env.plan_warm(proxies.weights.row(p).transpose(), {t.trajectories[warm_from[p]].get()});
-    progress.advance();
-  });
-  progress.finish();
+  for (std::size_t i = 0; i < todo.size(); ++i) replanned[todo[i].proxy] = std::move(plans[i]);
   // The table again, in proxy order, with the new plans: the same first-seen order and
   // multiplicities as if every proxy had planned this way at once.
   RunTable run;
@@ -195,14 +192,29 @@ int share_round(const Environment& env, const ProxySamples& proxies, ProxyTable&
   builder.table.environment = t.environment;
   builder.table.fingerprint = t.fingerprint;
   builder.append(run);
+  const int shared = t.shared;
   t = builder.finish(t.features.cols());
+  t.shared = shared;
   return static_cast<int>(todo.size());
 }
 
 }  // namespace
 
+std::vector<Plan> Replan::here(const Environment& env, const ProxySamples& proxies, const ProxyTable& table,
+                               const std::vector<Item>& items, const Execution& execution) {
+  std::vector<Plan> plans(items.size());
+  Progress progress("sharing plans in " + env.name(), static_cast<long>(items.size()), execution.progress);
+  parallel_for(static_cast<int>(items.size()), env.concurrent_planning() ? execution : execution.serial(), [&](int i) {
+    plans[i] =
+        env.plan_warm(proxies.weights.row(items[i].proxy).transpose(), {table.trajectories[items[i].warm_from].get()});
+    progress.advance();
+  });
+  progress.finish();
+  return plans;
+}
+
 int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<ProxyTable>& tables,
-                const Execution& execution) {
+                const Execution& execution, const Replan& replan) {
   IRD_CHECK(tables.size() == envs.size(), "share_plans: one table per environment");
   int replanned = 0;
   for (std::size_t e = 0; e < envs.size(); ++e) {
@@ -211,8 +223,9 @@ int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::ve
     if (std::all_of(t.status.begin(), t.status.end(), [](PlanStatus s) { return s == PlanStatus::kOptimal; })) continue;
     std::vector<std::vector<std::string>> tried(proxies.size());
     for (int round = 0; round < kShareRounds; ++round) {
-      const int n = share_round(*envs[e], proxies, t, tried, execution);
+      const int n = share_round(*envs[e], proxies, t, tried, execution, replan);
       replanned += n;
+      t.shared += n;
       if (n == 0) break;
     }
   }

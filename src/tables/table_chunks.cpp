@@ -41,6 +41,56 @@ std::optional<std::vector<ProxyTable>> finished_chunk(const std::string& path, c
   return std::nullopt;
 }
 
+// share_plans with each round's re-plans split across the ranks (item i on rank i mod size).
+// Every rank holds the joined tables (broadcast from rank 0) and so takes the same decisions;
+// a round's plans travel as JSON (doubles round-trip exactly), gathered on rank 0 and
+// broadcast back, and every rank (rank 0 too) uses the parsed ones: the tables are the same
+// for any rank count.
+void share_across_ranks(const EnvironmentSet& envs, const Domain& domain, const ProxySamples& proxies,
+                        std::vector<ProxyTable>& tables, const Execution& execution, const Ranks& ranks) {
+  if (ranks.size() == 1) {
+    share_plans(envs, proxies, tables, execution);
+    return;
+  }
+  // Nothing to share where every plan is a global optimum (the grid): rank 0 says so with no
+  // bytes, and no rank plans or sends anything more.
+  bool local = false;
+  for (const ProxyTable& t : tables)
+    for (PlanStatus st : t.status) local = local || st != PlanStatus::kOptimal;
+  const std::string bytes = ranks.broadcast(ranks.root() && local ? tables_npz(proxies, tables) : std::string());
+  if (bytes.empty()) return;
+  if (!ranks.root())
+    tables = parse_tables_npz(bytes, "proxy tables: the joined tables from rank 0", domain, envs).second;
+  const int rank = ranks.rank(), size = ranks.size();
+  Replan replan;
+  replan.plans = [&](const Environment& env, const ProxySamples& ps, const ProxyTable& t,
+                     const std::vector<Replan::Item>& items) {
+    std::vector<Replan::Item> mine;
+    for (std::size_t i = rank; i < items.size(); i += size) mine.push_back(items[i]);
+    json out = json::array();
+    for (const Plan& p : Replan::here(env, ps, t, mine, execution))
+      out.push_back({{"trajectory", p.trajectory->to_json()},
+                     {"features", to_json_array(p.features)},
+                     {"status", plan_status_name(p.status)}});
+    const std::vector<std::string> all = ranks.gather(out.dump());
+    json by_rank = json::array();
+    if (ranks.root())
+      for (const std::string& a : all) by_rank.push_back(json::parse(a));
+    by_rank = json::parse(ranks.broadcast(ranks.root() ? by_rank.dump() : std::string()));
+    std::vector<Plan> plans;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string where = "proxy tables: a shared plan from rank " + std::to_string(i % size);
+      const json& j = by_rank.at(i % size).at(i / size);
+      plans.push_back(Plan{env.parse_trajectory(j.at("trajectory"), where),
+                           require_vector(j.at("features"), where + ": features", domain.num_features()),
+                           parse_plan_status(j.at("status").get<std::string>(), where + ": status"),
+                           {}});
+    }
+    return plans;
+  };
+  share_plans(envs, proxies, tables, execution, replan);
+}
+
 }  // namespace
 
 std::vector<ProxyTable> build_tables_in_chunks(const EnvironmentSet& envs, const Domain& domain,
@@ -86,7 +136,6 @@ std::vector<ProxyTable> build_tables_in_chunks(const EnvironmentSet& envs, const
               << (ranks.size() > 1 ? " by rank " + std::to_string(ranks.rank()) : std::string()) << "\n";
   std::vector<std::string> gathered =
       ranks.gather(n_sent > 0 ? sent.finish() : std::string());  // libzip writes no empty archive
-  if (!ranks.root()) return {};
 
   // Rank 0: the other ranks' chunks, then all of them joined in chunk order.
   for (std::size_t r = 1; r < gathered.size(); ++r) {
@@ -101,10 +150,15 @@ std::vector<ProxyTable> build_tables_in_chunks(const EnvironmentSet& envs, const
       have[c] = 1;
     }
   }
-  for (int c = 0; c < n_chunks; ++c) IRD_CHECK(have[c], "proxy tables: a chunk was never gathered");
-  std::vector<ProxyTable> tables = join_tables(std::move(parts));
-  // As build_tables does, over the whole tables (a chunk's own sharing would depend on the chunking).
-  share_plans(envs, proxies, tables, execution);
+  std::vector<ProxyTable> tables;
+  if (ranks.root()) {
+    for (int c = 0; c < n_chunks; ++c) IRD_CHECK(have[c], "proxy tables: a chunk was never gathered");
+    tables = join_tables(std::move(parts));
+  }
+  // As build_tables does, over the whole tables (a chunk's own sharing would depend on the
+  // chunking), with the re-plans split across the ranks.
+  share_across_ranks(envs, domain, proxies, tables, execution, ranks);
+  if (!ranks.root()) return {};
   return tables;
 }
 

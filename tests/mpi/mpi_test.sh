@@ -30,6 +30,16 @@ grep -q "(2 ranks)" two.err || fail "2 ranks: no rank count on stderr: $(cat two
 "$ird" tables -w "$world" -m 3000 --chunk-proxies 7 --threads 2 -o sevens.json 2>/dev/null
 cmp one.json sevens.json || fail "chunks of 7 proxies gave other tables"
 
+# The arm's tables share plans after the chunks are joined, the re-plans split across the
+# ranks: the same file for 1, 2 and 3 ranks (byte for byte, as each rank's plans are parsed).
+arm="$src/examples/arm/train3.json"
+"$ird" tables -w "$arm" -m 12 --chunk-proxies 4 --threads 1 -o arm1.npz 2>/dev/null
+mpirun -np 2 "$ird" tables -w "$arm" -m 12 --chunk-proxies 4 --threads 1 -o arm2.npz 2>arm2.err
+grep -q "re-plans from other proxies' trajectories" arm2.err || fail "arm: no plan was shared, nothing was split: $(cat arm2.err)" 
+mpirun -np 3 --oversubscribe "$ird" tables -w "$arm" -m 12 --chunk-proxies 4 --threads 1 -o arm3.npz 2>/dev/null
+cmp arm1.npz arm2.npz || fail "arm: 2 ranks wrote other tables than one process"
+cmp arm1.npz arm3.npz || fail "arm: 3 ranks wrote other tables than one process"
+
 # Bad input: a chunk size out of range, or a chunk folder that is a file: exit 2 naming it, and
 # the output left as it was.
 echo keep > kept.json

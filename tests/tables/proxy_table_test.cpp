@@ -458,6 +458,7 @@ TEST(SharedPlans, EachProxyEndsWithTheBestTrajectoryOfItsTableByItsOwnObjective)
     env.warm_calls = 0;
     const std::vector<ProxyTable> shared = build_tables(envs, proxies, {threads, false});
     EXPECT_EQ(env.warm_calls, improved) << "one re-plan per improved proxy; a second round finds nothing";
+    EXPECT_EQ(shared[0].shared, improved);
     for (int p = 0; p < proxies.size(); ++p)
       ASSERT_EQ(BasinEnvironment::route(*shared[0].trajectories[shared[0].assignment[p]]), expected[p]) << p;
     // The rebuilt table is a table: counts, statuses and features agree with its assignment.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -41,6 +42,7 @@ struct ProxyTable {
   /// are left out of the normaliser by inference (docs/algorithms.md, "Infeasible plans").
   std::vector<PlanStatus> status;
   PlanCounts plan_counts;  ///< over the M proxies: each proxy counts with its trajectory's status
+  int shared = 0;          ///< proxies share_plans re-planned when this table was built (not in files)
   int num_proxies() const { return static_cast<int>(assignment.size()); }
   int num_distinct() const { return static_cast<int>(counts.size()); }
 };
@@ -59,6 +61,20 @@ std::vector<ProxyTable> build_tables(const EnvironmentSet& envs, const ProxySamp
 std::vector<ProxyTable> plan_tables(const EnvironmentSet& envs, const ProxySamples& proxies,
                                     const Execution& execution = {});
 
+/// How share_plans re-plans its proxies: `plans` given the (proxy, warm trajectory) items of a
+/// round returns their plans in order, the same on every process that calls it (a chunked MPI
+/// build splits them across ranks); empty: `here`, on this process's threads.
+struct Replan {
+  struct Item {
+    int proxy;      ///< index into the proxies
+    int warm_from;  ///< index of the table's trajectory to start from
+  };
+  std::function<std::vector<Plan>(const Environment&, const ProxySamples&, const ProxyTable&, const std::vector<Item>&)>
+      plans;
+  static std::vector<Plan> here(const Environment& env, const ProxySamples& proxies, const ProxyTable& table,
+                                const std::vector<Item>& items, const Execution& execution);
+};
+
 /// A table's proxies share their plans (docs/algorithms.md, "Shared plans"): a proxy whose plan
 /// another trajectory of its table beats by more than 10⁻³ under the proxy's own objective
 /// (θ·φ + fixed reward; infeasible trajectories excluded) is re-planned warm from the best
@@ -66,7 +82,7 @@ std::vector<ProxyTable> plan_tables(const EnvironmentSet& envs, const ProxySampl
 /// Tables of global optima only (every status kOptimal: the grid) are left as they are.
 /// Deterministic and independent of the thread count. Returns the number of re-plans.
 int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<ProxyTable>& tables,
-                const Execution& execution = {});
+                const Execution& execution = {}, const Replan& replan = {});
 
 /// One line per table with plans that did not converge or are infeasible ("env-3: 12 of 10000
 /// plans: 12 infeasible (left out of the normaliser)\n"); empty when every plan converged.
