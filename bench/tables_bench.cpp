@@ -1,5 +1,6 @@
 // Item 2: proxy tables of the 5 training environments (examples/grid/train5.json) over 10^4
-// proxies, progress off, on 1 and 2 threads (the argument). Target: ≤ 0.5 s on 2 threads.
+// proxies, progress off, on 1 and 2 threads (the argument). Target: ≤ 100 ms wall on 2 threads
+// (issue 14, item 3; it was ≤ 0.5 s before).
 #include <benchmark/benchmark.h>
 
 #include "support.hpp"
