@@ -1,7 +1,10 @@
 // Item 1: one grid planner call (Dijkstra) on a 12×12 random environment.
 //   BM_GridPlan          GridEnvironment::plan with a reused workspace (as tables plan): shortest
 //                        path + features + GridPath (its key)
-//   BM_GridShortestPath  the bare shortest_path, no features and no trajectory object
+//   BM_GridShortestPath  the bare shortest_path (A*), no features and no trajectory object
+//   BM_GridDijkstraPath  the same paths by the plain Dijkstra A* stands in for (dijkstra_path)
+//   BM_GridEnvironment   making the environment: its move table and the A* bounds (a
+//                        backward search per subset of its terrains)
 // θ cycles over kBoxPoints points of the proxy box. Target (issue 14): plan ≤ 3 µs median.
 #include <benchmark/benchmark.h>
 
@@ -47,8 +50,33 @@ void BM_GridShortestPath(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["path_cells"] = benchmark::Counter(length, benchmark::Counter::kAvgIterations);
+  state.counters["fallbacks"] = static_cast<double>(workspace.fallbacks);  // near-ties left to Dijkstra
 }
 BENCHMARK(BM_GridShortestPath)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_GridDijkstraPath(benchmark::State& state) {
+  const auto& env = random_12x12();
+  const auto& thetas = box_points();
+  std::size_t i = 0;
+  grid::GridWorkspace workspace;
+  for (auto _ : state) benchmark::DoNotOptimize(grid::dijkstra_path(env, thetas[i++ % thetas.size()], workspace));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GridDijkstraPath)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_GridEnvironment(benchmark::State& state) {
+  const auto& env = random_12x12();
+  std::vector<std::int8_t> terrain;
+  for (int r = 0; r < env.rows(); ++r)
+    for (int c = 0; c < env.cols(); ++c) terrain.push_back(static_cast<std::int8_t>(env.terrain({r, c})));
+  auto spec = std::make_shared<const grid::GridSpec>(env.spec());
+  for (auto _ : state) {
+    grid::GridEnvironment made(spec, "copy", env.rows(), env.cols(), terrain, env.start(), env.goal(), "bench");
+    benchmark::DoNotOptimize(made.goal_lengths(0));
+  }
+  state.counters["present"] = static_cast<double>(env.present_terrains().size());
+}
+BENCHMARK(BM_GridEnvironment)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace ird::bench

@@ -62,9 +62,71 @@ double improvement_bar(double current) { return current - tie_tolerance(current)
 // no two cells a step apart can tie: the walk back from the goal never mistakes a successor
 // for a predecessor.
 constexpr double kMaxCells = 40000, kStepMargin = 100;
+
 double min_step_cost(double weight_min) {
   return kStepMargin * tie_tolerance(kMaxCells * std::sqrt(2.0) * std::abs(weight_min));
 }
+
+// The planner's lower bounds are tabled for every subset of the present terrains when there
+// are at most kHeuristicTerrains of them and cells × 2^present stays within kHeuristicEntries
+// (2 MB per environment); else only for all terrains together.
+constexpr int kHeuristicTerrains = 6;
+constexpr long kHeuristicEntries = 1L << 18;
+
+// The queue of both searches: Dial's buckets, popped in order of key, since a key's bucket
+// never decreases with the key. A bucket is sorted when the queue reaches it (most hold one or
+// two cells); a push goes to the end of a later bucket, or into its sorted place in the current
+// one (only a step cheaper than a bucket's width lands there). A bit per bucket says which are
+// waiting, so the next one is found without testing the empty ones (branches a CPU cannot
+// predict). Keys of exactly equal value leave in any order (see the searches for why that is
+// free).
+class BucketQueue {
+ public:
+  // `per_bucket`: buckets per unit of key; live keys must span fewer than kBuckets buckets,
+  // none below `least` (the first key pushed).
+  BucketQueue(GridWorkspace& ws, double per_bucket, double least)
+      : buckets_(ws.buckets), per_bucket_(per_bucket), current_(static_cast<std::int64_t>(least * per_bucket)) {}
+  bool empty() const { return waiting_ == 0; }
+  // Pushing a key below the last popped one (rounding in A*'s bounds) puts it in the current
+  // bucket, in its sorted place: it leaves next.
+  void push(double key, int cell) __attribute__((always_inline)) {
+    const std::int64_t at = std::max(static_cast<std::int64_t>(key * per_bucket_), current_);
+    auto& b = buckets_[at & kSlotMask];
+    b.push_back({key, cell});
+    waiting_ |= std::uint64_t{1} << (at & kSlotMask);
+    if (at == current_ && current_sorted_)  // descending, so the least waits at the back
+      for (std::size_t i = b.size() - 1; i > 0 && before(b[i - 1], b[i]); --i) std::swap(b[i - 1], b[i]);
+  }
+  std::pair<double, int> pop() __attribute__((always_inline)) {
+    // The next waiting bucket: live keys span fewer than kBuckets buckets, so the first set
+    // bit at or after the current slot is the next one.
+    const int slot = static_cast<int>(current_ & kSlotMask);
+    const int ahead = std::countr_zero(std::rotr(waiting_, slot));
+    current_sorted_ = current_sorted_ && ahead == 0;  // (no branch: its outcome is a coin toss)
+    current_ += ahead;
+    auto& bucket = buckets_[(slot + ahead) & kSlotMask];
+    if (!current_sorted_ && bucket.size() > 1) {  // (half the buckets entered hold one cell)
+      // Insertion sort, descending: a bucket holds a handful of cells, and std::sort's set-up
+      // cost more than the sorting (measured: BENCHMARK BM_GridShortestPath).
+      for (std::size_t i = 1; i < bucket.size(); ++i)
+        for (std::size_t j = i; j > 0 && before(bucket[j - 1], bucket[j]); --j) std::swap(bucket[j - 1], bucket[j]);
+    }
+    current_sorted_ = true;
+    const auto top = bucket.back();
+    bucket.pop_back();
+    waiting_ &= ~(std::uint64_t{bucket.empty()} << ((slot + ahead) & kSlotMask));
+    return top;
+  }
+
+ private:
+  static constexpr int kSlotMask = GridWorkspace::kBuckets - 1;
+  static bool before(const std::pair<double, int>& a, const std::pair<double, int>& b) { return a.first < b.first; }
+  std::vector<std::vector<std::pair<double, int>>>& buckets_;
+  const double per_bucket_;
+  std::uint64_t waiting_ = 0;  // bit s: bucket s holds cells
+  std::int64_t current_;       // the bucket being drained
+  bool current_sorted_ = false;
+};
 
 }  // namespace
 
@@ -157,6 +219,44 @@ GridEnvironment::GridEnvironment(std::shared_ptr<const GridSpec> spec, std::stri
           index(b), static_cast<std::int16_t>(2 * this->terrain(b) + diagonal), diagonal};
     }
   }
+  // The planner's lower bounds (shortest_path): per subset S of the present terrains, the
+  // least distance inside S's terrains from each cell to the goal, by a Dijkstra backwards
+  // from the goal (a step from a to b is charged to b's terrain, as in the features).
+  const int k = static_cast<int>(spec_->terrains.size());
+  std::vector<int> bit(k, -1);
+  for (int t : terrain_)
+    if (t >= 0 && bit[t] < 0) bit[t] = 0;
+  for (int t = 0; t < k; ++t)
+    if (bit[t] == 0) bit[t] = static_cast<int>(present_.size()), present_.push_back(t);
+  const int p = static_cast<int>(present_.size());
+  heuristic_subsets_ = p <= kHeuristicTerrains && (static_cast<long>(n) << p) <= kHeuristicEntries;
+  const int subsets = heuristic_subsets_ ? 1 << p : 1;
+  goal_lengths_.assign(static_cast<std::size_t>(subsets) * (n + 1), 0.0);
+  GridWorkspace scratch;  // the bucket queue again: lengths 0, 1 and √2, a step at most √2
+  scratch.buckets.resize(GridWorkspace::kBuckets);
+  const int g = index(goal_);
+  for (int s = 0; s < subsets; ++s) {
+    const int in = s == 0 ? (1 << p) - 1 : s;
+    double* length = goal_lengths_.data() + static_cast<std::size_t>(s) * (n + 1);
+    if (s == (1 << p) - 1 && s > 0) {  // all terrains: subset 0 again
+      std::copy(goal_lengths_.begin(), goal_lengths_.begin() + n, length);
+      continue;
+    }
+    std::fill(length, length + n, std::numeric_limits<double>::infinity());
+    length[g] = 0;
+    BucketQueue queue(scratch, GridWorkspace::kBucketsPerStep / kSqrt2, 0.0);
+    queue.push(0.0, g);
+    while (!queue.empty()) {
+      const auto [d, v] = queue.pop();
+      if (d != length[v]) continue;
+      const bool charged = (in >> bit[terrain_[v]]) & 1;
+      for (const Move* m = moves(v); m != moves(v) + 8; ++m) {
+        if (m->to == n) continue;  // legal moves are symmetric: m->to can step into v
+        const double via = d + (charged ? (m->diagonal ? kSqrt2 : 1.0) : 0.0);
+        if (via < length[m->to]) length[m->to] = via, queue.push(via, m->to);
+      }
+    }
+  }
 }
 
 std::vector<bool> GridEnvironment::features_present() const {
@@ -183,85 +283,27 @@ Vector GridEnvironment::path_features(const std::vector<Cell>& path) const {
   return phi;
 }
 
-const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws) {
-  // Validate without building temporaries: this is the hot path of every proxy table.
-  const GridSpec& spec = env.spec();
-  if (theta.size() != static_cast<Eigen::Index>(spec.terrains.size()))
-    throw InputError("grid plan: weights: expected " + std::to_string(spec.terrains.size()) + " weights, got " +
-                     std::to_string(theta.size()));
-  for (Eigen::Index d = 0; d < theta.size(); ++d)
-    if (!(theta[d] >= spec.weight_min && theta[d] <= spec.weight_max))
-      check_in_box(
-          theta, Box{Vector::Constant(theta.size(), spec.weight_min), Vector::Constant(theta.size(), spec.weight_max)},
-          "grid plan: weights");
-  const int n = env.rows() * env.cols(), cols = env.cols();
-  reset(ws, n);
-  const int source = env.index(env.start()), target = env.index(env.goal());
-  // The cost of entering a cell of terrain t: −θ_t straight, −θ_t·√2 diagonally (slot 2t + diagonal).
-  ws.step_cost.resize(2 * static_cast<std::size_t>(theta.size()));
-  double dearest = 0;
-  for (Eigen::Index t = 0; t < theta.size(); ++t) {
-    ws.step_cost[2 * t] = -theta[t] * 1.0;
-    ws.step_cost[2 * t + 1] = -theta[t] * kSqrt2;
-    dearest = std::max(dearest, ws.step_cost[2 * t + 1]);
-  }
+namespace {
 
-  // The priority queue: Dial's buckets, popped in order of cost, since a cost's bucket never
-  // decreases with the cost. Cells of exactly equal cost leave in any order, which gives the
-  // same costs as one min-heap on (cost, cell index): settling one of them cannot improve
-  // another (a step costs more than 0), and their offers to a common neighbour are equal or
-  // differ by a whole step's difference (√2 − 1 times a step, far above the tie tolerance), so
-  // the cheaper offer wins in either order. Comparing costs only saves the mispredicted
-  // branches of ordering those ties by index (4 % of a plan; tested against the heap bit for
-  // bit). A bucket is sorted when the queue reaches it (most hold one or two cells); a push
-  // goes to the end of a later bucket, or into its sorted place in the current one (only a
-  // step cheaper than a bucket's width lands there). A bit per bucket says which are waiting,
-  // so the next one is found without testing the empty ones (branches a CPU cannot predict).
-  auto before = [](const std::pair<double, int>& a, const std::pair<double, int>& b) { return a.first < b.first; };
-  const double per_bucket = std::min(GridWorkspace::kBucketsPerStep / dearest, 1e300);
-  constexpr int kSlotMask = GridWorkspace::kBuckets - 1;
-  std::uint64_t waiting_buckets = 0;  // bit s: bucket s holds cells
-  std::int64_t current = 0;           // the bucket being drained
-  bool current_sorted = false;
-  auto push = [&](double c, int cell) __attribute__((always_inline)) {  // the hot path: inline
-    const std::int64_t at = static_cast<std::int64_t>(c * per_bucket);  // ≥ current: c ≥ the last pop
-    auto& b = ws.buckets[at & kSlotMask];
-    b.push_back({c, cell});
-    waiting_buckets |= std::uint64_t{1} << (at & kSlotMask);
-    if (at == current && current_sorted)  // descending, so the least waits at the back
-      for (std::size_t i = b.size() - 1; i > 0 && before(b[i - 1], b[i]); --i) std::swap(b[i - 1], b[i]);
-  };
-
-  // Dijkstra from the start until the goal is settled; only clear improvements relax a cell.
-  // A cell's waiting entries carry falling costs, so the first one popped is its final cost and
-  // later ones are stale; a settled cell is never offered less, so it is never relaxed again.
+// The plain search (today's reference, and A*'s fallback): Dijkstra from the start until the
+// goal is settled; only clear improvements (beyond the tie tolerance) relax a cell. Cells of
+// exactly equal cost leave the queue in any order, which gives the same costs as one min-heap
+// on (cost, cell index): settling one of them cannot improve another (a step costs more than
+// 0), and their offers to a common neighbour are equal or differ by a whole step's difference
+// (√2 − 1 times a step, far above the tie tolerance), so the cheaper offer wins in either
+// order (tested against the heap bit for bit). A cell's waiting entries carry falling costs,
+// so the first one popped is its final cost and later ones are stale; a settled cell is never
+// offered less, so it is never relaxed again. Returns whether the goal was reached.
+bool dijkstra(const GridEnvironment& env, GridWorkspace& ws, int source, int target, double dearest) {
+  reset(ws, env.cells());
+  BucketQueue queue(ws, std::min(GridWorkspace::kBucketsPerStep / dearest, 1e300), 0.0);
   ws.cost[source] = 0.0;
   ws.bar[source] = improvement_bar(0.0);
-  push(0.0, source);
-  bool reached = false;
-  while (waiting_buckets != 0) {
-    // The next waiting bucket: live costs span less than a dearest step, so fewer than
-    // kBuckets buckets, and the first set bit at or after the current slot is the next one.
-    const int slot = static_cast<int>(current & kSlotMask);
-    const int ahead = std::countr_zero(std::rotr(waiting_buckets, slot));
-    current_sorted = current_sorted && ahead == 0;  // (no branch: its outcome is a coin toss)
-    current += ahead;
-    auto& bucket = ws.buckets[(slot + ahead) & kSlotMask];
-    if (!current_sorted && bucket.size() > 1) {  // (half the buckets entered hold one cell)
-      // Insertion sort, descending: a bucket holds a handful of cells, and std::sort's set-up
-      // cost more than the sorting (measured: BENCHMARK BM_GridShortestPath).
-      for (std::size_t i = 1; i < bucket.size(); ++i)
-        for (std::size_t j = i; j > 0 && before(bucket[j - 1], bucket[j]); --j) std::swap(bucket[j - 1], bucket[j]);
-    }
-    current_sorted = true;
-    const auto [d, u] = bucket.back();
-    bucket.pop_back();
-    waiting_buckets &= ~(std::uint64_t{bucket.empty()} << ((slot + ahead) & kSlotMask));
+  queue.push(0.0, source);
+  while (!queue.empty()) {
+    const auto [d, u] = queue.pop();
     if (d != ws.cost[u]) continue;  // stale: u was reached more cheaply since
-    if (u == target) {
-      reached = true;
-      break;
-    }
+    if (u == target) return true;
     // All 8 offers first, without branches (an illegal move leads to "no cell", which no offer
     // improves), then the improving ones: the neighbours are distinct, so the order is free.
     const GridEnvironment::Move* m = env.moves(u);
@@ -277,17 +319,118 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
       const int k = std::countr_zero(better), v = m[k].to;
       ws.cost[v] = offer[k];
       ws.bar[v] = improvement_bar(offer[k]);
-      push(offer[k], v);
+      queue.push(offer[k], v);
     }
   }
-  if (!reached) return ws.path;  // empty: walls cut the goal off
+  return false;  // walls cut the goal off
+}
 
-  // Walk back from the goal: each cell's predecessor is its first neighbour, in the order N, NE,
-  // E, SE, S, SW, W, NW, that costs strictly less and reaches it at its cost (within the
-  // tolerance). Every predecessor on an optimal path costs less than the cell, so it was
-  // settled before it (a cell still waiting costs at least the goal); the neighbour that set
-  // the cell's cost matches exactly, so one is always found. Costs fall strictly along the
-  // walk, so it ends, within n cells.
+// A* (docs/algorithms.md, "Grid planner"): the same relaxations, popped in order of cost plus
+// a lower bound on the cost still to go, until every cell that could lie on a shortest path,
+// or offer one within kNearTies tie tolerances of its cost, has been popped. It gives Dijkstra's
+// path whenever every comparison it makes is clear: an offer either equals the cost it meets
+// within kSameCost tie tolerances (the same path cost summed in another order) or differs by
+// more than kNearTies of them. Otherwise (a near-tie, which rounding might decide differently
+// in the two orders) it returns kNearTie and the caller runs Dijkstra.
+constexpr double kNearTies = 4, kSameCost = 1.0 / 16;
+enum class Search { kReached, kUnreachable, kNearTie };
+
+Search astar(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws, int source, int target,
+             double dearest) {
+  const int n = env.cells();
+  if (!(env.goal_lengths(0)[source] < std::numeric_limits<double>::infinity())) return Search::kUnreachable;
+  // The bound: the cost per unit distance −θ_t of the present terrains, sorted, c1 ≤ … ≤ cp,
+  // is c1 everywhere plus (c2 − c1) inside all but the cheapest terrain, and so on; a path
+  // costs at least the sum over these levels of (level) × (least distance to the goal inside
+  // the level's terrains). Each term is a shortest distance, so the sum is consistent:
+  // it falls by at most a step's cost along a step.
+  const std::vector<int>& present = env.present_terrains();
+  const int p = static_cast<int>(present.size());
+  double level_weight[kHeuristicTerrains];
+  const double* level_length[kHeuristicTerrains];
+  int levels = 0;
+  if (env.heuristic_subsets()) {
+    int order[kHeuristicTerrains];
+    for (int j = 0; j < p; ++j) {
+      order[j] = j;
+      for (int i = j; i > 0 && -theta[present[order[i]]] < -theta[present[order[i - 1]]]; --i)
+        std::swap(order[i], order[i - 1]);
+    }
+    int subset = (1 << p) - 1;
+    double below = 0;
+    for (int j = 0; j < p; ++j) {
+      const double c = -theta[present[order[j]]];
+      if (c > below) level_weight[levels] = c - below, level_length[levels++] = env.goal_lengths(subset);
+      below = c;
+      subset &= ~(1 << order[j]);
+    }
+  } else {
+    double cheapest = std::numeric_limits<double>::infinity();
+    for (int t : present) cheapest = std::min(cheapest, -theta[t]);
+    level_weight[0] = cheapest, level_length[0] = env.goal_lengths(0), levels = 1;
+  }
+  ws.ahead.resize(n + 1);
+  double* ahead = ws.ahead.data();
+  for (int i = 0; i < n; ++i) ahead[i] = level_weight[0] * level_length[0][i];
+  for (int l = 1; l < levels; ++l)
+    for (int i = 0; i < n; ++i) ahead[i] += level_weight[l] * level_length[l][i];
+  ahead[n] = 0;
+
+  reset(ws, n);
+  ws.near.assign(n + 1, std::numeric_limits<double>::infinity());
+  ws.near[n] = -std::numeric_limits<double>::infinity();  // "no cell": never offered anything
+  // Keys (cost + bound) of waiting cells exceed the least one by at most a step there and the
+  // bound's fall back (a step): two dearest steps, so buckets are half as many per step.
+  BucketQueue queue(ws, std::min(GridWorkspace::kBucketsPerStep / 2 / dearest, 1e300), ahead[source]);
+  auto clear_bar = [](double c) { return c - kNearTies * tie_tolerance(c); };
+  auto near_bar = [](double c) { return c + kNearTies * tie_tolerance(c); };
+  double stop = std::numeric_limits<double>::infinity();  // keys above it cannot matter
+  ws.cost[source] = 0.0;
+  ws.bar[source] = clear_bar(0.0);
+  ws.near[source] = near_bar(0.0);
+  queue.push(ahead[source], source);
+  const double* step_cost = ws.step_cost.data();
+  while (!queue.empty()) {
+    const auto [key, u] = queue.pop();
+    if (key > stop) break;
+    const double d = ws.cost[u];
+    if (key != d + ahead[u]) continue;  // stale: u was reached more cheaply since
+    const GridEnvironment::Move* m = env.moves(u);
+    const double* near = ws.near.data();
+    double offer[8];
+    unsigned close = 0;  // offers that improve, tie or come near
+    for (int k = 0; k < 8; ++k) {
+      offer[k] = d + step_cost[m[k].cost_slot];
+      close |= static_cast<unsigned>(offer[k] < near[m[k].to]) << k;
+    }
+    for (; close != 0; close &= close - 1) {
+      const int k = std::countr_zero(close), v = m[k].to;
+      const double o = offer[k];
+      if (o < ws.bar[v]) {
+        ws.cost[v] = o;
+        ws.bar[v] = clear_bar(o);
+        ws.near[v] = near_bar(o);
+        if (v == target) stop = near_bar(o);
+        const double key_v = o + ahead[v];
+        if (key_v <= stop) queue.push(key_v, v);
+      } else if (std::abs(o - ws.cost[v]) > kSameCost * tie_tolerance(ws.cost[v])) {
+        return Search::kNearTie;
+      }
+    }
+  }
+  return ws.cost[target] < std::numeric_limits<double>::infinity() ? Search::kReached : Search::kUnreachable;
+}
+
+// Walks back from the goal: each cell's predecessor is its first neighbour, in the order N, NE,
+// E, SE, S, SW, W, NW, that costs strictly less and reaches it at its cost (within the
+// tolerance). Every predecessor on an optimal path costs less than the cell, so it was
+// settled before it (a cell still waiting costs at least the goal); the neighbour that set
+// the cell's cost matches exactly, so one is always found. Costs fall strictly along the
+// walk, so it ends, within n cells. `checked` (after A*): a comparison that is neither a
+// clear match (kSameCost) nor a clear miss (kNearTies) returns false.
+bool walk_back(const GridEnvironment& env, GridWorkspace& ws, int source, int target, bool checked) {
+  const int n = env.cells(), cols = env.cols();
+  const double match = checked ? kSameCost : 1.0;
   for (int v = target;;) {
     ws.path.push_back({v / cols, v % cols});
     if (v == source) break;
@@ -298,13 +441,61 @@ const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector&
     for (const auto* m = moves; m != moves + 8 && pred < 0; ++m) {
       const int u = m->to;  // "no cell" costs infinity: never a predecessor
       if (!(ws.cost[u] < ws.cost[v])) continue;
-      double via = ws.cost[u] + ws.step_cost[into_v + m->diagonal];
-      if (std::abs(via - ws.cost[v]) <= tie_tolerance(ws.cost[v])) pred = u;
+      const double gap = std::abs(ws.cost[u] + ws.step_cost[into_v + m->diagonal] - ws.cost[v]);
+      if (gap <= match * tie_tolerance(ws.cost[v]))
+        pred = u;
+      else if (checked && gap <= kNearTies * tie_tolerance(ws.cost[v]))
+        return false;
     }
     IRD_CHECK(pred >= 0, "grid plan: no predecessor on the way back from the goal");
     v = pred;
   }
   std::reverse(ws.path.begin(), ws.path.end());
+  return true;
+}
+
+// Checks θ and tables the step costs in `ws`; returns the dearest step's cost.
+double prepare(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws) {
+  // Validate without building temporaries: this is the hot path of every proxy table.
+  const GridSpec& spec = env.spec();
+  if (theta.size() != static_cast<Eigen::Index>(spec.terrains.size()))
+    throw InputError("grid plan: weights: expected " + std::to_string(spec.terrains.size()) + " weights, got " +
+                     std::to_string(theta.size()));
+  for (Eigen::Index d = 0; d < theta.size(); ++d)
+    if (!(theta[d] >= spec.weight_min && theta[d] <= spec.weight_max))
+      check_in_box(
+          theta, Box{Vector::Constant(theta.size(), spec.weight_min), Vector::Constant(theta.size(), spec.weight_max)},
+          "grid plan: weights");
+  // The cost of entering a cell of terrain t: −θ_t straight, −θ_t·√2 diagonally (slot 2t + diagonal).
+  ws.step_cost.resize(2 * static_cast<std::size_t>(theta.size()));
+  double dearest = 0;
+  for (Eigen::Index t = 0; t < theta.size(); ++t) {
+    ws.step_cost[2 * t] = -theta[t] * 1.0;
+    ws.step_cost[2 * t + 1] = -theta[t] * kSqrt2;
+    dearest = std::max(dearest, ws.step_cost[2 * t + 1]);
+  }
+  ws.path.clear();
+  return dearest;
+}
+
+}  // namespace
+
+const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws) {
+  const double dearest = prepare(env, theta, ws);
+  const int source = env.index(env.start()), target = env.index(env.goal());
+  ++ws.searches;
+  const Search s = astar(env, theta, ws, source, target, dearest);
+  if (s == Search::kUnreachable) return ws.path;  // empty: walls cut the goal off
+  if (s == Search::kReached && walk_back(env, ws, source, target, true)) return ws.path;
+  ++ws.fallbacks;  // a near-tie: Dijkstra decides, as it always did
+  if (dijkstra(env, ws, source, target, dearest)) walk_back(env, ws, source, target, false);
+  return ws.path;
+}
+
+const std::vector<Cell>& dijkstra_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws) {
+  const double dearest = prepare(env, theta, ws);
+  const int source = env.index(env.start()), target = env.index(env.goal());
+  if (dijkstra(env, ws, source, target, dearest)) walk_back(env, ws, source, target, false);
   return ws.path;
 }
 

@@ -175,6 +175,108 @@ TEST(GridPlanner, BucketQueueMatchesTheReferenceHeapBitForBit) {
   EXPECT_EQ(unreachable, 0);  // random environments always reach their goal
 }
 
+// How a Dijkstra search decided its path: the cells on it where more than one neighbour reaches
+// the cell at its cost (equal-cost paths that the tie rule chose between). Reads the costs the
+// plain search leaves in `ws`.
+int tie_cells(const GridEnvironment& env, const GridWorkspace& ws, const std::vector<Cell>& path) {
+  int ties = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const int v = env.index(path[i]);
+    int reaching = 0;
+    for (const auto* m = env.moves(v); m != env.moves(v) + 8; ++m) {
+      if (m->to == env.cells() || !(ws.cost[m->to] < ws.cost[v])) continue;
+      const double via = ws.cost[m->to] + ws.step_cost[2 * env.terrain(path[i]) + m->diagonal];
+      reaching += std::abs(via - ws.cost[v]) <= 1e-12 * std::max(1.0, ws.cost[v]);
+    }
+    ties += reaching > 1;
+  }
+  return ties;
+}
+
+TEST(GridPlanner, AStarGivesDijkstrasPathOnRandomProblems) {
+  // shortest_path (A* with the tabled lower bounds) against dijkstra_path (the plain search)
+  // and the textbook heap: the same path, so the same features to the last bit, on random
+  // environments and proxies, 5×5 to 40×40, with and without walls, under weight boxes from
+  // the default to the narrowest the spec allows, a third of them with tied weights (all
+  // equal, or two equal), and with 8 terrains (too many for the subset bounds: the walking
+  // distance alone). Counted: problems whose path the tie rule chose among equal-cost ones.
+  Rng rng(14);
+  int compared = 0, tie_decided = 0, subsets[2] = {0, 0};
+  long searches = 0, fallbacks = 0;
+  for (int terrains : {5, 8}) {
+    for (double weight_max : {-0.05, -0.5, -5e-5}) {
+      for (double walls : {0.0, 0.2}) {
+        for (int size : {5, 12, 40}) {
+          GridSpec spec;
+          if (terrains == 8) {
+            spec.terrains = {"a", "b", "c", "d", "e", "f", "g", "h"};
+            spec.letters = "abcdefgh";
+            spec.min_present = 7, spec.max_present = 8, spec.patches = 12;
+          }
+          spec.weight_max = weight_max;
+          spec.wall_fraction = walls;
+          spec.rows = spec.cols = size;
+          if (size == 5) spec.patches = std::min(spec.patches, 25);
+          GridDomain domain(spec);
+          for (int e = 0; e < 4; ++e) {
+            auto env = domain.random_environment(rng, "random");
+            const auto& grid = dynamic_cast<const GridEnvironment&>(*env);
+            subsets[terrains == 8] += grid.heuristic_subsets();
+            GridWorkspace fast, plain;
+            for (int t = 0; t < 30; ++t) {
+              Vector theta = domain.proxy_space().sample(rng);
+              if (t % 6 == 0) theta.setConstant(theta[0]);  // all ties: the tie rule decides
+              if (t % 6 == 3) theta[1] = theta[0];          // two terrains alike
+              const std::vector<Cell> expected = dijkstra_path(grid, theta, plain);
+              tie_decided += tie_cells(grid, plain, expected) > 0;
+              ASSERT_EQ(shortest_path(grid, theta, fast), expected) << "size " << size << ", walls " << walls;
+              if (size <= 12) {
+                ASSERT_EQ(reference_shortest_path(grid, theta), expected);
+              }
+              ASSERT_EQ(grid.plan(theta, &fast).features, grid.path_features(expected));
+              ++compared;
+            }
+            searches += fast.searches;
+            fallbacks += fast.fallbacks;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 3 * 2 * 3 * 4 * 30);
+  EXPECT_EQ(searches, 2 * compared);  // shortest_path and plan
+  EXPECT_GT(tie_decided, compared / 4) << "the tie rule must be exercised";
+  EXPECT_EQ(subsets[0], 3 * 2 * 3 * 4);  // every 5-terrain environment has the subset bounds,
+  EXPECT_LT(subsets[1], 3 * 2 * 3 * 4);  // 8-terrain ones with more than 6 present do not
+  EXPECT_LT(fallbacks, searches / 100) << "near-ties are rare";
+  std::printf("[ counts   ] %d problems, %d decided among equal-cost paths, %ld of %ld searches fell back\n", compared,
+              tie_decided, fallbacks, searches);
+}
+
+TEST(GridPlanner, NearTiesAreLeftToDijkstra) {
+  // Two ways from (0, 0) to (0, 2): straight through (0, 1) (road, then road: 2c) or
+  // diagonally through (1, 1) (grass, then road: √2(g + c)). They cost the same at
+  // g = (√2 − 1)c; around that point the costs differ by a few tie tolerances, where A* and
+  // Dijkstra, comparing sums in other orders, could disagree: A* must hand these to Dijkstra.
+  World w = test::grid_world(R"([{"name": "fork", "rows": ["rrr", "rgr"], "start": [0, 0], "goal": [0, 2]}])");
+  const auto& env = as_grid(w);
+  GridWorkspace fast, plain;
+  const double c = 0.5, g = (std::sqrt(2.0) - 1) * c;
+  int straight = 0, diagonal = 0;
+  for (int k = -40; k <= 40; ++k) {
+    Vector theta = Vector::Constant(5, -c);
+    theta[1] = -(g + k * 0.25e-12);
+    const std::vector<Cell> expected = dijkstra_path(env, theta, plain);
+    ASSERT_EQ(shortest_path(env, theta, fast), expected) << "k = " << k;
+    ASSERT_EQ(reference_shortest_path(env, theta), expected) << "k = " << k;
+    (expected[1] == Cell{0, 1} ? straight : diagonal) += 1;
+  }
+  EXPECT_GT(straight, 0);
+  EXPECT_GT(diagonal, 0);
+  EXPECT_GT(fast.fallbacks, 0) << "no near-tie reached Dijkstra";
+  EXPECT_LT(fast.fallbacks, fast.searches);
+}
+
 TEST(GridPlanner, FeaturesAreDistancesInEachTerrain) {
   // r g s in a row: two straight steps, entering g then s.
   World w = test::grid_world(R"([{"name": "row", "rows": ["rgs"], "start": [0, 0], "goal": [0, 2]}])");

@@ -99,7 +99,7 @@ class GridEnvironment final : public Environment {
                   std::vector<std::int8_t> terrain, Cell start, Cell goal, const std::string& where);
 
   const std::string& name() const override { return name_; }
-  /// Dijkstra's optimum (status kOptimal), or kInfeasible with no trajectory when walls cut
+  /// The optimum (shortest_path; status kOptimal), or kInfeasible with no trajectory when walls cut
   /// the goal off from the start. `workspace`: a GridWorkspace (or nullptr).
   Plan plan(const Vector& theta, PlannerWorkspace* workspace = nullptr) const override;
   std::unique_ptr<PlannerWorkspace> make_workspace() const override;
@@ -137,6 +137,20 @@ class GridEnvironment final : public Environment {
   /// moves are symmetric: b is among a's exactly when a is among b's.
   const Move* moves(int i) const { return moves_.data() + 8 * static_cast<std::size_t>(i); }
 
+  /// The planner's lower bounds on the way to the goal (docs/algorithms.md, "Grid planner"),
+  /// tabled once per environment. For a set S of the terrains present here (a bit per present
+  /// terrain, in terrain order), goal_lengths(S)[i] is the least distance travelled inside S's
+  /// terrains on any path from cell i to the goal (∞ where the goal cannot be reached; entry
+  /// cells() is 0). Tabled for every S when there are at most 6 present terrains and few enough
+  /// cells (heuristic_subsets()), else only for all of them (goal_lengths(0): the walking
+  /// distance to the goal).
+  const double* goal_lengths(int subset) const {
+    return goal_lengths_.data() + static_cast<std::size_t>(subset) * (static_cast<std::size_t>(cells()) + 1);
+  }
+  bool heuristic_subsets() const { return heuristic_subsets_; }
+  /// The terrains present here, in terrain order (bit j of a subset is present_terrains()[j]).
+  const std::vector<int>& present_terrains() const { return present_; }
+
  private:
   std::shared_ptr<const GridSpec> spec_;
   std::string name_;
@@ -144,6 +158,9 @@ class GridEnvironment final : public Environment {
   std::vector<std::int8_t> terrain_;
   Cell start_, goal_;
   std::vector<Move> moves_;  // 8 per cell
+  std::vector<int> present_;
+  bool heuristic_subsets_ = false;
+  std::vector<double> goal_lengths_;  // (cells + 1) per subset; subset 0: all terrains
 };
 
 /// The path of a grid trajectory, start to goal.
@@ -159,34 +176,46 @@ class GridPath final : public Trajectory {
   std::string key_;
 };
 
-/// Dijkstra's reusable memory (MuJoCo's mjData to the environment's mjModel): one per thread,
+/// The planner's reusable memory (MuJoCo's mjData to the environment's mjModel): one per thread,
 /// for any grid environment; its vectors keep their capacity, so once they have grown to the
 /// largest grid planned, a call allocates nothing.
 struct GridWorkspace final : PlannerWorkspace {
-  /// The queue: 64 circular buckets, each a 32nd of the dearest step wide. A cell waits at
-  /// most one dearest step beyond the cheapest waiting one (33 buckets), so they never wrap
-  /// onto a live one, and one 64-bit word says which hold cells.
+  /// The queue: 64 circular buckets, each a 32nd of the dearest step wide for Dijkstra (a cell
+  /// waits at most one dearest step beyond the cheapest waiting one: 33 buckets) and a 16th for
+  /// A* (whose keys, cost plus bound, spread over two dearest steps: 33 buckets), so they never
+  /// wrap onto a live one, and one 64-bit word says which hold cells.
   static constexpr int kBucketsPerStep = 32, kBuckets = 64;
   /// Per cell, and one more for "no cell" (where illegal moves lead: never improved).
   std::vector<double> cost;                                  ///< best cost found so far
   std::vector<double> bar;                                   ///< an offer below it improves the cost
   std::vector<double> step_cost;                             ///< per (terrain, diagonal): cost of a step into it
+  std::vector<double> ahead;                                 ///< A*: per cell, a lower bound on its cost to the goal
+  std::vector<double> near;                                  ///< A*: an offer below it is an improvement or a near-tie
   std::vector<std::vector<std::pair<double, int>>> buckets;  ///< kBuckets lists of (cost, cell index)
   std::vector<Cell> path;                                    ///< the last shortest path, start to goal
+  long searches = 0;                                         ///< shortest_path calls with this workspace
+  long fallbacks = 0;  ///< ... of which met a near-tie in A* and were decided by Dijkstra
 };
 
-/// Exact optimal planner: Dijkstra over the 8-connected grid with costs −θ·(step into cell).
-/// Ties between equal-cost paths are broken by a rule that depends on the costs only, never on
-/// rounding: costs within a relative 1e-12 (of max(1, |cost|)) count as equal, cells are
-/// settled in order of cost (the costs come out as with (cost, cell index), the textbook heap's
-/// order: cells of exactly equal cost cannot change each other's offers), and the path is
-/// traced back from the goal, each
-/// cell taking as predecessor the first neighbour, in the order N, NE, E, SE, S, SW, W, NW
-/// (seen from the cell), that reaches it at its cost. So θ and any positive multiple of θ give
-/// the same path.
+/// Exact optimal planner over the 8-connected grid with costs −θ·(step into cell). The path is
+/// Dijkstra's (dijkstra_path below), whose ties between equal-cost paths are broken by a rule
+/// that depends on the costs only, never on rounding: costs within a relative 1e-12 (of
+/// max(1, |cost|)) count as equal, cells are settled in order of cost (the costs come out as
+/// with (cost, cell index), the textbook heap's order: cells of exactly equal cost cannot
+/// change each other's offers), and the path is traced back from the goal, each cell taking as
+/// predecessor the first neighbour, in the order N, NE, E, SE, S, SW, W, NW (seen from the
+/// cell), that reaches it at its cost. So θ and any positive multiple of θ give the same path.
+/// The search is A* with the environment's tabled lower bounds (goal_lengths), which settles a
+/// fraction of the cells and gives the same path whenever no two costs it compares lie between
+/// 1/16 and 4 tie tolerances apart; when two do (a near-tie, rounding's business), Dijkstra
+/// decides (GridWorkspace::fallbacks counts those; docs/algorithms.md, "Grid planner").
 /// Returns the path, start to goal, in `ws.path` (overwritten by the next call with `ws`);
 /// empty when the goal is unreachable. Throws InputError if θ is outside the proxy space.
 const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws);
+
+/// The plain Dijkstra alone, which defines shortest_path's result (tests and benchmarks
+/// compare the two): the same validation, workspace and path.
+const std::vector<Cell>& dijkstra_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws);
 
 class GridDomain final : public Domain {
  public:
