@@ -59,22 +59,8 @@ ArmEnvironment::ArmEnvironment(std::shared_ptr<const JacoKinematics> kin, std::s
                                Scene scene)
     : kin_(std::move(kin)), spec_(std::move(spec)), scene_(std::move(scene)) {}
 
-Plan ArmEnvironment::plan(const Vector& theta, PlannerWorkspace* workspace) const {
-  return plan_warm(theta, {}, workspace);
-}
-
-Plan ArmEnvironment::plan_warm(const Vector& theta, const std::vector<const Trajectory*>& warm,
-                               PlannerWorkspace*) const {
-  check_in_box(
-      theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
-      "arm plan: weights");
-  std::vector<std::vector<Config>> starts;
-  for (std::size_t i = 0; i < warm.size(); ++i) {
-    const auto* t = dynamic_cast<const ArmTrajectory*>(warm[i]);
-    if (!t) throw InputError("arm plan: warm start " + std::to_string(i) + ": expected an arm trajectory");
-    starts.push_back(t->waypoints());
-  }
-  ArmPlan p = plan_trajectory(*kin_, scene_, theta, spec_->planner, starts);
+namespace {
+Plan arm_plan(ArmPlan p, const JacoKinematics& kin, const PlannerOptions& options) {
   Plan out{nullptr, Vector(p.features), PlanStatus::kLocallyOptimal, {}};
   switch (p.summary.status) {
     case PlannerSummary::Status::kConverged:
@@ -87,11 +73,28 @@ Plan ArmEnvironment::plan_warm(const Vector& theta, const std::vector<const Traj
     case PlannerSummary::Status::kInfeasible:
       out.status = PlanStatus::kInfeasible;
       out.message = "a clearance is violated by " + std::to_string(p.summary.max_violation) + " m (tolerance " +
-                    std::to_string(spec_->planner.constraint_tolerance) + " m)";
+                    std::to_string(options.constraint_tolerance) + " m)";
       break;
   }
-  out.trajectory = std::make_shared<ArmTrajectory>(std::move(p.waypoints), *kin_, p.summary);
+  out.trajectory = std::make_shared<ArmTrajectory>(std::move(p.waypoints), kin, p.summary);
   return out;
+}
+}  // namespace
+
+Plan ArmEnvironment::plan(const Vector& theta, PlannerWorkspace*) const {
+  check_in_box(
+      theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
+      "arm plan: weights");
+  return arm_plan(plan_trajectory(*kin_, scene_, theta, spec_->planner), *kin_, spec_->planner);
+}
+
+Plan ArmEnvironment::plan_from(const Vector& theta, const Trajectory& start, PlannerWorkspace*) const {
+  check_in_box(
+      theta, Box{Vector::Constant(kNumFeatures, spec_->weight_min), Vector::Constant(kNumFeatures, spec_->weight_max)},
+      "arm plan: weights");
+  const auto* t = dynamic_cast<const ArmTrajectory*>(&start);
+  if (!t) throw InputError("arm plan: start trajectory: expected an arm trajectory");
+  return arm_plan(refine_trajectory(*kin_, scene_, theta, spec_->planner, t->waypoints()), *kin_, spec_->planner);
 }
 
 double ArmEnvironment::fixed_reward(const Trajectory& t) const {

@@ -468,13 +468,37 @@ std::vector<VectorXd> via_starts(const JacoKinematics& kin, const Scene& scene, 
 
 }  // namespace
 
+namespace {
+ArmPlan plan_from_starts(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                         const PlannerOptions& options, const std::vector<std::vector<Config>>& warm_starts,
+                         bool line_start);
+}  // namespace
+
 ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
                         const PlannerOptions& options) {
-  return plan_trajectory(kin, scene, theta, options, {});
+  return plan_from_starts(kin, scene, theta, options, {}, true);
 }
 
 ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
                         const PlannerOptions& options, const std::vector<std::vector<Config>>& warm_starts) {
+  return plan_from_starts(kin, scene, theta, options, warm_starts, true);
+}
+
+ArmPlan refine_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                          const PlannerOptions& options, const std::vector<Config>& start) {
+  if (static_cast<int>(start.size()) != options.waypoints)
+    throw InputError("arm plan: start trajectory: expected " + std::to_string(options.waypoints) + " waypoints, got " +
+                     std::to_string(start.size()));
+  PlannerOptions alone = options;  // none of the planner's own starts, no rescue starts
+  alone.restarts = alone.exploration_starts = alone.via_starts = alone.screen_restarts = 0;
+  alone.infeasible_restarts = 0;
+  return plan_from_starts(kin, scene, theta, alone, {start}, false);
+}
+
+namespace {
+ArmPlan plan_from_starts(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                         const PlannerOptions& options, const std::vector<std::vector<Config>>& warm_starts,
+                         bool line_start) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("arm planner options: " + error);
   if (theta.size() != kNumFeatures)
@@ -515,7 +539,8 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   };
   // The starts, in order: the straight line, the noisy restarts, the exploration, via and
   // screen restarts (SCO only), the caller's warm starts.
-  std::vector<VectorXd> starts{line};
+  std::vector<VectorXd> starts;
+  if (line_start) starts.push_back(line);
   for (int r = 0; r < options.restarts; ++r) {
     VectorXd x0 = line;
     for (int i = 0; i < n; ++i) x0[i] += noise(rng);
@@ -733,6 +758,7 @@ ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vec
   out.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
+}  // namespace
 
 FeatureVec trajectory_features(const JacoKinematics& kin, const Scene& scene, const FeatureParams& params,
                                const std::vector<Config>& waypoints) {

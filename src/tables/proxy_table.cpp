@@ -144,9 +144,10 @@ namespace {
 constexpr double kShareGain = 1e-3;
 constexpr int kShareRounds = 3;  // each round can only raise objectives; 3 bound the cost
 
-// One round of share_plans on one table: re-plans (warm, from the best other trajectory) the
-// proxies that table beats by kShareGain, skipping a (proxy, trajectory) pair already tried.
-// Returns how many proxies were re-planned.
+// One round of share_plans on one table: re-plans (Environment::plan_from the best other
+// trajectory) the proxies that table beats by kShareGain, skipping a (proxy, trajectory) pair
+// already tried, and keeps a new plan only where it beats the proxy's own (feasible first, then
+// the objective; a tie keeps the own plan). Returns how many proxies were re-planned.
 int share_round(const Environment& env, const ProxySamples& proxies, ProxyTable& t,
                 std::vector<std::vector<std::string>>& tried, const Execution& execution, const Replan& replan) {
   const int m = proxies.size();
@@ -175,13 +176,22 @@ int share_round(const Environment& env, const ProxySamples& proxies, ProxyTable&
       replan.plans ? replan.plans(env, proxies, t, todo) : Replan::here(env, proxies, t, todo, execution);
   IRD_CHECK(plans.size() == todo.size(), "share_plans: one plan per re-planned proxy");
   std::vector<std::optional<Plan>> replanned(m);
-  for (std::size_t i = 0; i < todo.size(); ++i) replanned[todo[i].proxy] = std::move(plans[i]);
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const int p = todo[i].proxy, own = t.assignment[p];
+    const Vector theta = proxies.weights.row(p).transpose();
+    const bool own_feasible = t.status[own] != PlanStatus::kInfeasible,
+               new_feasible = plans[i].status != PlanStatus::kInfeasible;
+    const double own_objective = t.features.row(own).dot(theta) + t.fixed_reward[own],
+                 new_objective = plans[i].features.dot(theta) + env.fixed_reward(*plans[i].trajectory);
+    if (new_feasible > own_feasible || (new_feasible == own_feasible && new_objective > own_objective))
+      replanned[p] = std::move(plans[i]);
+  }
   // The table again, in proxy order, with the new plans: the same first-seen order and
   // multiplicities as if every proxy had planned this way at once.
   RunTable run;
   for (int p = 0; p < m; ++p) {
+    if (warm_from[p] >= 0) tried[p].push_back(t.trajectories[warm_from[p]]->key());
     if (replanned[p]) {
-      tried[p].push_back(t.trajectories[warm_from[p]]->key());
       run.add(std::move(*replanned[p]), env);
     } else {
       const int a = t.assignment[p];
@@ -205,12 +215,15 @@ std::vector<Plan> Replan::here(const Environment& env, const ProxySamples& proxi
   std::vector<Plan> plans(items.size());
   Progress progress("sharing plans in " + env.name(), static_cast<long>(items.size()), execution.progress);
   parallel_for(static_cast<int>(items.size()), env.concurrent_planning() ? execution : execution.serial(), [&](int i) {
-    plans[i] =
-        env.plan_warm(proxies.weights.row(items[i].proxy).transpose(), {table.trajectories[items[i].warm_from].get()});
+    plans[i] = env.plan_from(proxies.weights.row(items[i].proxy).transpose(), *table.trajectories[items[i].warm_from]);
     progress.advance();
   });
   progress.finish();
   return plans;
+}
+
+bool has_local_optima(const ProxyTable& table) {
+  return std::any_of(table.status.begin(), table.status.end(), [](PlanStatus s) { return s != PlanStatus::kOptimal; });
 }
 
 int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<ProxyTable>& tables,
@@ -219,8 +232,7 @@ int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::ve
   int replanned = 0;
   for (std::size_t e = 0; e < envs.size(); ++e) {
     ProxyTable& t = tables[e];
-    // Global optima (the grid's Dijkstra) cannot be beaten: nothing to share.
-    if (std::all_of(t.status.begin(), t.status.end(), [](PlanStatus s) { return s == PlanStatus::kOptimal; })) continue;
+    if (!has_local_optima(t)) continue;
     std::vector<std::vector<std::string>> tried(proxies.size());
     for (int round = 0; round < kShareRounds; ++round) {
       const int n = share_round(*envs[e], proxies, t, tried, execution, replan);

@@ -1,5 +1,6 @@
 #include "ird/tables/table_chunks.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -54,9 +55,7 @@ void share_across_ranks(const EnvironmentSet& envs, const Domain& domain, const 
   }
   // Nothing to share where every plan is a global optimum (the grid): rank 0 says so with no
   // bytes, and no rank plans or sends anything more.
-  bool local = false;
-  for (const ProxyTable& t : tables)
-    for (PlanStatus st : t.status) local = local || st != PlanStatus::kOptimal;
+  const bool local = std::any_of(tables.begin(), tables.end(), has_local_optima);
   const std::string bytes = ranks.broadcast(ranks.root() && local ? tables_npz(proxies, tables) : std::string());
   if (bytes.empty()) return;
   if (!ranks.root())

@@ -355,42 +355,47 @@ TEST(ArmDomain, TablesAreIdenticalAcrossWorkerCounts) {
   EXPECT_EQ(tables_json(p2, t2), tables_json(proxies, a));
 }
 
-TEST(ArmDomain, WarmStartsThroughTheSeamAreKeptWhenBetter) {
-  // Environment::plan_warm hands the planner opaque trajectories of the same environment. From
+TEST(ArmDomain, PlansFromAnotherTrajectoryThroughTheSeam) {
+  // Environment::plan_from hands the planner an opaque trajectory of the same environment. From
   // a better plan (the best of 10 starts each optimised in full, planned by a domain with 9
   // restarts and no screening) a planner of the straight line alone (no via starts, no
   // screening: the default's screened starts already find most of those basins, docs/arm.md,
-  // "Starts") must end at least as well as from its own start and as that plan.
+  // "Starts") must end at least as well as that plan, and from its own plan no worse than it:
+  // a local optimiser started at a local optimum of the same objective stays in its basin.
   const auto one = make_domain({{"kind", "arm"}, {"planner", {{"via_starts", 0}, {"screen_iterations", 0}}}}, "one"),
              ten = make_domain({{"kind", "arm"}, {"planner", {{"restarts", 9}, {"screen_iterations", 0}}}}, "ten");
   Rng rng(21);
   std::uniform_real_distribution<double> u(-1, 1);
   const int n = test::full_or_sanitized(6, 1);
-  int better = 0;
+  int better = 0, compared = 0;
   for (int i = 0; i < n; ++i) {
     const auto env = one->random_environment(rng, "w" + std::to_string(i));
     const auto env_ten = ten->parse_environment(env->to_json(), "copy");  // the same scene, 10 starts
     Vector theta(4);
     for (int d = 0; d < 4; ++d) theta[d] = u(rng);
     const Plan plain = env->plan(theta), best10 = env_ten->plan(theta);
-    const Plan warm = env->plan_warm(theta, {best10.trajectory.get()});
+    const Plan warm = env->plan_from(theta, *best10.trajectory), again = env->plan_from(theta, *plain.trajectory);
     auto objective = [&](const Plan& p) { return -(reward(theta, p.features) + env->fixed_reward(*p.trajectory)); };
     if (plain.status == PlanStatus::kInfeasible || best10.status == PlanStatus::kInfeasible) continue;
+    ++compared;
     EXPECT_NE(warm.status, PlanStatus::kInfeasible) << i;
-    EXPECT_LE(objective(warm), objective(plain) + 1e-12) << i;
+    EXPECT_NE(again.status, PlanStatus::kInfeasible) << i;
     EXPECT_LE(objective(warm), objective(best10) + 1e-9) << i;
+    EXPECT_LE(objective(again), objective(plain) + 1e-9) << i;
     better += objective(warm) < objective(plain) - 0.02;
   }
+  EXPECT_GE(compared, test::full_or_sanitized(4, 1));
   EXPECT_GE(better, test::full_or_sanitized(1, 0));  // the line's basin is often worse (docs/benchmarks.md)
   // A trajectory of another shape is bad input naming the warm start.
   const auto env = one->random_environment(rng, "bad");
   const auto seven = make_domain({{"kind", "arm"}, {"planner", {{"waypoints", 7}}}}, "seven");
   const Plan short_plan = seven->parse_environment(env->to_json(), "copy")->plan(Vector::Zero(4));
   try {
-    (void)env->plan_warm(Vector::Zero(4), {short_plan.trajectory.get()});
+    (void)env->plan_from(Vector::Zero(4), *short_plan.trajectory);
     ADD_FAILURE() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("warm start 0: expected 25 waypoints, got 7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("start trajectory: expected 25 waypoints, got 7"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -400,10 +405,10 @@ TEST(ArmDomain, FixedRewardIsTheSmoothnessThePlannerTradesAgainstTheWeights) {
   truth << -0.8, -0.4, -0.6, -0.2;
   scaled = 1.25 * truth;  // stronger weights buy more θ*·φ with a less smooth path
   for (const auto& env : w.environments) {
-    // The scaled plan also starts from the truth's (plan_warm), so that the two are compared in
-    // one basin: the inequalities below hold for optima, not across a local optimiser's basins
+    // The scaled plan starts from the truth's (plan_from), so that the two are compared in one
+    // basin: the inequalities below hold for optima, not across a local optimiser's basins
     // (from the straight line alone the scaled plan had less θ*·φ in kitchen-beside-right).
-    const Plan p = env->plan(truth), q = env->plan_warm(scaled, {p.trajectory.get()});
+    const Plan p = env->plan(truth), q = env->plan_from(scaled, *p.trajectory);
     const auto& summary = dynamic_cast<const ArmTrajectory&>(*p.trajectory).summary();
     // θ·φ + fixed reward is minus the planner's objective.
     EXPECT_NEAR(reward(truth, p.features) + env->fixed_reward(*p.trajectory), -summary.objective, 1e-9);

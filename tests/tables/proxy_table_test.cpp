@@ -379,7 +379,8 @@ class TwoRanksInTurn final : public Ranks {
 
 // A stand-in local planner: S routes with seeded random features and fixed rewards; plan(θ)
 // returns the best route of θ's basin only (the routes s ≡ b mod B, b from θ₀'s bucket), and
-// plan_warm the best of that and its warm routes, as Environment::plan_warm promises.
+// plan_from the start route itself (every route is a local optimum), or with `worse_from` the
+// route that is worst under θ (a start that leads nowhere good: share_plans must keep the own).
 class BasinEnvironment final : public Environment {
  public:
   BasinEnvironment(int routes, int basins, int k, const Box& box, std::uint64_t seed)
@@ -406,13 +407,13 @@ class BasinEnvironment final : public Environment {
     return {t, features_.row(s).transpose(), PlanStatus::kLocallyOptimal, {}};
   }
   Plan plan(const Vector& theta, PlannerWorkspace* = nullptr) const override { return route_plan(own_route(theta)); }
-  Plan plan_warm(const Vector& theta, const std::vector<const Trajectory*>& warm,
-                 PlannerWorkspace* = nullptr) const override {
+  Plan plan_from(const Vector& theta, const Trajectory& start, PlannerWorkspace* = nullptr) const override {
     ++warm_calls;
-    int best = own_route(theta);
-    for (const Trajectory* t : warm)
-      if (const int s = route(*t); objective(theta, s) > objective(theta, best)) best = s;
-    return route_plan(best);
+    if (!worse_from) return route_plan(route(start));
+    int worst = 0;
+    for (int s = 1; s < features_.rows(); ++s)
+      if (objective(theta, s) < objective(theta, worst)) worst = s;
+    return route_plan(worst);
   }
   static int route(const Trajectory& t) { return std::stoi(t.key().substr(6)); }
   Vector features(const Trajectory& t) const override { return features_.row(route(t)).transpose(); }
@@ -423,6 +424,7 @@ class BasinEnvironment final : public Environment {
   }
   json to_json() const override { return {{"name", name_}, {"routes", features_.rows()}}; }
   mutable std::atomic<int> warm_calls{0};
+  bool worse_from = false;
 
  private:
   std::string name_ = "basins";
@@ -476,6 +478,37 @@ TEST(SharedPlans, EachProxyEndsWithTheBestTrajectoryOfItsTableByItsOwnObjective)
                                                           single_process(), {"", chunk})),
               whole)
         << "chunks of " << chunk;
+}
+
+TEST(SharedPlans, ANewPlanWorseThanTheOwnIsNotKept) {
+  // plan_from may end worse than the proxy's own plan (a local planner from another basin's
+  // trajectory): the tables stay as planned, and a proxy that some trajectory of its table
+  // beats tries the best one once (a tried pair is not tried again; counted independently).
+  const Box box{Vector::Constant(4, -1), Vector::Constant(4, 1)};
+  EnvironmentSet envs;
+  auto basins = std::make_unique<BasinEnvironment>(60, 6, 4, box, 11);
+  basins->worse_from = true;
+  const BasinEnvironment& env = *basins;
+  envs.push_back(std::move(basins));
+  const ProxySamples proxies = sample_proxies(box, 500, 12);
+  const std::vector<ProxyTable> own = plan_tables(envs, proxies, {2, false});
+  int tries = 0;
+  for (int p = 0; p < proxies.size(); ++p) {
+    const Vector theta = proxies.weights.row(p).transpose();
+    const int mine = BasinEnvironment::route(*own[0].trajectories[own[0].assignment[p]]);
+    int better = 0;
+    for (const auto& t : own[0].trajectories)
+      better += env.objective(theta, BasinEnvironment::route(*t)) > env.objective(theta, mine) + 1e-3;
+    tries += better > 0;
+  }
+  ASSERT_GT(tries, 50);
+  for (int threads : {1, 2}) {
+    env.warm_calls = 0;
+    const std::vector<ProxyTable> shared = build_tables(envs, proxies, {threads, false});
+    EXPECT_EQ(env.warm_calls, tries);
+    EXPECT_EQ(shared[0].shared, tries);
+    EXPECT_EQ(tables_json(proxies, shared), tables_json(proxies, own));
+  }
 }
 
 TEST(SharedPlans, GlobalOptimaAreLeftAsPlanned) {

@@ -60,10 +60,9 @@ class ArmEnvironment final : public Environment {
   /// iteration_limit → kNotConverged, infeasible (a clearance violated by more than
   /// constraint_tolerance) → kInfeasible. The planner keeps its own memory (workspace unused).
   Plan plan(const Vector& theta, PlannerWorkspace* workspace = nullptr) const override;
-  /// The same with `warm` (ArmTrajectory objects of as many waypoints as the planner's) as
-  /// extra starts after the planner's own (plan_trajectory's warm starts); the best is kept.
-  Plan plan_warm(const Vector& theta, const std::vector<const Trajectory*>& warm,
-                 PlannerWorkspace* workspace = nullptr) const override;
+  /// refine_trajectory from `start` (an ArmTrajectory of as many waypoints as the planner's),
+  /// its status mapped as plan()'s.
+  Plan plan_from(const Vector& theta, const Trajectory& start, PlannerWorkspace* workspace = nullptr) const override;
   Vector features(const Trajectory& t) const override;
   /// −c_s·Σ_t |q_{t+1} − q_t|²: the smoothness cost the planner trades against θ·φ.
   double fixed_reward(const Trajectory& t) const override;

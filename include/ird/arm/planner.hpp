@@ -277,6 +277,12 @@ struct ArmPlan {
 [[nodiscard]] ArmPlan plan_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
                                       const PlannerOptions& options,
                                       const std::vector<std::vector<Config>>& warm_starts);
+/// The local optimum reached from one initial trajectory alone (T waypoints; its endpoints are
+/// replaced by the scene's): none of the options' own starts and no rescue starts, but the same
+/// optimisation, repair and checks as every start of plan_trajectory. It may be worse than
+/// plan_trajectory's plan; shared plans keep the better (docs/algorithms.md, "Shared plans").
+[[nodiscard]] ArmPlan refine_trajectory(const JacoKinematics& kin, const Scene& scene, const Vector& theta,
+                                        const PlannerOptions& options, const std::vector<Config>& start);
 
 /// φ(ξ) and the smallest clearance of a given trajectory (for checks and tests).
 FeatureVec trajectory_features(const JacoKinematics& kin, const Scene& scene, const FeatureParams& params,

@@ -85,14 +85,13 @@ class Environment {
   /// environment of the same domain, not used by another thread meanwhile; nullptr: the call
   /// makes its own (slower in loops).
   virtual Plan plan(const Vector& theta, PlannerWorkspace* workspace = nullptr) const = 0;
-  /// plan() with warm starts: trajectories of this environment (e.g. plans for nearby weights,
-  /// opaque to the caller) that a local planner may start from besides its own starts. The
-  /// result is never worse than plan(theta) by the planner's own objective. Throws InputError
-  /// for a warm trajectory of another domain or shape. Default: ignores them (planners that
-  /// find the optimum, e.g. the grid's).
-  virtual Plan plan_warm(const Vector& theta, const std::vector<const Trajectory*>& warm,
-                         PlannerWorkspace* workspace = nullptr) const {
-    (void)warm;
+  /// The plan a local planner reaches from `start` alone (a trajectory of this environment,
+  /// e.g. another proxy's plan, opaque to the caller), with the same statuses as plan(). It may
+  /// be worse than plan(θ): callers keep the better (shared plans, docs/algorithms.md). Throws
+  /// InputError for a start of another domain or shape. Default: plan(θ) (planners that find
+  /// the optimum whatever the start, e.g. the grid's).
+  virtual Plan plan_from(const Vector& theta, const Trajectory& start, PlannerWorkspace* workspace = nullptr) const {
+    (void)start;
     return plan(theta, workspace);
   }
   /// Scratch memory for plan() on one thread; nullptr when the planner needs none.

@@ -75,11 +75,15 @@ struct Replan {
                                 const std::vector<Item>& items, const Execution& execution);
 };
 
+/// False when every plan of the table is a global optimum (the grid's): nothing can beat them,
+/// so there is nothing to share.
+bool has_local_optima(const ProxyTable& table);
+
 /// A table's proxies share their plans (docs/algorithms.md, "Shared plans"): a proxy whose plan
 /// another trajectory of its table beats by more than 10⁻³ under the proxy's own objective
-/// (θ·φ + fixed reward; infeasible trajectories excluded) is re-planned warm from the best
-/// such trajectory (Environment::plan_warm, never worse than its own plan), in up to 3 rounds.
-/// Tables of global optima only (every status kOptimal: the grid) are left as they are.
+/// (θ·φ + fixed reward; infeasible trajectories excluded) is re-planned from the best such
+/// trajectory (Environment::plan_from), and the new plan is kept where it beats the proxy's own;
+/// in up to 3 rounds. Tables without local optima (has_local_optima) are left as they are.
 /// Deterministic and independent of the thread count. Returns the number of re-plans.
 int share_plans(const EnvironmentSet& envs, const ProxySamples& proxies, std::vector<ProxyTable>& tables,
                 const Execution& execution = {}, const Replan& replan = {});
