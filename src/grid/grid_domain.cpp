@@ -325,13 +325,14 @@ bool dijkstra(const GridEnvironment& env, GridWorkspace& ws, int source, int tar
   return false;  // walls cut the goal off
 }
 
-// A* (docs/algorithms.md, "Grid planner"): the same relaxations, popped in order of cost plus
-// a lower bound on the cost still to go, until every cell that could lie on a shortest path,
-// or offer one within kNearTies tie tolerances of its cost, has been popped. It gives Dijkstra's
-// path whenever every comparison it makes is clear: an offer either equals the cost it meets
-// within kSameCost tie tolerances (the same path cost summed in another order) or differs by
-// more than kNearTies of them. Otherwise (a near-tie, which rounding might decide differently
-// in the two orders) it returns kNearTie and the caller runs Dijkstra.
+// A* (docs/algorithms.md, "A* that gives Dijkstra's path"): the same relaxations, popped in
+// order of cost plus a lower bound on the cost still to go, until every cell that could lie
+// on a shortest path, or offer one within kNearTies tie tolerances of its cost, has been
+// popped. It gives Dijkstra's path whenever every comparison it makes is clear: an offer
+// either equals the cost it meets within kSameCost tie tolerances (the same path cost summed
+// in another order) or differs by more than kNearTies of them. Otherwise (a near-tie, which
+// rounding might decide differently in the two orders) it returns kNearTie and the caller
+// runs Dijkstra.
 constexpr double kNearTies = 4, kSameCost = 1.0 / 16;
 enum class Search { kReached, kUnreachable, kNearTie };
 

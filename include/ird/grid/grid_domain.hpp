@@ -137,8 +137,8 @@ class GridEnvironment final : public Environment {
   /// moves are symmetric: b is among a's exactly when a is among b's.
   const Move* moves(int i) const { return moves_.data() + 8 * static_cast<std::size_t>(i); }
 
-  /// The planner's lower bounds on the way to the goal (docs/algorithms.md, "Grid planner"),
-  /// tabled once per environment. For a set S of the terrains present here (a bit per present
+  /// The planner's lower bounds on the way to the goal (docs/algorithms.md, "A* that gives
+  /// Dijkstra's path"), tabled once per environment. For a set S of the terrains present here (a bit per present
   /// terrain, in terrain order), goal_lengths(S)[i] is the least distance travelled inside S's
   /// terrains on any path from cell i to the goal (∞ where the goal cannot be reached; entry
   /// cells() is 0). Tabled for every S when there are at most 6 present terrains and few enough
@@ -208,7 +208,8 @@ struct GridWorkspace final : PlannerWorkspace {
 /// The search is A* with the environment's tabled lower bounds (goal_lengths), which settles a
 /// fraction of the cells and gives the same path whenever no two costs it compares lie between
 /// 1/16 and 4 tie tolerances apart; when two do (a near-tie, rounding's business), Dijkstra
-/// decides (GridWorkspace::fallbacks counts those; docs/algorithms.md, "Grid planner").
+/// decides (GridWorkspace::fallbacks counts those; docs/algorithms.md, "A* that gives
+/// Dijkstra's path").
 /// Returns the path, start to goal, in `ws.path` (overwritten by the next call with `ws`);
 /// empty when the goal is unreachable. Throws InputError if θ is outside the proxy space.
 const std::vector<Cell>& shortest_path(const GridEnvironment& env, const Vector& theta, GridWorkspace& ws);
