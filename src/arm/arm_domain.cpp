@@ -182,13 +182,13 @@ json ArmDomain::problem_json() const {
   // the final dense check at kDenseSubsteps (collision_substeps only guides the search).
   // A planner field not listed here counts as part of the problem (a reference is refused).
   for (const char* search :
-       {"method",         "qp_solver",         "collision_substeps",     "initial_penalty",
-        "penalty_growth", "check_distance",    "max_penalty_iterations", "max_convexify_iterations",
-        "initial_trust",  "min_trust",         "improve_ratio",          "solver_tolerance",
-        "tolerance",      "restarts",          "exploration_starts",     "infeasible_restarts",
-        "via_starts",     "start_threads",     "restart_noise",          "seed",
-        "qp_tolerance",   "screen_iterations", "screen_waypoints",       "screen_keep",
-        "screen_restarts"})
+       {"method",          "qp_solver",         "collision_substeps",     "initial_penalty",
+        "penalty_growth",  "check_distance",    "max_penalty_iterations", "max_convexify_iterations",
+        "initial_trust",   "min_trust",         "improve_ratio",          "solver_tolerance",
+        "tolerance",       "restarts",          "exploration_starts",     "infeasible_restarts",
+        "via_starts",      "start_threads",     "restart_noise",          "seed",
+        "qp_tolerance",    "screen_iterations", "screen_waypoints",       "screen_keep",
+        "screen_restarts", "race_iterations",   "race_waypoints"})
     j["planner"].erase(search);
   return j;
 }

@@ -197,10 +197,13 @@ BlockQpSummary BlockQpSolver::solve(const BlockQp& qp, Vector& x_out, Vector* ro
       rows[r].add_to(dx_, -(d_[r] * rhs_s_[r] / dsum));
     }
     back_solve(dx_);
+    // Δs, and Δw = G Δv + r_p, Δy = −W⁻¹ (r_c + Y Δw).
     ds_.resize(m);
-    for (int r = 0; r < m; ++r) ds_[r] = (rhs_s_[r] - d_[r] * rows[r].dot(dx_)) / (d_[r] + d_[m + r]);
-    // Δw = G Δv + r_p, Δy = −W⁻¹ (r_c + Y Δw).
-    for (int r = 0; r < m; ++r) dw[r] = rows[r].dot(dx_) + ds_[r];
+    for (int r = 0; r < m; ++r) {
+      const double adx = rows[r].dot(dx_);
+      ds_[r] = (rhs_s_[r] - d_[r] * adx) / (d_[r] + d_[m + r]);
+      dw[r] = adx + ds_[r];
+    }
     dw.segment(m, m) = ds_;
     dw.segment(2 * m, n) = dx_;
     dw.segment(2 * m + n, n) = -dx_;

@@ -692,6 +692,31 @@ ArmPlan plan_from_starts(const JacoKinematics& kin, const Scene& scene, const Ve
       kept.push_back(std::move(screened[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])].x));
     }
     for (const Attempt& t : screened) out.summary.screen_iterations += t.iterations;
+    // The race: the kept starts get race_iterations subproblems at full size, and only the
+    // lowest merit (then the earlier kept start) goes on.
+    if (options.race_iterations > 0 && kept.size() > 1) {
+      const int tr = std::min(options.race_waypoints, T);
+      const double mr = double(T - 1) / (tr - 1);
+      PlannerOptions ro = options;
+      ro.waypoints = tr;
+      ro.smoothness_weight = options.smoothness_weight / (mr * mr);
+      ro.max_penalty_iterations = 1;
+      ro.max_convexify_iterations = options.race_iterations;
+      std::vector<Attempt> raced(kept.size());
+      parallel_for(static_cast<int>(kept.size()), Execution{options.start_threads, false}, [&](int i) {
+        const VectorXd& x0 = kept[static_cast<std::size_t>(i)];
+        Attempt a = run_with(tr == T ? x0 : resample(x0, T, tr), ro, true);
+        if (tr != T) a.x = resample(a.x, tr, T);
+        raced[static_cast<std::size_t>(i)] = std::move(a);
+      });
+      std::size_t win = 0;
+      for (std::size_t i = 0; i < raced.size(); ++i) {
+        out.summary.screen_iterations += raced[i].iterations;
+        if (raced[i].merit < raced[win].merit) win = i;
+      }
+      kept = {std::move(raced[win].x)};
+      screen_order = {screen_order[win]};
+    }
     starts.erase(starts.begin(), starts.begin() + own_starts);
     starts.insert(starts.begin(), kept.begin(), kept.end());
   }

@@ -84,9 +84,10 @@ TEST(ArmStarts, SamePlanForAnyNumberOfStartThreads) {
 }
 
 TEST(ArmStarts, ScreenedStartsFindAboutWhatTheSameStartsInFullFind) {
-  // The default screens its 5 starts (line, 2 via, 2 noisy) on a coarse trajectory and
-  // optimises the best one in full; the same 5 starts each optimised in full are the
-  // comparison. Screening may pick a worse basin, but rarely; and it beats the line alone.
+  // The default screens its 5 starts (line, 2 via, 2 noisy) on a coarse trajectory, races the
+  // best 2 on a finer one and optimises the winner in full; the same 5 starts each optimised in
+  // full are the comparison. Screening may pick a worse basin, but rarely; and it beats the
+  // line alone.
   const JacoKinematics kin;
   PlannerOptions screened, full, line;
   full.screen_iterations = 0;
@@ -106,7 +107,8 @@ TEST(ArmStarts, ScreenedStartsFindAboutWhatTheSameStartsInFullFind) {
     close += a.summary.objective <= b.summary.objective + 0.02;
     worse += a.summary.objective > b.summary.objective + 0.5;
     beats_line += a.summary.objective < c.summary.objective - 0.1;
-    // Fewer full-size subproblems: one start optimised in full instead of five.
+    // Fewer full-size subproblems: one start optimised in full instead of five (the race's
+    // subproblems count as the screening's).
     fewer += a.summary.iterations - a.summary.screen_iterations < b.summary.iterations;
   }
   std::printf(
@@ -116,6 +118,31 @@ TEST(ArmStarts, ScreenedStartsFindAboutWhatTheSameStartsInFullFind) {
   EXPECT_LE(worse, 1);
   EXPECT_GE(beats_line, 1);
   EXPECT_GE(fewer, 7);
+}
+
+TEST(ArmStarts, TheRaceCostsLessThanBothKeptStartsInFullAndFindsAboutAsMuch) {
+  // The default keeps 2 screened starts and races them (race_iterations subproblems on
+  // race_waypoints waypoints) before one goes on in full; race_iterations 0 optimises both
+  // kept starts in full, the comparison.
+  const JacoKinematics kin;
+  PlannerOptions raced, both;
+  both.race_iterations = 0;
+  int close = 0, worse = 0, fewer = 0, n = 0;
+  for (const auto& p : problems(8, 9, kin)) {
+    const ArmPlan a = plan_trajectory(kin, p.scene, p.theta, raced), b = plan_trajectory(kin, p.scene, p.theta, both);
+    ++n;
+    EXPECT_NE(a.summary.status, PlannerSummary::Status::kInfeasible);
+    close += a.summary.objective <= b.summary.objective + 0.02;
+    worse += a.summary.objective > b.summary.objective + 0.5;
+    // The race adds subproblems to the screening's count, and leaves one full optimisation.
+    EXPECT_GT(a.summary.screen_iterations, b.summary.screen_iterations);
+    fewer += a.summary.iterations - a.summary.screen_iterations < b.summary.iterations - b.summary.screen_iterations;
+  }
+  std::printf("raced vs both kept in full: %d of %d within 0.02, %d worse by > 0.5, %d with fewer full-size QPs\n",
+              close, n, worse, fewer);
+  EXPECT_GE(close, 6);
+  EXPECT_LE(worse, 1);
+  EXPECT_GE(fewer, 6);
 }
 
 TEST(ArmStarts, BadStartSettingsNameTheField) {
@@ -128,13 +155,17 @@ TEST(ArmStarts, BadStartSettingsNameTheField) {
   o.start_threads = 0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("start_threads"), std::string::npos) << error;
-  for (auto set : {+[](PlannerOptions& p) { p.screen_waypoints = 2; }, +[](PlannerOptions& p) { p.screen_keep = 0; },
-                   +[](PlannerOptions& p) { p.screen_iterations = -1; }, +[](PlannerOptions& p) { p.qp_tolerance = 0; },
-                   +[](PlannerOptions& p) { p.screen_restarts = -2; }}) {
+  for (auto set :
+       {+[](PlannerOptions& p) { p.screen_waypoints = 2; }, +[](PlannerOptions& p) { p.screen_keep = 0; },
+        +[](PlannerOptions& p) { p.screen_iterations = -1; }, +[](PlannerOptions& p) { p.qp_tolerance = 0; },
+        +[](PlannerOptions& p) { p.screen_restarts = -2; }, +[](PlannerOptions& p) { p.race_iterations = -1; },
+        +[](PlannerOptions& p) { p.race_waypoints = 2; }}) {
     o = {};
     set(o);
     EXPECT_FALSE(o.IsValid(&error));
-    EXPECT_TRUE(error.find("screen_") != std::string::npos || error.find("qp_tolerance") != std::string::npos) << error;
+    EXPECT_TRUE(error.find("screen_") != std::string::npos || error.find("race_") != std::string::npos ||
+                error.find("qp_tolerance") != std::string::npos)
+        << error;
   }
 }
 

@@ -8,8 +8,9 @@
 // block-tridiagonal interior point (block_qp.hpp); a second-order correction counters the ℓ1
 // merit's Maratos effect; the trust region grows or shrinks with the ratio of true to predicted
 // improvement; μ grows while constraints are violated. By default five starts (the straight
-// line, two via starts, two noisy lines) are screened on a coarse trajectory and the best is
-// optimised in full. Thread-safe with the default QP solver.
+// line, two via starts, two noisy lines) are screened on a coarse trajectory, the best two
+// race briefly on a finer one, and the winner is optimised in full. Thread-safe with the
+// default QP solver.
 #pragma once
 
 #include <cstdint>
@@ -74,12 +75,18 @@ struct PlannerOptions {
   /// starts) than screen_keep, each first gets screen_iterations convex subproblems on a coarse
   /// trajectory of screen_waypoints waypoints, and only the screen_keep best by merit are
   /// optimised in full (docs/arm.md, "Starts"). 0: every start is optimised in full.
-  int screen_iterations = 10;
-  int screen_waypoints = 7;
-  int screen_keep = 1;
+  int screen_iterations = 8;
+  int screen_waypoints = 5;
+  int screen_keep = 2;
   /// SCO with screening only: extra starts from perturbed straight lines (restart_noise, their
   /// own seeded stream) that enter the screening with the others.
   int screen_restarts = 2;
+  /// SCO with screening and screen_keep > 1: the kept starts first race for race_iterations
+  /// convex subproblems at the first penalty on a trajectory of race_waypoints waypoints (at
+  /// most waypoints), and only the one with the lowest merit goes on to a full optimisation
+  /// (docs/arm.md, "Starts"). 0: every kept start is optimised in full.
+  int race_iterations = 6;
+  int race_waypoints = 13;
   /// Threads planning the starts (1: the calling thread). The plan is the same for any count:
   /// each start has its own workspace and the best is chosen by (feasible, objective, order).
   int start_threads = 1;
@@ -184,30 +191,51 @@ struct PlannerOptions {
                  .doc("while the best plan is infeasible, up to this many more starts from noisy straight lines")
                  .why("without them 5 of 50 survey plans stayed stuck inside the vase, with them 0; they cost nothing "
                       "when the first start is feasible"));
-    a->Visit(field("via_starts", via_starts)
-                 .range(0, 10)
-                 .doc("SCO: extra starts through the best end-effector points by the per-waypoint reward, solved by IK")
-                 .why("2, screened with the line and 2 screen restarts: 44 of 50 survey problems within 0.02 of the "
-                      "best of 20 starts instead of 36 with the line alone (arm.md, Starts)"));
-    a->Visit(field("screen_iterations", screen_iterations)
-                 .range(0, 1000)
-                 .doc("SCO: convex subproblems per start on a coarse trajectory before only the best go on (0: off)")
-                 .why("10: as good as 15 on the survey, and 5 starts screened cost about one full plan (arm.md, "
-                      "Starts)"));
-    a->Visit(field("screen_waypoints", screen_waypoints)
-                 .range(3, 1000)
-                 .doc("waypoints of the screening's coarse trajectory (at most waypoints)")
-                 .why("7: four full segments per coarse one; as good as 9 or 13 on the survey, and cheaper (arm.md, "
-                      "Starts)"));
-    a->Visit(field("screen_keep", screen_keep)
-                 .range(1, 100)
-                 .doc("starts the screening passes on to a full optimisation")
-                 .why("1: keeping 2 gained 1 of 50 survey problems at 1.6x the time (arm.md, Starts)"));
+    a->Visit(
+        field("via_starts", via_starts)
+            .range(0, 10)
+            .doc("SCO: extra starts through the best end-effector points by the per-waypoint reward, solved by IK")
+            .why("2, with the screening and race: 46 of 50 survey problems within 0.02 of the best of 20 starts on "
+                 "seeds 5 and 6 (36 and 32 with the line alone); 3: 181 of 200 on four seeds against 180, at 1.1x the "
+                 "time (arm.md, Starts)"));
+    a->Visit(
+        field("screen_iterations", screen_iterations)
+            .range(0, 1000)
+            .doc("SCO: convex subproblems per start on a coarse trajectory before only the best go on (0: off)")
+            .why("8: with the race and 3 via starts, 181 of 200 problems on four survey seeds within 0.02 against 180 "
+                 "with 10, and cheaper (arm.md, Starts)"));
+    a->Visit(
+        field("screen_waypoints", screen_waypoints)
+            .range(3, 1000)
+            .doc("waypoints of the screening's coarse trajectory (at most waypoints)")
+            .why("5: six full segments per coarse one; with the race and 3 via starts, 181 of 200 problems on four "
+                 "survey seeds within 0.02 against 182 with 7, at 0.9x the time (arm.md, Starts)"));
+    a->Visit(
+        field("screen_keep", screen_keep)
+            .range(1, 100)
+            .doc("starts the screening passes on to a full optimisation")
+            .why(
+                "2, raced before one goes on in full: 180 of 200 problems on four survey seeds within 0.02 against 169 "
+                "with the former default (keep 1 of 7 waypoints after 10 iterations), at the same time (arm.md, "
+                "Starts)"));
     a->Visit(field("screen_restarts", screen_restarts)
                  .range(0, 1000)
                  .doc("SCO with screening: extra starts from perturbed straight lines, screened with the others")
                  .why("2: with the via starts they found the best basin in 44 of 50 survey problems, with 4 in 45 at "
                       "1.2x the time (arm.md, Starts)"));
+    a->Visit(field("race_iterations", race_iterations)
+                 .range(0, 1000)
+                 .doc("SCO: with screen_keep > 1, convex subproblems of each kept start on race_waypoints waypoints "
+                      "before only the best goes on in full (0: every kept start in full)")
+                 .why("6: as good as 8 on four survey seeds (180 of 200 each, 3 via starts) and cheaper; both kept "
+                      "starts in full (0): 181 of 200 "
+                      "at 1.6x the time (arm.md, Starts)"));
+    a->Visit(
+        field("race_waypoints", race_waypoints)
+            .range(3, 1000)
+            .doc("waypoints of the race's trajectory (at most waypoints)")
+            .why("13: two full segments per race one; on four survey seeds 181 of 200 within 0.02 against 178 with 9 "
+                 "(3 via starts; arm.md, Starts)"));
     a->Visit(field("start_threads", start_threads)
                  .range(1, 64)
                  .doc("threads planning one plan's starts; the plan is the same for any count")
