@@ -1,10 +1,10 @@
-// Item 1: one grid planner call (Dijkstra) on a 12×12 random environment.
+// Item 1: one grid planner call (A*) on a 12×12 random environment.
 //   BM_GridPlan          GridEnvironment::plan with a reused workspace (as tables plan): shortest
 //                        path + features + GridPath (its key)
 //   BM_GridShortestPath  the bare shortest_path (A*), no features and no trajectory object
 //   BM_GridDijkstraPath  the same paths by the plain Dijkstra A* stands in for (dijkstra_path)
-//   BM_GridEnvironment   making the environment: its move table and the A* bounds (a
-//                        backward search per subset of its terrains)
+//   BM_GridEnvironment   making the environment, its move table and its A* bound tables (a
+//                        backward search per subset of its terrains; made at the first plan)
 // θ cycles over kBoxPoints points of the proxy box. Target (issue 14): plan ≤ 3 µs median.
 #include <benchmark/benchmark.h>
 

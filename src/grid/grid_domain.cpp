@@ -219,17 +219,30 @@ GridEnvironment::GridEnvironment(std::shared_ptr<const GridSpec> spec, std::stri
           index(b), static_cast<std::int16_t>(2 * this->terrain(b) + diagonal), diagonal};
     }
   }
-  // The planner's lower bounds (shortest_path): per subset S of the present terrains, the
-  // least distance inside S's terrains from each cell to the goal, by a Dijkstra backwards
-  // from the goal (a step from a to b is charged to b's terrain, as in the features).
-  const int k = static_cast<int>(spec_->terrains.size());
-  std::vector<int> bit(k, -1);
+  // The terrains present; the planner's lower bounds over them are tabled at the first plan.
+  std::vector<bool> shown(spec_->terrains.size(), false);
   for (int t : terrain_)
-    if (t >= 0 && bit[t] < 0) bit[t] = 0;
-  for (int t = 0; t < k; ++t)
-    if (bit[t] == 0) bit[t] = static_cast<int>(present_.size()), present_.push_back(t);
+    if (t >= 0) shown[t] = true;
+  for (int t = 0; t < static_cast<int>(shown.size()); ++t)
+    if (shown[t]) present_.push_back(t);
   const int p = static_cast<int>(present_.size());
   heuristic_subsets_ = p <= kHeuristicTerrains && (static_cast<long>(n) << p) <= kHeuristicEntries;
+}
+
+const double* GridEnvironment::goal_lengths(int subset) const {
+  std::call_once(bounds_once_, [this] { table_bounds(); });
+  return goal_lengths_.data() + static_cast<std::size_t>(subset) * (static_cast<std::size_t>(cells()) + 1);
+}
+
+// The planner's lower bounds (shortest_path): per subset S of the present terrains, the least
+// distance inside S's terrains from each cell to the goal, by a Dijkstra backwards from the
+// goal (a step from a to b is charged to b's terrain, as in the features). Once per
+// environment, at its first plan: environments that are drawn and never planned (rejected
+// draws of a training set) do not pay for it.
+void GridEnvironment::table_bounds() const {
+  const int n = cells(), p = static_cast<int>(present_.size());
+  std::vector<int> bit(spec_->terrains.size(), -1);
+  for (int j = 0; j < p; ++j) bit[present_[j]] = j;
   const int subsets = heuristic_subsets_ ? 1 << p : 1;
   goal_lengths_.assign(static_cast<std::size_t>(subsets) * (n + 1), 0.0);
   GridWorkspace scratch;  // the bucket queue again: lengths 0, 1 and √2, a step at most √2

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -144,9 +145,8 @@ class GridEnvironment final : public Environment {
   /// cells() is 0). Tabled for every S when there are at most 6 present terrains and few enough
   /// cells (heuristic_subsets()), else only for all of them (goal_lengths(0): the walking
   /// distance to the goal).
-  const double* goal_lengths(int subset) const {
-    return goal_lengths_.data() + static_cast<std::size_t>(subset) * (static_cast<std::size_t>(cells()) + 1);
-  }
+  /// Tabled at the first call (thread-safe: environments stay immutable to their users).
+  const double* goal_lengths(int subset) const;
   bool heuristic_subsets() const { return heuristic_subsets_; }
   /// The terrains present here, in terrain order (bit j of a subset is present_terrains()[j]).
   const std::vector<int>& present_terrains() const { return present_; }
@@ -160,7 +160,9 @@ class GridEnvironment final : public Environment {
   std::vector<Move> moves_;  // 8 per cell
   std::vector<int> present_;
   bool heuristic_subsets_ = false;
-  std::vector<double> goal_lengths_;  // (cells + 1) per subset; subset 0: all terrains
+  void table_bounds() const;
+  mutable std::once_flag bounds_once_;
+  mutable std::vector<double> goal_lengths_;  // (cells + 1) per subset; subset 0: all terrains
 };
 
 /// The path of a grid trajectory, start to goal.
