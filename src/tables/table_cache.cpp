@@ -21,7 +21,7 @@ std::string table_cache_key(const Domain& domain, const EnvironmentSet& envs, co
   std::uint64_t h = 0xcbf29ce484222325ULL;
   // How tables are built, part of the key: bump it when build_tables or a planner changes what
   // it returns for the same inputs, so a cache never serves the old tables as the new.
-  const std::string build = "tables 4: shared plans re-planned from the other plan alone";
+  const std::string build = "tables 5: the arm's raced screened starts";
   fnv(h, build.data(), build.size());
   const std::string spec = domain.to_json().dump();
   fnv(h, spec.data(), spec.size());
