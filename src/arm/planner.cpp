@@ -692,8 +692,8 @@ ArmPlan plan_from_starts(const JacoKinematics& kin, const Scene& scene, const Ve
       kept.push_back(std::move(screened[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])].x));
     }
     for (const Attempt& t : screened) out.summary.screen_iterations += t.iterations;
-    // The race: the kept starts get race_iterations subproblems at full size, and only the
-    // lowest merit (then the earlier kept start) goes on.
+    // The race: the kept starts get race_iterations subproblems on race_waypoints waypoints,
+    // and only the lowest merit (then the earlier kept start) goes on.
     if (options.race_iterations > 0 && kept.size() > 1) {
       const int tr = std::min(options.race_waypoints, T);
       const double mr = double(T - 1) / (tr - 1);
