@@ -651,13 +651,6 @@ ArmPlan plan_from_starts(const JacoKinematics& kin, const Scene& scene, const Ve
   const bool screening = may_screen && own_starts > options.screen_keep;
   std::vector<int> screen_order;  // own start of each kept one
   if (screening) {
-    const int tc = std::min(options.screen_waypoints, T);
-    const double m = double(T - 1) / (tc - 1);
-    PlannerOptions so = options;
-    so.waypoints = tc;
-    so.smoothness_weight = options.smoothness_weight / (m * m);
-    so.max_penalty_iterations = 1;
-    so.max_convexify_iterations = options.screen_iterations;
     // Trajectories as functions of the waypoint position, interpolated linearly.
     auto resample = [&](const VectorXd& x, int from, int to) {
       auto w = [&](int t) -> Config {
@@ -674,13 +667,27 @@ ArmPlan plan_from_starts(const JacoKinematics& kin, const Scene& scene, const Ve
       }
       return y;
     };
-    std::vector<Attempt> screened(static_cast<std::size_t>(own_starts));
-    parallel_for(own_starts, Execution{options.start_threads, false}, [&](int i) {
-      const VectorXd& x0 = starts[static_cast<std::size_t>(i)];
-      Attempt a = run_with(tc == T ? x0 : resample(x0, T, tc), so, true);
-      if (tc != T) a.x = resample(a.x, tc, T);
-      screened[static_cast<std::size_t>(i)] = std::move(a);
-    });
+    // The first `count` of `xs`, each given `iterations` subproblems at the first penalty on a
+    // trajectory of `waypoints` waypoints, and interpolated back to T.
+    auto coarse_runs = [&](const std::vector<VectorXd>& xs, int count, int waypoints, int iterations) {
+      const int tc = std::min(waypoints, T);
+      const double m = double(T - 1) / (tc - 1);
+      PlannerOptions co = options;
+      co.waypoints = tc;
+      co.smoothness_weight = options.smoothness_weight / (m * m);
+      co.max_penalty_iterations = 1;
+      co.max_convexify_iterations = iterations;
+      std::vector<Attempt> runs(static_cast<std::size_t>(count));
+      parallel_for(count, Execution{options.start_threads, false}, [&](int i) {
+        const VectorXd& x0 = xs[static_cast<std::size_t>(i)];
+        Attempt a = run_with(tc == T ? x0 : resample(x0, T, tc), co, true);
+        if (tc != T) a.x = resample(a.x, tc, T);
+        runs[static_cast<std::size_t>(i)] = std::move(a);
+      });
+      return runs;
+    };
+    std::vector<Attempt> screened =
+        coarse_runs(starts, own_starts, options.screen_waypoints, options.screen_iterations);
     std::vector<int> order(static_cast<std::size_t>(own_starts));
     for (int i = 0; i < own_starts; ++i) order[static_cast<std::size_t>(i)] = i;
     std::stable_sort(order.begin(), order.end(), [&](int u, int v) {
@@ -695,20 +702,8 @@ ArmPlan plan_from_starts(const JacoKinematics& kin, const Scene& scene, const Ve
     // The race: the kept starts get race_iterations subproblems on race_waypoints waypoints,
     // and only the lowest merit (then the earlier kept start) goes on.
     if (options.race_iterations > 0 && kept.size() > 1) {
-      const int tr = std::min(options.race_waypoints, T);
-      const double mr = double(T - 1) / (tr - 1);
-      PlannerOptions ro = options;
-      ro.waypoints = tr;
-      ro.smoothness_weight = options.smoothness_weight / (mr * mr);
-      ro.max_penalty_iterations = 1;
-      ro.max_convexify_iterations = options.race_iterations;
-      std::vector<Attempt> raced(kept.size());
-      parallel_for(static_cast<int>(kept.size()), Execution{options.start_threads, false}, [&](int i) {
-        const VectorXd& x0 = kept[static_cast<std::size_t>(i)];
-        Attempt a = run_with(tr == T ? x0 : resample(x0, T, tr), ro, true);
-        if (tr != T) a.x = resample(a.x, tr, T);
-        raced[static_cast<std::size_t>(i)] = std::move(a);
-      });
+      std::vector<Attempt> raced =
+          coarse_runs(kept, static_cast<int>(kept.size()), options.race_waypoints, options.race_iterations);
       std::size_t win = 0;
       for (std::size_t i = 0; i < raced.size(); ++i) {
         out.summary.screen_iterations += raced[i].iterations;
