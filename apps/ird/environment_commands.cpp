@@ -50,7 +50,8 @@ Command add_generate(CLI::App& app) {
       if (!summary.success)
         throw InputError("generate: " + summary.message +
                          "; widen --min/--max-feasible or --min/--max-intersection, lower --count, or --allow-alike");
-      std::cerr << "training set accepted after " << summary.attempts << " attempts; intersection "
+      std::cerr << "training set accepted after " << summary.attempts
+                << (s->t.search == SetSearch::kPool ? " environments planned" : " attempts") << "; intersection "
                 << summary.intersection << "\n";
       envs = std::move(set);
     } else {

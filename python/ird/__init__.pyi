@@ -289,6 +289,7 @@ def generate_training_set(
     allow_alike: bool = False,
     allow_all_features: bool = False,
     features_present: int = 0,
+    search: str = "sets",
     max_attempts: int = 200,
 ) -> Tuple[World, dict[str, Any]]: ...
 def run_experiment(

@@ -354,6 +354,19 @@ TEST_F(Cli, ContradictoryTrainingBoundsFailFast) {
   expect_input_error("generate --training --truth weights.json --min-feasible 0.9 --max-feasible 0.1",
                      {"--min-feasible", "--max-feasible"});
   expect_input_error("generate --training -n 3", {"--truth"});
+  expect_input_error("generate --training --truth weights.json --search everything", {"--search", "everything"});
+}
+
+// A search that cannot meet its bounds says how close it came, and exits 2 with nothing written.
+TEST_F(Cli, AFailedTrainingSearchSaysHowCloseItCame) {
+  for (const char* search : {"sets", "pool"}) {
+    const auto r = run(std::string("generate --training --truth weights.json -n 3 --proxies 200 --search ") + search +
+                       " --min-intersection 0.0001 --max-intersection 0.0001 --max-attempts 6 -o set.json");
+    EXPECT_EQ(r.code, 2) << search;
+    EXPECT_NE(r.err.find("environments planned"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("the least intersection above max_intersection 0.0001 was"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("set.json"))) << search;
+  }
 }
 
 // --- tables ----------------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <set>
 
@@ -420,6 +421,126 @@ TEST(TrainingSet, RejectionMeetsTheBounds) {
   }
   EXPECT_GT(fresh_intersection, 0.0);
   EXPECT_LE(fresh_intersection, o.max_intersection + slack(fresh_intersection));
+}
+
+// A number as the generator's messages print it.
+std::string g4(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+// The pooled search against a brute force over the same draws: the environments drawn, each
+// replanned directly for its feasible set, and every triple of them tried in the documented
+// order (by newest member, then the next, then the oldest). The generator must succeed exactly
+// when some triple meets the bounds, with the first such triple, and on failure report the least
+// intersection above max_intersection of all the triples.
+TEST(TrainingSet, PoolSearchFindsTheFirstSetABruteForceFinds) {
+  World w = bundled();
+  const Domain& d = *w.domain;
+  int successes = 0, failures = 0, failures_above = 0, at_least_one_cut = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    TrainingSetOptions o;
+    o.count = 3;
+    o.proxies = 300;
+    o.search = SetSearch::kPool;
+    o.min_intersection = 0.004;
+    o.max_intersection = seed % 2 ? 0.01 : 0.0067;  // 3 or 2 of 300
+    o.max_attempts = seed % 2 ? 14 : 7;
+    o.seed = seed;
+    auto [got, s] = generate_training_set(d, truth(), o, nullptr, {1, false});
+
+    // The draws: the generator's stream, skipping environments that show every feature.
+    ProxySamples proxies = sample_proxies(d.proxy_space(), o.proxies, derive_seed(seed, "proxies"));
+    Rng rng(derive_seed(seed, "environments"));
+    EnvironmentSet drawn;
+    std::vector<std::vector<bool>> member;
+    std::vector<double> fraction;
+    while (static_cast<int>(drawn.size()) < o.max_attempts) {
+      auto env = d.random_environment(rng, "x");
+      const std::vector<bool> p = env->features_present();
+      if (std::count(p.begin(), p.end(), true) == d.num_features()) continue;
+      const auto desired = env->plan(truth()).trajectory->key();
+      std::vector<bool> m(proxies.size());
+      for (int k = 0; k < proxies.size(); ++k)
+        m[k] = env->plan(proxies.weights.row(k).transpose()).trajectory->key() == desired;
+      fraction.push_back(static_cast<double>(std::count(m.begin(), m.end(), true)) / proxies.size());
+      member.push_back(std::move(m));
+      drawn.push_back(std::move(env));
+    }
+    auto within = [&](int e) { return fraction[e] >= o.min_feasible && fraction[e] <= o.max_feasible; };
+    std::vector<int> first;
+    double least_above = 2;
+    for (int c = 0; c < o.max_attempts; ++c)
+      for (int b = 0; b < c; ++b)
+        for (int a = 0; a < b; ++a) {
+          if (!within(a) || !within(b) || !within(c)) continue;
+          const std::set<std::vector<bool>> shown{drawn[a]->features_present(), drawn[b]->features_present(),
+                                                  drawn[c]->features_present()};
+          if (shown.size() < 3) continue;
+          int all = 0;
+          for (int k = 0; k < proxies.size(); ++k) all += member[a][k] && member[b][k] && member[c][k];
+          const double x = static_cast<double>(all) / proxies.size();
+          if (x > o.max_intersection) least_above = std::min(least_above, x);
+          if (x < o.min_intersection) ++at_least_one_cut;
+          if (first.empty() && x >= o.min_intersection && x <= o.max_intersection) first = {a, b, c};
+        }
+    ASSERT_EQ(s.success, !first.empty()) << "seed " << seed << ": " << s.message;
+    if (s.success) {
+      ++successes;
+      ASSERT_EQ(got.size(), 3u);
+      for (int i = 0; i < 3; ++i) {
+        json want = drawn[first[i]]->to_json(), have = got[i]->to_json();
+        EXPECT_EQ(have["name"], "train-" + std::to_string(i + 1));  // in the order drawn
+        want.erase("name"), have.erase("name");
+        EXPECT_EQ(have, want) << "seed " << seed << ", environment " << i;
+        EXPECT_DOUBLE_EQ(s.feasible[i], fraction[first[i]]);
+      }
+    } else {
+      ++failures;
+      EXPECT_EQ(s.attempts, o.max_attempts);
+      EXPECT_NE(s.message.find(std::to_string(o.max_attempts) + " environments planned"), std::string::npos)
+          << s.message;
+      if (least_above < 2) {
+        ++failures_above;
+        EXPECT_NE(s.message.find("above max_intersection " + g4(o.max_intersection) + " was " + g4(least_above)),
+                  std::string::npos)
+            << s.message;
+      }
+    }
+  }
+  // Both outcomes were checked, and min_intersection cut some triples.
+  EXPECT_GT(successes, 0);
+  EXPECT_GT(failures_above, 0);  // failures whose nearest miss was checked
+  EXPECT_GT(at_least_one_cut, 0);
+}
+
+// Set search planned each environment once: its failure message counts them and names the
+// nearest miss, which a brute force over the attempts' sets confirms is above the bound.
+TEST(TrainingSet, AFailedSearchSaysHowCloseItCame) {
+  World w = bundled();
+  TrainingSetOptions o;
+  o.count = 3;
+  o.proxies = 300;
+  o.min_intersection = o.max_intersection = 0.0001;  // below 1 of 300: no set can meet it
+  o.max_attempts = 4;
+  o.seed = 2;
+  auto [envs, s] = generate_training_set(*w.domain, truth(), o, nullptr, {1, false});
+  ASSERT_FALSE(s.success);
+  EXPECT_NE(s.message.find("no set met the bounds in 4 attempts; "), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("4 complete sets tried"), std::string::npos) << s.message;
+  // The last attempt's set is returned, with its intersection; the least one reported above the
+  // bound cannot exceed it.
+  ProxySamples own = sample_proxies(w.domain->proxy_space(), o.proxies, derive_seed(o.seed, "proxies"));
+  const double last = replanned_feasible(envs, own).second;
+  EXPECT_DOUBLE_EQ(s.intersection, last);
+  const std::string key = "above max_intersection 0.0001 was ";
+  const auto at = s.message.find(key);
+  ASSERT_NE(at, std::string::npos) << s.message;
+  const double least = std::stod(s.message.substr(at + key.size()));
+  EXPECT_GT(least, o.max_intersection);
+  ASSERT_GT(last, o.max_intersection);  // this seed's last set is one of the misses above the bound
+  EXPECT_LE(least, last);
 }
 
 TEST(TrainingSet, NoEnvironmentShowsEveryFeatureUnlessAllowed) {

@@ -221,8 +221,8 @@ struct PlannerOptions {
     a->Visit(field("screen_restarts", screen_restarts)
                  .range(0, 1000)
                  .doc("SCO with screening: extra starts from perturbed straight lines, screened with the others")
-                 .why("2: with the via starts they found the best basin in 44 of 50 survey problems, with 4 in 45 at "
-                      "1.2x the time (arm.md, Starts)"));
+                 .why("2: with the via starts and one kept start they found the best basin in 44 of 50 survey "
+                      "problems, with 4 in 45 at 1.2x the time (measured before the race; arm.md, Starts)"));
     a->Visit(field("race_iterations", race_iterations)
                  .range(0, 1000)
                  .doc("SCO: with screen_keep > 1, convex subproblems of each kept start on race_waypoints waypoints "

@@ -11,6 +11,12 @@
 
 namespace ird {
 
+/// How candidate sets are formed. kSets: each attempt draws count new environments (the
+/// paper's rejection sampling). kPool: every environment within the feasible bounds joins a
+/// pool, and after each one every set of the pool that contains it is a candidate, so one
+/// planned environment serves many candidate sets (for domains where planning is dear).
+enum class SetSearch { kSets, kPool };
+
 struct TrainingSetOptions {
   static constexpr const char* kSettingsName = "TrainingSetOptions";
   int count = 5;                     ///< environments in the set
@@ -24,6 +30,7 @@ struct TrainingSetOptions {
   /// environment may show every feature (the features-per-environment study's 5/5 cell).
   bool allow_all_features = false;
   int features_present = 0;  ///< 0: any number; else exactly this many in every environment
+  SetSearch search = SetSearch::kSets;
   int max_attempts = 200;
   std::uint64_t seed =
       1;  ///< not listed (the CLI's --seed); streams derive_seed(seed, "proxies"), (seed, "environments")
@@ -67,9 +74,15 @@ struct TrainingSetOptions {
                  .range(0, 1000)
                  .doc("0: any number of features; else exactly this many in every environment")
                  .why("any, as in the paper; the features-per-environment study sets it per cell"));
+    a->Visit(field("search", search)
+                 .choices({{"sets", SetSearch::kSets}, {"pool", SetSearch::kPool}})
+                 .doc("sets: each attempt draws count new environments; pool: search every set of the environments "
+                      "drawn so far")
+                 .why("sets: the paper's rejection sampling, cheap enough on the grid; pool for the arm, where a set's "
+                      "environments cost minutes to plan (docs/algorithms.md, Training sets)"));
     a->Visit(field("max_attempts", max_attempts)
                  .range(1, 1000000)
-                 .doc("give up after this many sets")
+                 .doc("give up after this many sets (with search pool: this many environments planned)")
                  .why("enough for the default bounds (a few attempts suffice), a bound on the time otherwise"));
   }
   /// Ranges, and min <= max for both pairs of bounds.
@@ -78,14 +91,16 @@ struct TrainingSetOptions {
 
 struct TrainingSetSummary {
   bool success = false;
-  std::string message;  ///< why it failed
-  int attempts = 0;
+  std::string message;           ///< why it failed, and how close it came
+  int attempts = 0;              ///< sets drawn (search pool: environments planned)
   std::vector<double> feasible;  ///< per environment of the accepted set
   double intersection = 0;
 };
 
 /// Draws a training set by rejection; on failure after max_attempts returns the last set with
-/// success = false (a status, not an exception). With `base`, the set starts from copies of
+/// success = false (a status, not an exception) and a message saying how close the attempts
+/// came. Each environment is planned once: a set's feasible sets are those of its
+/// environments, found when each was drawn. With `base`, the set starts from copies of
 /// those environments (kept as they are, their feature sets claimed) and only the remaining
 /// count − base.size() are drawn; the intersection bounds apply to the whole set. The
 /// presence rules (allow_all_features, features_present) apply where the domain reports which
