@@ -355,6 +355,9 @@ TEST_F(Cli, ContradictoryTrainingBoundsFailFast) {
                      {"--min-feasible", "--max-feasible"});
   expect_input_error("generate --training -n 3", {"--truth"});
   expect_input_error("generate --training --truth weights.json --search everything", {"--search", "everything"});
+  // A pooled search whose candidate sets could not all be tried in reasonable time.
+  expect_input_error("generate --training --truth weights.json --search pool -n 6 --max-attempts 1000",
+                     {"max_attempts 1000", "lower max_attempts or count"});
 }
 
 // A search that cannot meet its bounds says how close it came, and exits 2 with nothing written.

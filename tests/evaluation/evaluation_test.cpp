@@ -431,15 +431,20 @@ std::string g4(double x) {
 }
 
 // The pooled search against a brute force over the same draws: the environments drawn, each
-// replanned directly for its feasible set, and every triple of them tried in the documented
-// order (by newest member, then the next, then the oldest). The generator must succeed exactly
-// when some triple meets the bounds, with the first such triple, and on failure report the least
-// intersection above max_intersection of all the triples.
+// replanned directly for its feasible set, and every set of them tried in the documented order
+// (by newest member, then the next newest). The generator must succeed exactly when some set
+// meets the bounds, with the first such set, after planning up to its newest member; on failure
+// it must report the least intersection above max_intersection of all the sets. Half the seeds
+// extend a given environment (then pairs are drawn, and draws alike the given one skipped).
 TEST(TrainingSet, PoolSearchFindsTheFirstSetABruteForceFinds) {
   World w = bundled();
   const Domain& d = *w.domain;
-  int successes = 0, failures = 0, failures_above = 0, at_least_one_cut = 0;
+  const Environment& given = *w.environments[0];
+  EnvironmentSet base;
+  base.push_back(d.parse_environment(given.to_json(), "given"));
+  int successes = 0, failures_above = 0, cut = 0, with_base = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const bool extend = seed > 4;
     TrainingSetOptions o;
     o.count = 3;
     o.proxies = 300;
@@ -448,10 +453,19 @@ TEST(TrainingSet, PoolSearchFindsTheFirstSetABruteForceFinds) {
     o.max_intersection = seed % 2 ? 0.01 : 0.0067;  // 3 or 2 of 300
     o.max_attempts = seed % 2 ? 14 : 7;
     o.seed = seed;
-    auto [got, s] = generate_training_set(d, truth(), o, nullptr, {1, false});
+    auto [got, s] = generate_training_set(d, truth(), o, extend ? &base : nullptr, {1, false});
 
-    // The draws: the generator's stream, skipping environments that show every feature.
+    // The draws: the generator's stream, skipping environments that show every feature or the
+    // given one's features; each replanned for the proxies whose path is the truth's.
     ProxySamples proxies = sample_proxies(d.proxy_space(), o.proxies, derive_seed(seed, "proxies"));
+    auto member_of = [&](const Environment& env) {
+      const auto desired = env.plan(truth()).trajectory->key();
+      std::vector<bool> m(proxies.size());
+      for (int k = 0; k < proxies.size(); ++k)
+        m[k] = env.plan(proxies.weights.row(k).transpose()).trajectory->key() == desired;
+      return m;
+    };
+    const std::vector<bool> given_member = member_of(given);
     Rng rng(derive_seed(seed, "environments"));
     EnvironmentSet drawn;
     std::vector<std::vector<bool>> member;
@@ -460,46 +474,62 @@ TEST(TrainingSet, PoolSearchFindsTheFirstSetABruteForceFinds) {
       auto env = d.random_environment(rng, "x");
       const std::vector<bool> p = env->features_present();
       if (std::count(p.begin(), p.end(), true) == d.num_features()) continue;
-      const auto desired = env->plan(truth()).trajectory->key();
-      std::vector<bool> m(proxies.size());
-      for (int k = 0; k < proxies.size(); ++k)
-        m[k] = env->plan(proxies.weights.row(k).transpose()).trajectory->key() == desired;
-      fraction.push_back(static_cast<double>(std::count(m.begin(), m.end(), true)) / proxies.size());
-      member.push_back(std::move(m));
+      if (extend && p == given.features_present()) continue;
+      member.push_back(member_of(*env));
+      fraction.push_back(static_cast<double>(std::count(member.back().begin(), member.back().end(), true)) /
+                         proxies.size());
       drawn.push_back(std::move(env));
     }
     auto within = [&](int e) { return fraction[e] >= o.min_feasible && fraction[e] <= o.max_feasible; };
-    std::vector<int> first;
-    double least_above = 2;
+    // Sets as (newest, next, ...) in the generator's order; with a given environment, pairs.
+    std::vector<std::vector<int>> sets;
     for (int c = 0; c < o.max_attempts; ++c)
-      for (int b = 0; b < c; ++b)
-        for (int a = 0; a < b; ++a) {
-          if (!within(a) || !within(b) || !within(c)) continue;
-          const std::set<std::vector<bool>> shown{drawn[a]->features_present(), drawn[b]->features_present(),
-                                                  drawn[c]->features_present()};
-          if (shown.size() < 3) continue;
-          int all = 0;
-          for (int k = 0; k < proxies.size(); ++k) all += member[a][k] && member[b][k] && member[c][k];
-          const double x = static_cast<double>(all) / proxies.size();
-          if (x > o.max_intersection) least_above = std::min(least_above, x);
-          if (x < o.min_intersection) ++at_least_one_cut;
-          if (first.empty() && x >= o.min_intersection && x <= o.max_intersection) first = {a, b, c};
-        }
+      for (int b = 0; b < c; ++b) {
+        if (extend) sets.push_back({b, c});
+        for (int a = 0; a < b && !extend; ++a) sets.push_back({a, b, c});
+      }
+    std::vector<int> first;
+    double least_above = 2, first_x = 0;
+    for (const auto& set : sets) {
+      std::set<std::vector<bool>> shown;
+      if (extend) shown.insert(given.features_present());
+      bool ok = true;
+      for (int e : set) ok = ok && within(e) && shown.insert(drawn[e]->features_present()).second;
+      if (!ok) continue;
+      int all = 0;
+      for (int k = 0; k < proxies.size(); ++k) {
+        bool in = !extend || given_member[k];
+        for (int e : set) in = in && member[e][k];
+        all += in;
+      }
+      const double x = static_cast<double>(all) / proxies.size();
+      const bool meets = x >= o.min_intersection && x <= o.max_intersection;
+      if (first.empty()) {
+        if (x > o.max_intersection) least_above = std::min(least_above, x);
+        if (x < o.min_intersection) ++cut;  // a set the generator had to pass over
+        if (meets) first = set, first_x = x;
+      }
+    }
     ASSERT_EQ(s.success, !first.empty()) << "seed " << seed << ": " << s.message;
+    const std::size_t offset = extend ? 1 : 0;
     if (s.success) {
       ++successes;
+      with_base += extend;
       ASSERT_EQ(got.size(), 3u);
-      for (int i = 0; i < 3; ++i) {
-        json want = drawn[first[i]]->to_json(), have = got[i]->to_json();
-        EXPECT_EQ(have["name"], "train-" + std::to_string(i + 1));  // in the order drawn
+      EXPECT_EQ(s.attempts, first.back() + 1) << "seed " << seed;  // planned up to the newest member
+      EXPECT_DOUBLE_EQ(s.intersection, first_x) << "seed " << seed;
+      if (extend) {
+        EXPECT_EQ(got[0]->to_json(), given.to_json());
+      }
+      for (std::size_t i = 0; i < first.size(); ++i) {
+        json want = drawn[first[i]]->to_json(), have = got[offset + i]->to_json();
+        EXPECT_EQ(have["name"], "train-" + std::to_string(offset + i + 1));  // in the order drawn
         want.erase("name"), have.erase("name");
         EXPECT_EQ(have, want) << "seed " << seed << ", environment " << i;
-        EXPECT_DOUBLE_EQ(s.feasible[i], fraction[first[i]]);
+        EXPECT_DOUBLE_EQ(s.feasible[offset + i], fraction[first[i]]);
       }
     } else {
-      ++failures;
-      EXPECT_EQ(s.attempts, o.max_attempts);
-      EXPECT_NE(s.message.find(std::to_string(o.max_attempts) + " environments planned"), std::string::npos)
+      EXPECT_NE(s.message.find("; " + std::to_string(o.max_attempts) + " environments planned"), std::string::npos)
           << s.message;
       if (least_above < 2) {
         ++failures_above;
@@ -509,14 +539,15 @@ TEST(TrainingSet, PoolSearchFindsTheFirstSetABruteForceFinds) {
       }
     }
   }
-  // Both outcomes were checked, and min_intersection cut some triples.
+  // Both outcomes, a given environment and min_intersection's cuts all came up.
   EXPECT_GT(successes, 0);
+  EXPECT_GT(with_base, 0);
   EXPECT_GT(failures_above, 0);  // failures whose nearest miss was checked
-  EXPECT_GT(at_least_one_cut, 0);
+  EXPECT_GT(cut, 0);
 }
 
-// Set search planned each environment once: its failure message counts them and names the
-// nearest miss, which a brute force over the attempts' sets confirms is above the bound.
+// A failed set search's message counts the environments planned and the sets tried, and names
+// the nearest miss above the bound, which cannot exceed the last set's (returned) intersection.
 TEST(TrainingSet, AFailedSearchSaysHowCloseItCame) {
   World w = bundled();
   TrainingSetOptions o;
@@ -529,8 +560,7 @@ TEST(TrainingSet, AFailedSearchSaysHowCloseItCame) {
   ASSERT_FALSE(s.success);
   EXPECT_NE(s.message.find("no set met the bounds in 4 attempts; "), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("4 complete sets tried"), std::string::npos) << s.message;
-  // The last attempt's set is returned, with its intersection; the least one reported above the
-  // bound cannot exceed it.
+  // The last attempt's set is returned, with its intersection.
   ProxySamples own = sample_proxies(w.domain->proxy_space(), o.proxies, derive_seed(o.seed, "proxies"));
   const double last = replanned_feasible(envs, own).second;
   EXPECT_DOUBLE_EQ(s.intersection, last);
@@ -539,8 +569,8 @@ TEST(TrainingSet, AFailedSearchSaysHowCloseItCame) {
   ASSERT_NE(at, std::string::npos) << s.message;
   const double least = std::stod(s.message.substr(at + key.size()));
   EXPECT_GT(least, o.max_intersection);
-  ASSERT_GT(last, o.max_intersection);  // this seed's last set is one of the misses above the bound
-  EXPECT_LE(least, last);
+  ASSERT_GT(last, o.max_intersection);    // this seed's last set is one of the misses above the bound
+  EXPECT_LE(least, std::stod(g4(last)));  // both as the message rounds them
 }
 
 TEST(TrainingSet, NoEnvironmentShowsEveryFeatureUnlessAllowed) {
