@@ -17,7 +17,7 @@ namespace ird::cli {
 
 Command add_generate(CLI::App& app) {
   struct State : Common {
-    std::string spec, truth;
+    std::string spec, truth, cache_dir;
     int count = 100;
     bool training = false;
     TrainingSetOptions t;
@@ -28,6 +28,9 @@ Command add_generate(CLI::App& app) {
       ->check(CLI::Range(1, 1000000));
   app.add_flag("--training", s->training, "Draw a training set by rejection (needs --truth)");
   app.add_option("--truth", s->truth, "True weights file (for --training)");
+  app.add_option("--cache-dir", s->cache_dir,
+                 "With --training: keep each drawn environment's proxy tables in this folder, so a re-run with the "
+                 "same seed and proxies (e.g. other bounds) plans nothing twice (default: none)");
   FlagOptions training_flags;
   training_flags.skip = {"count"};  // -n serves plain sets too, with its own default
   add_flags(app, s->t, training_flags);
@@ -46,7 +49,7 @@ Command add_generate(CLI::App& app) {
       check_flags(s->t, "generate");
       s->t.seed = s->seed;
       auto [set, summary] =
-          generate_training_set(*domain, read_weights(s->truth, *domain), s->t, nullptr, execution(*s));
+          generate_training_set(*domain, read_weights(s->truth, *domain), s->t, nullptr, execution(*s), s->cache_dir);
       if (!summary.success)
         throw InputError("generate: " + summary.message +
                          "; widen --min/--max-feasible or --min/--max-intersection, lower --count, or --allow-alike");

@@ -9,6 +9,7 @@
 
 #include "ird/core/progress.hpp"
 #include "ird/evaluation/evaluation.hpp"
+#include "ird/tables/table_cache.hpp"
 
 namespace ird {
 namespace {
@@ -49,11 +50,12 @@ struct Drawn {
   std::vector<bool> present;
 };
 
-Drawn plan_one(std::unique_ptr<Environment> env, const ProxySamples& proxies, const Vector& truth, double epsilon,
-               const Execution& execution) {
+Drawn plan_one(const Domain& domain, std::unique_ptr<Environment> env, const ProxySamples& proxies, const Vector& truth,
+               double epsilon, const Execution& execution, const std::string& cache_dir) {
   EnvironmentSet one;
   one.push_back(std::move(env));
-  const auto tables = build_tables(one, proxies, execution);
+  const auto tables = cache_dir.empty() ? build_tables(one, proxies, execution)
+                                        : cached_tables(domain, one, proxies, execution, cache_dir);
   FeasibleSets fs = feasible_sets(one, tables, truth, epsilon);
   Drawn d{std::move(one[0]), ProxyBits::of(fs.member[0]), fs.fraction[0], {}};
   d.present = d.env->features_present();
@@ -149,7 +151,8 @@ bool TrainingSetOptions::IsValid(std::string* error) const {
 std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain, const Vector& truth,
                                                                     const TrainingSetOptions& o,
                                                                     const EnvironmentSet* base,
-                                                                    const Execution& execution) {
+                                                                    const Execution& execution,
+                                                                    const std::string& cache_dir) {
   std::string error;
   if (!o.IsValid(&error)) throw InputError("training set: " + error);
   if (o.features_present > domain.num_features())
@@ -186,14 +189,16 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
   };
   ProxySamples proxies = sample_proxies(domain.proxy_space(), o.proxies, derive_seed(o.seed, "proxies"));
   Rng rng(derive_seed(o.seed, "environments"));
+  auto plan = [&](std::unique_ptr<Environment> env) {
+    return plan_one(domain, std::move(env), proxies, truth, epsilon, execution.quiet(), cache_dir);
+  };
   // The given environments, planned once: every candidate set contains them.
   std::vector<Drawn> given;
   std::set<std::vector<bool>> given_shown;
   for (int b = 0; b < fixed; ++b) {
     const Environment& e = *(*base)[b];
     given.push_back(
-        plan_one(domain.parse_environment(e.to_json(), "training set: given environment \"" + e.name() + "\""), proxies,
-                 truth, epsilon, execution.quiet()));
+        plan(domain.parse_environment(e.to_json(), "training set: given environment \"" + e.name() + "\"")));
     given_shown.insert(given.back().present);
   }
   std::vector<const Drawn*> given_ptrs;
@@ -298,7 +303,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
         continue;
       }
       alike_in_a_row = 0;
-      Drawn d = plan_one(std::move(env), proxies, truth, epsilon, execution.quiet());
+      Drawn d = plan(std::move(env));
       ++planned;
       progress.set(planned, "(" + std::to_string(pool.size()) + " in the pool)");
       if (d.fraction < o.min_feasible || d.fraction > o.max_feasible) continue;
@@ -364,7 +369,7 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
         continue;
       }
       alike_in_a_row = 0;
-      Drawn d = plan_one(std::move(env), proxies, truth, epsilon, execution.quiet());
+      Drawn d = plan(std::move(env));
       ++planned;
       show();
       if (d.fraction < o.min_feasible || d.fraction > o.max_feasible) continue;

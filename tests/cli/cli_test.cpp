@@ -61,6 +61,33 @@ TEST_F(Cli, GenerateIsDeterministic) {
   EXPECT_EQ(ird::json::parse(read("g1.json")), w);
 }
 
+// --cache-dir keeps each drawn environment's tables: a second search over the same draws with
+// other bounds gives what a search without the cache gives and plans no environment again (no
+// new cache file), while one that goes on past the first run's draws adds a file per draw.
+TEST_F(Cli, TrainingSearchesShareTheirPlansThroughTheCache) {
+  const std::string common = "generate --training --truth weights.json -n 3 --proxies 300 --search pool --seed 4 ";
+  const std::string impossible = "--min-intersection 0.3 --max-intersection 0.3 ";
+  auto files = [&] {
+    int n = 0;
+    for (const auto& f : fs::directory_iterator(path("cache"))) n += f.path().extension() == ".npz";
+    return n;
+  };
+  // Bounds no set meets: all 12 draws planned and cached.
+  EXPECT_EQ(run(common + impossible + "--max-attempts 12 --cache-dir cache -o none.json").code, 2);
+  ASSERT_EQ(files(), 12);
+  // Bounds a set among those draws meets: the uncached answer, no new file.
+  Result cached = run(common + "--max-attempts 12 --cache-dir cache -o cached.json");
+  Result fresh = run(common + "--max-attempts 12 -o fresh.json");
+  ASSERT_EQ(fresh.code, 0) << fresh.err;
+  ASSERT_EQ(cached.code, 0) << cached.err;
+  EXPECT_EQ(read("cached.json"), read("fresh.json"));
+  EXPECT_EQ(files(), 12);
+  // A longer search plans the new draws only, and caches them.
+  EXPECT_EQ(run(common + impossible + "--max-attempts 15 --cache-dir cache -o none.json").code, 2);
+  EXPECT_EQ(files(), 15);
+  EXPECT_FALSE(fs::exists(path("none.json")));
+}
+
 TEST_F(Cli, PlanRewardIsWeightsDotFeatures) {
   const double theta[5] = {-0.1, -0.35, -0.5, -0.7, -0.95};
   const char* names[5] = {"road", "grass", "sand", "water", "lava"};

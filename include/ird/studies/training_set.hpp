@@ -105,9 +105,13 @@ struct TrainingSetSummary {
 /// count − base.size() are drawn; the intersection bounds apply to the whole set. The
 /// presence rules (allow_all_features, features_present) apply where the domain reports which
 /// features an environment shows (Environment::features_present).
+/// With `cache_dir`, each environment's tables are kept there (ird/tables/table_cache.hpp), so
+/// a second search with the same seed and proxies, e.g. with other bounds, plans nothing it
+/// planned before.
 std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain, const Vector& truth,
                                                                     const TrainingSetOptions& options,
                                                                     const EnvironmentSet* base = nullptr,
-                                                                    const Execution& execution = {});
+                                                                    const Execution& execution = {},
+                                                                    const std::string& cache_dir = {});
 
 }  // namespace ird
