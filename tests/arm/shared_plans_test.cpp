@@ -12,7 +12,7 @@ namespace {
 
 TEST(SharedPlansArm, EveryProxyKeepsOrRaisesItsObjectiveWhateverTheThreadCount) {
   const World w = read_world(std::string(IRD_DATA_DIR) + "/examples/arm/train3.json");
-  const ProxySamples proxies = sample_proxies(w.domain->proxy_space(), test::full_or_sanitized(30, 6), 5);
+  const ProxySamples proxies = sample_proxies(w.domain->proxy_space(), test::full_or_sanitized(30, 15), 5);
   const std::vector<ProxyTable> own = plan_tables(w.environments, proxies, {2, false});
   const std::vector<ProxyTable> shared = build_tables(w.environments, proxies, {2, false});
   auto objective = [&](const ProxyTable& t, int p) {
