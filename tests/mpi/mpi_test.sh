@@ -32,11 +32,12 @@ cmp one.json sevens.json || fail "chunks of 7 proxies gave other tables"
 
 # The arm's tables share plans after the chunks are joined, the re-plans split across the
 # ranks: the same file for 1, 2 and 3 ranks (byte for byte, as each rank's plans are parsed).
+# (24 proxies: with the scenes bundled since 21 Dec, 12 or 18 share no plan; 24 share one.)
 arm="$src/examples/arm/train3.json"
-"$ird" tables -w "$arm" -m 12 --chunk-proxies 4 --threads 1 -o arm1.npz 2>/dev/null
-mpirun -np 2 "$ird" tables -w "$arm" -m 12 --chunk-proxies 4 --threads 1 -o arm2.npz 2>arm2.err
+"$ird" tables -w "$arm" -m 24 --chunk-proxies 4 --threads 1 -o arm1.npz 2>/dev/null
+mpirun -np 2 "$ird" tables -w "$arm" -m 24 --chunk-proxies 4 --threads 1 -o arm2.npz 2>arm2.err
 grep -q "re-plans from other proxies' trajectories" arm2.err || fail "arm: no plan was shared, nothing was split: $(cat arm2.err)" 
-mpirun -np 3 --oversubscribe "$ird" tables -w "$arm" -m 12 --chunk-proxies 4 --threads 1 -o arm3.npz 2>/dev/null
+mpirun -np 3 --oversubscribe "$ird" tables -w "$arm" -m 24 --chunk-proxies 4 --threads 1 -o arm3.npz 2>/dev/null
 cmp arm1.npz arm2.npz || fail "arm: 2 ranks wrote other tables than one process"
 cmp arm1.npz arm3.npz || fail "arm: 3 ranks wrote other tables than one process"
 
