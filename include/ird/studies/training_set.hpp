@@ -97,17 +97,17 @@ struct TrainingSetSummary {
   double intersection = 0;
 };
 
-/// Draws a training set by rejection; on failure after max_attempts returns the last set with
-/// success = false (a status, not an exception) and a message saying how close the attempts
-/// came. Each environment is planned once: a set's feasible sets are those of its
-/// environments, found when each was drawn. With `base`, the set starts from copies of
-/// those environments (kept as they are, their feature sets claimed) and only the remaining
-/// count − base.size() are drawn; the intersection bounds apply to the whole set. The
-/// presence rules (allow_all_features, features_present) apply where the domain reports which
-/// features an environment shows (Environment::features_present).
-/// With `cache_dir`, each environment's tables are kept there (ird/tables/table_cache.hpp), so
-/// a second search with the same seed and proxies, e.g. with other bounds, plans nothing it
-/// planned before.
+/// Draws a training set by rejection; on failure after max_attempts returns the last set
+/// (search pool: the given environments only) with success = false (a status, not an
+/// exception) and a message saying how close the attempts came. Each environment is planned
+/// once: a set's feasible sets are those of its environments, found when each was drawn.
+/// With `base`, the set starts from copies of those environments (kept as they are, their
+/// feature sets claimed) and only the remaining count − base.size() are drawn; the
+/// intersection bounds apply to the whole set. The presence rules (allow_all_features,
+/// features_present) apply where the domain reports which features an environment shows
+/// (Environment::features_present). With `cache_dir`, each environment's tables are kept
+/// there (ird/tables/table_cache.hpp), so a second search with the same seed and proxies,
+/// e.g. with other bounds, plans nothing it planned before.
 std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain& domain, const Vector& truth,
                                                                     const TrainingSetOptions& options,
                                                                     const EnvironmentSet* base = nullptr,
