@@ -292,10 +292,11 @@ std::pair<EnvironmentSet, TrainingSetSummary> generate_training_set(const Domain
       auto env = domain.random_environment(rng, "pool-" + std::to_string(planned + 1));
       // Presence is known before planning: a draw the rules or the given ones exclude is
       // not an attempt.
-      const bool excluded = disallowed(*env) || alike(env->features_present(), given_shown);
+      const bool ruled_out = disallowed(*env);
       if (!summary.message.empty()) return result({}, false);
-      if (excluded) {
-        if (alike(env->features_present(), given_shown) && ++alike_in_a_row >= 1000) {
+      const bool repeats_given = alike(env->features_present(), given_shown);
+      if (ruled_out || repeats_given) {
+        if (repeats_given && ++alike_in_a_row >= 1000) {
           summary.message = alike_message;
           return result({}, false);
         }
