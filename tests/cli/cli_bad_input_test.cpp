@@ -358,6 +358,11 @@ TEST_F(Cli, ContradictoryTrainingBoundsFailFast) {
   // A pooled search whose candidate sets could not all be tried in reasonable time.
   expect_input_error("generate --training --truth weights.json --search pool -n 6 --max-attempts 1000",
                      {"max_attempts 1000", "lower max_attempts or count"});
+  // A cache folder that is a file: named, and no output written.
+  write("not-a-folder", "x");
+  expect_input_error("generate --training --truth weights.json -n 3 --proxies 50 --cache-dir not-a-folder -o set.json",
+                     {"not-a-folder", "not a directory"});
+  EXPECT_FALSE(fs::exists(path("set.json")));
 }
 
 // A search that cannot meet its bounds says how close it came, and exits 2 with nothing written.
